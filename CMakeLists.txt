@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(isopart VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(CGAL REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SQLite3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(TBB REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings as the brief asks: zero with -Wall -Wextra (third-party headers are SYSTEM).
+add_library(isopart_warnings INTERFACE)
+target_compile_options(isopart_warnings INTERFACE -Wall -Wextra)
+
+# Every library folder adds its target to this one; the CLI and the tests link it.
+add_library(isopart_cli_libs INTERFACE)
+
+add_subdirectory(engine)
+add_subdirectory(schema)
+add_subdirectory(indexer)
+add_subdirectory(query)
+add_subdirectory(benchmarks)
+add_subdirectory(cli)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,6 @@
+# One executable; each subcommand lives in its own *_command.cpp.
+file(GLOB isopart_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(isopart ${isopart_cli_sources})
+target_link_libraries(isopart PRIVATE isopart_cli_libs isopart_warnings CLI11::CLI11
+  nlohmann_json::nlohmann_json fmt::fmt)
+set_target_properties(isopart PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,24 @@
+// isopart: one executable, thin dispatch into the subcommands.
+#include <fmt/core.h>
+
+#include <CLI/CLI.hpp>
+#include <exception>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"isopart: retrieve the stored 3D shapes a partial scan belongs to, and where"};
+  app.require_subcommand(1);
+  add_match_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const ExitStatus& status) {
+    return status.code;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "isopart: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,29 @@
+#include "report_format.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+
+namespace isopart_cli {
+
+void Table::print() const {
+  std::vector<std::size_t> width;
+  for (const auto& row : rows_) {
+    width.resize(std::max(width.size(), row.size()), 0);
+    for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  }
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    std::string line;
+    for (std::size_t c = 0; c < rows_[r].size(); ++c)
+      line += fmt::format("{:<{}}  ", rows_[r][c], width[c]);
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    fmt::print("{}\n", line);
+    if (r == 0) {
+      std::size_t total = 0;
+      for (std::size_t w : width) total += w + 2;
+      fmt::print("{}\n", std::string(total > 2 ? total - 2 : 0, '-'));
+    }
+  }
+}
+
+}  // namespace isopart_cli

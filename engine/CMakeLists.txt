@@ -1,0 +1,17 @@
+add_library(isopart_engine STATIC
+  mesh.cpp
+  mesh_io.cpp
+  geodesics.cpp
+  farthest_point_sampling.cpp
+  shape_descriptor.cpp
+  distortion.cpp
+  combinatorial_search.cpp
+  assignment.cpp
+  dense_matching.cpp
+  match.cpp
+  evaluation.cpp
+  primitive_meshes.cpp
+)
+target_include_directories(isopart_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(isopart_engine PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL isopart_warnings)
+target_link_libraries(isopart_cli_libs INTERFACE isopart_engine)

@@ -1,0 +1,185 @@
+#include "combinatorial_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace isopart {
+
+bool better_map(const SparseMap& a, const SparseMap& b) {
+  if (a.distortion != b.distortion) return a.distortion < b.distortion;
+  return a.target_of < b.target_of;
+}
+
+namespace {
+
+void check(const SearchProblem& problem) {
+  const auto m = problem.source_geodesics.rows(), n = problem.target_geodesics.rows();
+  const int minimum = problem.measure == DistortionMeasure::scale_invariant ? 3 : 2;
+  if (m < minimum) throw std::invalid_argument("combinatorial search: too few source samples");
+  if (n < m) throw std::invalid_argument("combinatorial search: fewer target than source samples");
+  if (problem.k < 1) throw std::invalid_argument("combinatorial search: k must be >= 1");
+}
+
+// The K best maps so far, kept sorted by better_map.
+class BestMaps {
+ public:
+  BestMaps(int k, double worst_wanted) : k_(k), worst_wanted_(worst_wanted) {}
+
+  // Scores at or below this may still enter.
+  double threshold() const {
+    return static_cast<int>(maps_.size()) < k_ ? worst_wanted_ : maps_.back().distortion;
+  }
+  void offer(SparseMap map) {
+    if (map.distortion > worst_wanted_) return;
+    if (static_cast<int>(maps_.size()) == k_ && !better_map(map, maps_.back())) return;
+    maps_.insert(std::upper_bound(maps_.begin(), maps_.end(), map, better_map), std::move(map));
+    if (static_cast<int>(maps_.size()) > k_) maps_.pop_back();
+  }
+  std::vector<SparseMap> take() { return std::move(maps_); }
+
+ private:
+  int k_;
+  double worst_wanted_;
+  std::vector<SparseMap> maps_;
+};
+
+double score(const SearchProblem& problem, const std::vector<int>& target_of) {
+  IndexPairs map(target_of.size());
+  for (std::size_t i = 0; i < target_of.size(); ++i) map[i] = {static_cast<int>(i), target_of[i]};
+  return distortion(problem.measure, problem.source_geodesics, problem.target_geodesics, map);
+}
+
+void enumerate(const SearchProblem& problem, std::vector<int>& target_of, std::vector<bool>& used,
+               BestMaps& best, SearchStats& stats) {
+  const int depth = static_cast<int>(target_of.size());
+  if (depth == problem.source_geodesics.rows()) {
+    ++stats.complete_maps_scored;
+    best.offer({target_of, score(problem, target_of)});
+    return;
+  }
+  for (int t = 0; t < problem.target_geodesics.rows(); ++t) {
+    if (used[t]) continue;
+    used[t] = true;
+    target_of.push_back(t);
+    enumerate(problem, target_of, used, best, stats);
+    target_of.pop_back();
+    used[t] = false;
+  }
+}
+
+// Branch and bound. `partial` is the raw sum of the eq. 2 (or eq. 5) terms among the
+// assigned source samples 0..depth-1; dividing by `normaliser` gives a lower bound of
+// the distortion of every completion, since the remaining terms are all >= 0.
+class BranchAndBound {
+ public:
+  BranchAndBound(const SearchProblem& problem, BestMaps& best, SearchStats& stats)
+      : p_(problem),
+        m_(static_cast<int>(problem.source_geodesics.rows())),
+        n_(static_cast<int>(problem.target_geodesics.rows())),
+        best_(best),
+        stats_(stats),
+        ratios_(Eigen::MatrixXd::Zero(m_, m_)),
+        used_(n_, false) {
+    const double others = m_ - 1.0;
+    normaliser_ = p_.measure == DistortionMeasure::scale_invariant
+                      ? m_ * (others * (others - 1) / 2.0)  // M * |C(§')|
+                      : m_ * others;                        // M * |§'|
+    source_max_ = p_.source_geodesics.maxCoeff();
+    target_max_ = p_.target_geodesics.maxCoeff();
+  }
+
+  void run() { descend(0.0); }
+
+ private:
+  // eq. 3 between source sample `depth` (mapped to t) and every assigned sample.
+  void assign_ratios(int t) {
+    const int s = static_cast<int>(target_of_.size());
+    for (int x = 0; x < s; ++x)
+      ratios_(s, x) = ratios_(x, s) = geodesic_ratio(
+          p_.source_geodesics(s, x) / source_max_, p_.target_geodesics(t, target_of_[x]) / target_max_);
+  }
+
+  // Sum of the new terms that assigning target t to source sample `depth` adds.
+  double increment(int t) {
+    const int s = static_cast<int>(target_of_.size());
+    if (p_.measure == DistortionMeasure::normalized_geodesic) {
+      double sum = 0;
+      for (int x = 0; x < s; ++x)
+        sum += std::abs(p_.source_geodesics(s, x) / source_max_ -
+                        p_.target_geodesics(t, target_of_[x]) / target_max_);
+      return 2 * sum;  // terms (s, x) and (x, s)
+    }
+    assign_ratios(t);
+    double sum = 0;
+    for (int a = 0; a < s; ++a)  // i = s, pairs {a, c} of earlier samples
+      for (int c = a + 1; c < s; ++c) sum += std::abs(ratios_(s, a) - ratios_(s, c));
+    for (int i = 0; i < s; ++i)  // earlier i, pairs {s, c}
+      for (int c = 0; c < s; ++c)
+        if (c != i) sum += std::abs(ratios_(i, s) - ratios_(i, c));
+    return sum;
+  }
+
+  bool hopeless(double partial) const {
+    // A relative margin keeps the bound safe against rounding (the leaf score is summed
+    // in another order): ties with the K-th best are explored, never pruned.
+    return partial / normaliser_ > best_.threshold() * (1 + 1e-9);
+  }
+
+  void descend(double partial) {
+    ++stats_.partial_maps_visited;
+    const int depth = static_cast<int>(target_of_.size());
+    if (depth == m_) {
+      ++stats_.complete_maps_scored;
+      best_.offer({target_of_, score(p_, target_of_)});
+      return;
+    }
+    // Cheapest extensions first: good maps early make the threshold tight early.
+    std::vector<std::pair<double, int>> children;
+    for (int t = 0; t < n_; ++t)
+      if (!used_[t]) children.emplace_back(partial + increment(t), t);
+    std::sort(children.begin(), children.end());
+    for (const auto& [bound, t] : children) {
+      if (hopeless(bound)) break;  // sorted: every later child is worse
+      if (p_.measure == DistortionMeasure::scale_invariant) assign_ratios(t);
+      used_[t] = true;
+      target_of_.push_back(t);
+      descend(bound);
+      target_of_.pop_back();
+      used_[t] = false;
+    }
+  }
+
+  const SearchProblem& p_;
+  int m_, n_;
+  BestMaps& best_;
+  SearchStats& stats_;
+  Eigen::MatrixXd ratios_;  // rho between assigned samples, filled as they are assigned
+  std::vector<bool> used_;
+  std::vector<int> target_of_;
+  double normaliser_ = 1, source_max_ = 1, target_max_ = 1;
+};
+
+}  // namespace
+
+std::vector<SparseMap> k_best_maps_brute_force(const SearchProblem& problem, SearchStats* stats) {
+  check(problem);
+  SearchStats local;
+  BestMaps best(problem.k, problem.worst_wanted);
+  std::vector<int> target_of;
+  std::vector<bool> used(problem.target_geodesics.rows(), false);
+  enumerate(problem, target_of, used, best, stats ? *stats : local);
+  return best.take();
+}
+
+std::vector<SparseMap> k_best_maps_branch_and_bound(const SearchProblem& problem,
+                                                    SearchStats* stats) {
+  check(problem);
+  SearchStats local;
+  BestMaps best(problem.k, problem.worst_wanted);
+  BranchAndBound(problem, best, stats ? *stats : local).run();
+  return best.take();
+}
+
+}  // namespace isopart

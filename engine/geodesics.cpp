@@ -1,0 +1,121 @@
+#include "geodesics.hpp"
+
+#include <CGAL/Heat_method_3/Surface_mesh_geodesic_distances_3.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <limits>
+#include <queue>
+#include <stdexcept>
+
+namespace isopart {
+
+GeodesicBackend parse_geodesic_backend(const std::string& name) {
+  if (name == "dijkstra") return GeodesicBackend::dijkstra;
+  if (name == "heat") return GeodesicBackend::heat;
+  throw std::invalid_argument("unknown geodesic backend '" + name + "' (dijkstra or heat)");
+}
+
+std::string to_string(GeodesicBackend backend) {
+  return backend == GeodesicBackend::dijkstra ? "dijkstra" : "heat";
+}
+
+namespace {
+
+// Shortest paths along mesh edges (an upper bound of the true geodesic).
+class DijkstraSolver final : public GeodesicSolver {
+ public:
+  explicit DijkstraSolver(const Mesh& mesh) : offsets_(mesh.vertex_count() + 1, 0) {
+    std::vector<std::pair<int, int>> edges;
+    for (const auto& t : mesh.triangles)
+      for (int k = 0; k < 3; ++k) {
+        edges.emplace_back(t[k], t[(k + 1) % 3]);
+        edges.emplace_back(t[(k + 1) % 3], t[k]);
+      }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    for (const auto& [from, to] : edges) {
+      ++offsets_[from + 1];
+      neighbours_.push_back(to);
+      lengths_.push_back((mesh.positions[from] - mesh.positions[to]).norm());
+    }
+    for (std::size_t v = 1; v < offsets_.size(); ++v) offsets_[v] += offsets_[v - 1];
+  }
+
+  std::vector<double> distances_from(int source) const override {
+    std::vector<double> distance(offsets_.size() - 1, std::numeric_limits<double>::infinity());
+    using Entry = std::pair<double, int>;
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    distance[source] = 0;
+    queue.emplace(0.0, source);
+    while (!queue.empty()) {
+      const auto [d, v] = queue.top();
+      queue.pop();
+      if (d > distance[v]) continue;
+      for (int e = offsets_[v]; e < offsets_[v + 1]; ++e) {
+        const double candidate = d + lengths_[e];
+        if (candidate < distance[neighbours_[e]]) {
+          distance[neighbours_[e]] = candidate;
+          queue.emplace(candidate, neighbours_[e]);
+        }
+      }
+    }
+    return distance;
+  }
+
+ private:
+  std::vector<int> offsets_;
+  std::vector<int> neighbours_;
+  std::vector<double> lengths_;
+};
+
+// CGAL's heat method (Crane et al.) on the intrinsic Delaunay triangulation.
+class HeatSolver final : public GeodesicSolver {
+  using Kernel = CGAL::Simple_cartesian<double>;
+  using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+  using VertexIndex = SurfaceMesh::Vertex_index;
+  using Method = CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<
+      SurfaceMesh, CGAL::Heat_method_3::Intrinsic_Delaunay>;
+
+ public:
+  explicit HeatSolver(const Mesh& mesh)
+      : surface_(to_surface_mesh(mesh)),
+        method_(surface_),
+        distance_map_(surface_.add_property_map<VertexIndex, double>("v:distance", 0).first) {}
+
+  std::vector<double> distances_from(int source) const override {
+    method_.clear_sources();
+    method_.add_source(VertexIndex(source));
+    method_.estimate_geodesic_distances(distance_map_);
+    std::vector<double> distance(surface_.number_of_vertices());
+    // The heat method can return tiny negative values next to the source.
+    for (VertexIndex v : surface_.vertices()) distance[v.idx()] = std::max(0.0, distance_map_[v]);
+    return distance;
+  }
+
+ private:
+  static SurfaceMesh to_surface_mesh(const Mesh& mesh) {
+    SurfaceMesh surface;
+    for (const auto& p : mesh.positions) surface.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z()));
+    for (const auto& t : mesh.triangles)
+      if (surface.add_face(VertexIndex(t[0]), VertexIndex(t[1]), VertexIndex(t[2])) ==
+          SurfaceMesh::null_face())
+        throw std::invalid_argument("heat method: mesh is not an oriented 2-manifold");
+    return surface;
+  }
+
+  SurfaceMesh surface_;
+  mutable Method method_;
+  SurfaceMesh::Property_map<VertexIndex, double> distance_map_;
+};
+
+}  // namespace
+
+std::unique_ptr<GeodesicSolver> make_geodesic_solver(const Mesh& mesh, GeodesicBackend backend) {
+  if (mesh.vertex_count() == 0 || mesh.face_count() == 0)
+    throw std::invalid_argument("geodesics: empty mesh");
+  if (backend == GeodesicBackend::dijkstra) return std::make_unique<DijkstraSolver>(mesh);
+  return std::make_unique<HeatSolver>(mesh);
+}
+
+}  // namespace isopart

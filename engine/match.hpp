@@ -1,0 +1,53 @@
+// The paper's pipeline on one pair of shape descriptors (§4, §5): K best sparse maps
+// between extremities, scale kappa, one dense map per candidate, choice by D̂_iso.
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "combinatorial_search.hpp"
+#include "shape_descriptor.hpp"
+
+namespace isopart {
+
+struct MatchParams {
+  int source_samples = 5;     // M: first M samples of the source (query) sequence
+  int target_extremities = 10;  // N: first N samples of the target sequence
+  int candidates = 5;         // K best sparse maps kept and densified
+  DistortionMeasure measure = DistortionMeasure::scale_invariant;
+  double dense_radius_factor = 0.17;  // r = factor * sqrt(A_target / pi)
+};
+
+// Pairs of sample indices (source sample i, target sample j) into the two sequences.
+using SampleCorrespondence = std::vector<std::pair<int, int>>;
+
+struct DenseMap {
+  SampleCorrespondence pairs;
+  double dhat_iso = 0;  // eq. 7
+};
+
+struct MatchResult {
+  std::vector<SparseMap> candidates;  // the K best sparse maps, best first (eq. 1 or 4)
+  std::vector<double> kappas;         // eq. 6 for each candidate
+  std::vector<DenseMap> dense_maps;   // one per candidate
+  int chosen = 0;                     // eq. 7: candidate whose dense map has least D̂_iso
+  double seconds_combinatorial = 0;
+  double seconds_dense = 0;
+
+  const SparseMap& sparse() const { return candidates[chosen]; }
+  const DenseMap& dense() const { return dense_maps[chosen]; }
+  double kappa() const { return kappas[chosen]; }
+};
+
+// Throws std::invalid_argument when a sequence is shorter than M or N.
+MatchResult match_shapes(const ShapeDescriptor& source, const ShapeDescriptor& target,
+                         const MatchParams& params);
+
+// Sample-index pairs -> pairs of vertex numbers in the two input files.
+std::vector<std::pair<int, int>> to_file_vertices(const SampleCorrespondence& pairs,
+                                                  const ShapeDescriptor& source,
+                                                  const ShapeDescriptor& target);
+// The sparse map as sample-index pairs (i, target_of[i]).
+SampleCorrespondence sample_pairs(const SparseMap& map);
+
+}  // namespace isopart

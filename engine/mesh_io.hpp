@@ -1,0 +1,47 @@
+// Reading meshes from files (OFF, OBJ, PLY, STL through CGAL) and cleaning them into a
+// single oriented, connected triangle mesh; writing OFF and colored PLY.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "mesh.hpp"
+
+namespace isopart {
+
+// Thrown for input that cannot become a usable mesh; what() is one line naming the file
+// and the problem.
+struct MeshError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// What cleaning did, for the user to see.
+struct LoadReport {
+  int file_vertices = 0;
+  int file_faces = 0;
+  int components = 0;            // connected components after repair
+  int dropped_vertices = 0;      // not in the kept component, unreferenced or merged
+  int dropped_faces = 0;         // degenerate, duplicate, or outside the kept component
+  int split_vertices = 0;        // copies made to resolve non-manifold vertices
+  int triangulated_polygons = 0; // faces with more than three corners, fanned
+};
+
+struct LoadedMesh {
+  Mesh mesh;
+  LoadReport report;
+};
+
+// Reads a polygon soup, repairs it (merges duplicate points, drops degenerate and
+// duplicate faces, triangulates polygons), orients it consistently (splitting
+// non-manifold vertices), and keeps the largest connected component (by face count).
+// mesh.file_vertex_ids maps every kept vertex to its number in the file.
+LoadedMesh load_mesh(const std::string& path);
+
+// Writes an OFF file (positions and triangles as they are, no file ids).
+void write_off(const Mesh& mesh, const std::string& path);
+
+// Writes an ASCII PLY with one RGB color (0..255) per vertex.
+void write_colored_ply(const Mesh& mesh, const std::vector<std::array<unsigned char, 3>>& colors,
+                       const std::string& path);
+
+}  // namespace isopart

@@ -1,0 +1,37 @@
+#include "shape_descriptor.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace isopart {
+
+double ShapeDescriptor::dense_radius() const {
+  return params.dense_radius_factor * std::sqrt(area / std::numbers::pi);
+}
+
+ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params) {
+  ShapeDescriptor shape;
+  shape.params = params;
+  shape.vertex_count = mesh.vertex_count();
+  shape.face_count = mesh.face_count();
+  shape.area = surface_area(mesh);
+  const auto box = bounding_box(mesh);
+  shape.bounding_box = {box[0].x(), box[0].y(), box[0].z(), box[1].x(), box[1].y(), box[1].z()};
+
+  const auto solver = make_geodesic_solver(mesh, params.backend);
+  SamplingParams sampling;
+  sampling.base_vertices = params.base_vertices;
+  sampling.max_samples = params.max_samples;
+  sampling.stop_radius = params.sampling_margin * shape.dense_radius();
+  shape.samples = farthest_point_sequence(mesh, *solver, sampling);
+
+  const std::vector<Eigen::Vector3d> normals = vertex_normals(mesh);
+  for (int v : shape.samples.vertices) {
+    shape.sample_file_vertex_ids.push_back(mesh.file_vertex_id(v));
+    shape.sample_positions.push_back(mesh.positions[v]);
+    shape.sample_normals.push_back(normals[v]);
+  }
+  return shape;
+}
+
+}  // namespace isopart

@@ -1,0 +1,43 @@
+// Everything the matcher needs about one shape, computed once from its mesh: this is
+// what the database stores per shape and what a query computes for its scan.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "farthest_point_sampling.hpp"
+
+namespace isopart {
+
+// Bumped whenever a change alters the descriptor computed from the same mesh.
+inline constexpr int descriptor_algorithm_version = 1;
+
+struct DescriptorParams {
+  GeodesicBackend backend = GeodesicBackend::heat;
+  int base_vertices = 32;
+  int max_samples = 400;
+  // The sequence runs down to dense_radius_factor * sampling_margin * sqrt(A / pi), so
+  // that dense sets of radius 0.17 sqrt(A/pi) on this shape, and kappa-scaled radii of
+  // any larger shape it is part of, are prefixes of it.
+  double dense_radius_factor = 0.17;
+  double sampling_margin = 0.8;
+};
+
+struct ShapeDescriptor {
+  int vertex_count = 0;
+  int face_count = 0;
+  double area = 0;
+  std::array<double, 6> bounding_box{};  // min x,y,z then max x,y,z
+  SampleSequence samples;                // geodesics, radii, internal ids
+  std::vector<int> sample_file_vertex_ids;
+  std::vector<Eigen::Vector3d> sample_positions;
+  std::vector<Eigen::Vector3d> sample_normals;
+  DescriptorParams params;
+  int algorithm_version = descriptor_algorithm_version;
+
+  double dense_radius() const;  // 0.17 sqrt(A / pi) with the stored factor
+};
+
+ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params);
+
+}  // namespace isopart
