@@ -10,6 +10,11 @@ int main(int argc, char** argv) {
   CLI::App app{"isopart: retrieve the stored 3D shapes a partial scan belongs to, and where"};
   app.require_subcommand(1);
   add_match_command(app);
+  add_index_command(app);
+  add_store_commands(app);
+  add_query_command(app);
+  add_synth_command(app);
+  add_demo_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

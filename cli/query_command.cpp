@@ -1,0 +1,140 @@
+// `isopart query DB SCAN`: rank the stored shapes against a partial scan, refine the top.
+#include <fmt/core.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "correspondence_export.hpp"
+#include "query_run.hpp"
+#include "report_format.hpp"
+
+namespace {
+
+struct QueryOptions {
+  std::string database, scan, label, export_dir;
+  int m = 5, n = 10, k = 5, top = 10, refine = 5, threads = 1;
+  std::string measure = "d1";
+  double max_score = std::numeric_limits<double>::infinity();
+  bool exhaustive = false, json = false;
+};
+
+nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult& result,
+                        int rank) {
+  using namespace isopart;
+  nlohmann::json j = {{"rank", rank},       {"name", hit.name},   {"label", hit.label},
+                      {"d_iso1", hit.d_iso1}, {"kappa", hit.kappa}, {"refined", hit.refined}};
+  if (hit.refined) {
+    const MatchResult& match = hit.match;
+    const ShapeDescriptor& stored = hit.shape.descriptor;
+    j["dhat_iso"] = match.dense().dhat_iso;
+    j["sparse"] = to_file_vertices(sample_pairs(match.sparse()), result.scan_shape, stored);
+    j["dense"] = to_file_vertices(match.dense().pairs, result.scan_shape, stored);
+    j["chosen_candidate"] = match.chosen;
+    j["seconds"] = hit.refine_seconds;
+  }
+  return j;
+}
+
+void export_hits(const QueryOptions& options, const isopart::QueryResult& result) {
+  using namespace isopart;
+  for (std::size_t r = 0; r < result.hits.size(); ++r) {
+    const QueryHit& hit = result.hits[r];
+    if (!hit.refined) continue;
+    try {
+      const Mesh stored = load_mesh(hit.source_path).mesh;
+      export_correspondence(options.export_dir, fmt::format("{}_{}", r + 1, hit.name),
+                            result.scan.mesh, result.scan_shape, stored, hit.shape.descriptor,
+                            hit.match.dense().pairs, hit.kappa);
+    } catch (const std::exception& e) {  // the stored file may have moved since indexing
+      fmt::print(stderr, "isopart query: not exported: {}\n", e.what());
+    }
+  }
+}
+
+void run(const QueryOptions& options) {
+  using namespace isopart;
+  Store store = Store::open(options.database, {.create_if_missing = false});
+  QueryParams params;
+  params.match.source_samples = options.m;
+  params.match.target_extremities = options.n;
+  params.match.candidates = options.k;
+  params.match.measure = parse_distortion_measure(options.measure);
+  params.top = options.top;
+  params.refine = options.refine;
+  if (!options.label.empty()) params.label = options.label;
+  params.max_score = options.max_score;
+  params.threads = options.threads;
+  params.exhaustive = options.exhaustive;
+  const QueryResult result = run_query(store, options.scan, params);
+  if (!options.export_dir.empty()) export_hits(options, result);
+
+  const QueryTimings& t = result.timings;
+  nlohmann::json timings = {{"preparation", t.preparation}, {"ranking_read", t.ranking_read},
+                            {"ranking_search", t.ranking_search}, {"refinement", t.refinement}};
+  if (options.json) {
+    nlohmann::json out;
+    out["query"] = options.scan;
+    out["database"] = options.database;
+    out["stored_shapes"] = result.stored_shapes;
+    out["query_vertices"] = result.scan.mesh.vertex_count();
+    out["measure"] = options.measure;
+    out["exhaustive"] = options.exhaustive;
+    out["hits"] = nlohmann::json::array();
+    for (std::size_t r = 0; r < result.hits.size(); ++r)
+      out["hits"].push_back(hit_json(result.hits[r], result, static_cast<int>(r) + 1));
+    out["ranking"] = {{"shapes_scanned", result.ranking_stats.shapes_scanned},
+                      {"shapes_abandoned", result.ranking_stats.shapes_abandoned},
+                      {"maps_scored", result.ranking_stats.complete_maps_scored}};
+    out["timings"] = timings;
+    fmt::print("{}\n", out.dump(2));
+    return;
+  }
+  fmt::print("query {}: {} vertices, {} samples; {} stored shapes\n\n", options.scan,
+             result.scan.mesh.vertex_count(), result.scan_shape.samples.size(),
+             result.stored_shapes);
+  if (result.hits.empty()) {
+    fmt::print("no stored shape scores within the limits given\n");
+    return;
+  }
+  isopart_cli::Table table({"rank", "name", "label", "D_iso(1)", "D^_iso", "kappa", "time (s)"});
+  for (std::size_t r = 0; r < result.hits.size(); ++r) {
+    const QueryHit& hit = result.hits[r];
+    table.add({fmt::format("{}", r + 1), hit.name, hit.label, fmt::format("{:.4f}", hit.d_iso1),
+               hit.refined ? fmt::format("{:.4f}", hit.match.dense().dhat_iso) : "-",
+               fmt::format("{:.4f}", hit.kappa),
+               hit.refined ? fmt::format("{:.3f}", hit.refine_seconds) : "-"});
+  }
+  table.print();
+  fmt::print("\nkappa = the query's scale relative to the hit. Timings (s): preparation {:.3f}, "
+             "ranking {:.3f} (read {:.3f}), refinement {:.3f}; {} of {} shapes abandoned early\n",
+             t.preparation, t.ranking_read + t.ranking_search, t.ranking_read, t.refinement,
+             result.ranking_stats.shapes_abandoned, result.ranking_stats.shapes_scanned);
+}
+
+}  // namespace
+
+void add_query_command(CLI::App& app) {
+  auto options = std::make_shared<QueryOptions>();
+  CLI::App* cmd = app.add_subcommand("query", "Rank stored shapes against a (partial) scan");
+  cmd->add_option("DB", options->database, "database written by isopart index")->required();
+  cmd->add_option("SCAN", options->scan, "query mesh")->required();
+  cmd->add_option("--top", options->top, "hits reported")->check(CLI::PositiveNumber);
+  cmd->add_option("--refine", options->refine, "top hits refined with dense matching (R)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--label", options->label, "only stored shapes with this label");
+  cmd->add_option("--max-score", options->max_score, "only hits with D_iso at most this");
+  cmd->add_option("-M,--source-samples", options->m, "query samples matched (M)")
+      ->check(CLI::Range(3, 8));
+  cmd->add_option("-N,--extremities", options->n, "stored extremities (N)")->check(CLI::Range(3, 16));
+  cmd->add_option("-K,--candidates", options->k, "sparse candidates densified per hit (K)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--measure", options->measure, "ranking measure: d1 (eq. 1) or d2 (eq. 4)")
+      ->check(CLI::IsMember({"d1", "d2"}));
+  cmd->add_option("-j,--threads", options->threads, "threads for the ranking scan")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--exhaustive", options->exhaustive, "brute-force every map (for checking)");
+  cmd->add_option("--export", options->export_dir, "write colored PLY pairs of refined hits here");
+  cmd->add_flag("--json", options->json, "print one JSON object");
+  cmd->callback([options] { run(*options); });
+}

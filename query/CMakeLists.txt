@@ -1,0 +1,9 @@
+add_library(isopart_query STATIC
+  ranking.cpp
+  query_run.cpp
+  correspondence_export.cpp
+)
+target_include_directories(isopart_query PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(isopart_query PUBLIC isopart_engine isopart_schema Threads::Threads
+  PRIVATE isopart_warnings fmt::fmt)
+target_link_libraries(isopart_cli_libs INTERFACE isopart_query)

@@ -1,0 +1,58 @@
+#include "correspondence_export.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "mesh_io.hpp"
+
+namespace isopart {
+
+std::vector<std::array<unsigned char, 3>> correspondence_palette(int count) {
+  std::vector<std::array<unsigned char, 3>> colors;
+  for (int i = 0; i < count; ++i) {
+    const double hue = std::fmod(i * 0.618033988749895, 1.0) * 6.0;  // HSV, s = 0.8, v = 0.95
+    const double v = 0.95, s = 0.8, f = hue - std::floor(hue);
+    const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
+    const double rgb[6][3] = {{v, t, p}, {q, v, p}, {p, v, t}, {p, q, v}, {t, p, v}, {v, p, q}};
+    const auto& c = rgb[static_cast<int>(hue) % 6];
+    colors.push_back({static_cast<unsigned char>(255 * c[0]), static_cast<unsigned char>(255 * c[1]),
+                      static_cast<unsigned char>(255 * c[2])});
+  }
+  return colors;
+}
+
+std::vector<std::array<unsigned char, 3>> color_by_nearest_sample(
+    const Mesh& mesh, const std::vector<Eigen::Vector3d>& sample_positions, double reach) {
+  const auto palette = correspondence_palette(static_cast<int>(sample_positions.size()));
+  std::vector<std::array<unsigned char, 3>> colors(mesh.vertex_count(), {160, 160, 160});
+  for (int v = 0; v < mesh.vertex_count(); ++v) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t p = 0; p < sample_positions.size(); ++p) {
+      const double d = (mesh.positions[v] - sample_positions[p]).norm();
+      if (d < nearest && d <= reach) nearest = d, colors[v] = palette[p];
+    }
+  }
+  return colors;
+}
+
+void export_correspondence(const std::string& directory, const std::string& stem,
+                           const Mesh& query, const ShapeDescriptor& query_shape,
+                           const Mesh& target, const ShapeDescriptor& target_shape,
+                           const std::vector<std::pair<int, int>>& pairs, double kappa) {
+  std::filesystem::create_directories(directory);
+  std::vector<Eigen::Vector3d> on_query, on_target;
+  for (const auto& [q, t] : pairs) {
+    on_query.push_back(query_shape.sample_positions[q]);
+    on_target.push_back(target_shape.sample_positions[t]);
+  }
+  // Patches of the dense radius: about the spacing of the dense samples on each shape.
+  const double radius = target_shape.dense_radius();
+  const auto base = std::filesystem::path(directory) / stem;
+  write_colored_ply(query, color_by_nearest_sample(query, on_query, 2 * kappa * radius),
+                    base.string() + "_query.ply");
+  write_colored_ply(target, color_by_nearest_sample(target, on_target, 2 * radius),
+                    base.string() + "_target.ply");
+}
+
+}  // namespace isopart

@@ -1,0 +1,29 @@
+// Colored PLY pairs that show a dense correspondence in any mesh viewer: corresponding
+// points share a color on the two meshes.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mesh.hpp"
+#include "shape_descriptor.hpp"
+
+namespace isopart {
+
+// Distinct colors, evenly spread in hue (golden-angle steps).
+std::vector<std::array<unsigned char, 3>> correspondence_palette(int count);
+
+// Colors every vertex of `mesh` with the color of the nearest matched sample among
+// `sample_positions` (pair p gets palette[p]); vertices farther than `reach` from every
+// matched sample stay grey.
+std::vector<std::array<unsigned char, 3>> color_by_nearest_sample(
+    const Mesh& mesh, const std::vector<Eigen::Vector3d>& sample_positions, double reach);
+
+// Writes DIR/STEM_query.ply and DIR/STEM_target.ply for pairs (query sample, target sample).
+void export_correspondence(const std::string& directory, const std::string& stem,
+                           const Mesh& query, const ShapeDescriptor& query_shape,
+                           const Mesh& target, const ShapeDescriptor& target_shape,
+                           const std::vector<std::pair<int, int>>& pairs, double kappa);
+
+}  // namespace isopart

@@ -1,0 +1,96 @@
+#include "query_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+namespace isopart {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+DescriptorParams indexing_params(Store& store) {
+  const StoreStats stats = store.stats();
+  const ParameterSetCount* most = nullptr;
+  for (const auto& set : stats.parameter_sets)
+    if (!most || set.shapes > most->shapes) most = &set;
+  return most ? most->params : DescriptorParams{};
+}
+
+QueryResult run_query(Store& store, const std::string& scan_path, const QueryParams& params) {
+  QueryResult result;
+  result.stored_shapes = store.shape_count();
+  if (result.stored_shapes == 0)
+    throw std::runtime_error(store.path() + ": no shapes stored (run `isopart index` first)");
+
+  auto start = std::chrono::steady_clock::now();
+  result.scan = load_mesh(scan_path);
+  result.scan_shape = describe_shape(result.scan.mesh, indexing_params(store));
+  const int m = params.match.source_samples;
+  if (result.scan_shape.samples.size() < m)
+    throw std::runtime_error(scan_path + ": too small, yields " +
+                             std::to_string(result.scan_shape.samples.size()) +
+                             " samples where M = " + std::to_string(m) + " are needed");
+  result.timings.preparation = seconds_since(start);
+
+  start = std::chrono::steady_clock::now();
+  std::vector<ExtremityBlock> blocks;
+  store.scan_extremities(params.match.target_extremities, [&](const ExtremityBlock& block) {
+    if (!params.label || block.label == *params.label) blocks.push_back(block);
+  });
+  result.timings.ranking_read = seconds_since(start);
+
+  start = std::chrono::steady_clock::now();
+  RankingParams ranking;
+  ranking.extremities = params.match.target_extremities;
+  ranking.measure = params.match.measure;
+  ranking.top = params.top;
+  ranking.max_score = params.max_score;
+  ranking.threads = params.threads;
+  ranking.exhaustive = params.exhaustive;
+  const Eigen::MatrixXd query_geodesics = result.scan_shape.samples.geodesics.topLeftCorner(m, m);
+  const auto ranked = rank_shapes(query_geodesics, blocks, ranking, &result.ranking_stats);
+  result.timings.ranking_search = seconds_since(start);
+
+  start = std::chrono::steady_clock::now();
+  for (std::size_t r = 0; r < ranked.size(); ++r) {
+    const ExtremityBlock& block = blocks[ranked[r].block];
+    QueryHit hit;
+    hit.name = block.name;
+    hit.label = block.label;
+    hit.d_iso1 = ranked[r].best.distortion;
+    hit.best = ranked[r].best;
+    const int n = static_cast<int>(block.geodesics.rows());
+    hit.kappa = scale_factor(query_geodesics, block.geodesics.topLeftCorner(n, n),
+                             sample_pairs(ranked[r].best));
+    if (static_cast<int>(r) < params.refine) {
+      const auto refine_start = std::chrono::steady_clock::now();
+      std::optional<StoredShape> shape = store.get(block.name);
+      if (!shape) throw std::runtime_error(block.name + ": removed during the query");
+      hit.shape = std::move(*shape);
+      hit.source_path = hit.shape.source_path;
+      MatchParams match = params.match;
+      match.target_extremities =
+          std::min(match.target_extremities, hit.shape.descriptor.samples.size());
+      hit.match = match_shapes(result.scan_shape, hit.shape.descriptor, match);
+      hit.kappa = hit.match.kappa();
+      hit.refined = true;
+      hit.refine_seconds = seconds_since(refine_start);
+    }
+    result.hits.push_back(std::move(hit));
+  }
+  // Refined hits re-ranked by D̂_iso (eq. 7); stable, so ties keep the ranking order.
+  const auto refined_end = std::partition_point(result.hits.begin(), result.hits.end(),
+                                                [](const QueryHit& h) { return h.refined; });
+  std::stable_sort(result.hits.begin(), refined_end, [](const QueryHit& a, const QueryHit& b) {
+    return a.match.dense().dhat_iso < b.match.dense().dhat_iso;
+  });
+  result.timings.refinement = seconds_since(start);
+  return result;
+}
+
+}  // namespace isopart
