@@ -1,0 +1,131 @@
+// The ranking scan and `isopart query`: bounded ranking == exhaustive ranking, complete
+// JSON, clear errors for bad input.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "ranking.hpp"
+#include "synth_collection.hpp"
+#include "test_indexer_support.hpp"
+
+using namespace isopart;
+using isopart_test::run_isopart;
+using isopart_test::TempDir;
+
+namespace {
+
+Eigen::MatrixXd random_metric(int n, std::mt19937& rng) {
+  std::uniform_real_distribution<double> coordinate(0, 1);
+  std::vector<Eigen::Vector3d> p(n);
+  for (auto& x : p) x = {coordinate(rng), coordinate(rng), coordinate(rng)};
+  Eigen::MatrixXd d(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) d(i, j) = (p[i] - p[j]).norm();
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("the bounded ranking equals the exhaustive ranking", "[query]") {
+  std::mt19937 rng(5);
+  std::vector<ExtremityBlock> blocks(120);
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    blocks[b].name = "shape" + std::to_string(b);
+    blocks[b].geodesics = random_metric(b % 7 == 0 ? 8 : 10, rng);  // some store fewer
+  }
+  blocks[17].geodesics = blocks[3].geodesics;  // a tie, broken by name
+  Eigen::MatrixXd query = blocks[42].geodesics.topLeftCorner(5, 5) * 0.3;  // a planted hit
+  for (int top : {1, 5, 40})
+    for (int threads : {1, 2}) {
+      RankingParams params;
+      params.top = top;
+      params.threads = threads;
+      RankingStats fast_stats, slow_stats;
+      const auto fast = rank_shapes(query, blocks, params, &fast_stats);
+      params.exhaustive = true;
+      const auto slow = rank_shapes(query, blocks, params, &slow_stats);
+      REQUIRE(fast.size() == slow.size());
+      REQUIRE(static_cast<int>(fast.size()) == top);
+      for (std::size_t r = 0; r < fast.size(); ++r) {
+        CHECK(fast[r].block == slow[r].block);
+        CHECK(fast[r].best.distortion == slow[r].best.distortion);
+        CHECK(fast[r].best.target_of == slow[r].best.target_of);
+      }
+      CHECK(blocks[fast[0].block].name == "shape42");
+      CHECK(fast_stats.complete_maps_scored < slow_stats.complete_maps_scored);
+    }
+  RankingParams limited;
+  limited.max_score = 0.05;
+  for (const auto& hit : rank_shapes(query, blocks, limited)) CHECK(hit.best.distortion <= 0.05);
+}
+
+TEST_CASE("isopart query ranks a synthetic collection like --exhaustive, in full JSON",
+          "[query]") {
+  TempDir dir;
+  synth::SynthOptions options;
+  options.classes = {"human", "wolf"};
+  options.poses = 2;
+  options.partials = 1;
+  options.vertices = 1500;
+  options.partials_from_unstored_poses = true;
+  const synth::Manifest manifest = synth::generate_collection(options, dir.path());
+  std::vector<std::string> index_args = {"index", dir / "db.sqlite", "-j", "2", "--json"};
+  std::vector<std::string> partials;
+  for (const auto& shape : manifest.shapes)
+    (shape.kind == "complete" ? index_args : partials).push_back(dir / shape.file);
+  REQUIRE(run_isopart(index_args).exit_code == 0);
+
+  for (const std::string& scan : partials) {
+    const auto fast = run_isopart({"query", dir / "db.sqlite", scan, "--json", "--top", "4"});
+    const auto slow =
+        run_isopart({"query", dir / "db.sqlite", scan, "--json", "--top", "4", "--exhaustive"});
+    REQUIRE(fast.exit_code == 0);
+    REQUIRE(slow.exit_code == 0);
+    const auto a = nlohmann::json::parse(fast.out), b = nlohmann::json::parse(slow.out);
+    REQUIRE(a["hits"].size() == 4);
+    REQUIRE(a["hits"].size() == b["hits"].size());
+    for (std::size_t r = 0; r < a["hits"].size(); ++r) {
+      CHECK(a["hits"][r]["name"] == b["hits"][r]["name"]);
+      CHECK(a["hits"][r]["d_iso1"] == b["hits"][r]["d_iso1"]);
+    }
+    for (const auto& key : {"preparation", "ranking_read", "ranking_search", "refinement"})
+      CHECK(a["timings"][key].is_number());
+    int refined = 0;
+    for (const auto& hit : a["hits"]) {
+      for (const auto& key : {"name", "label", "d_iso1", "kappa"}) CHECK(hit.contains(key));
+      CHECK(hit["kappa"].get<double>() > 0);
+      if (!hit["refined"].get<bool>()) continue;
+      ++refined;
+      CHECK(hit["dhat_iso"].is_number());
+      CHECK(hit["sparse"].size() == 5);
+      CHECK(hit["dense"].size() >= 5);
+      for (const auto& pair : hit["dense"]) CHECK(pair.size() == 2);
+    }
+    CHECK(refined == 4);  // --refine defaults to 5, more than the hits
+  }
+}
+
+TEST_CASE("isopart query says clearly what is wrong", "[query]") {
+  TempDir dir;
+  isopart::write_off(isopart_test::icosphere(2), dir / "ball.off");
+  isopart_test::write_text(dir.path() / "broken.off", "OFF\n3 1 0\nnot numbers\n");
+  isopart_test::write_text(dir.path() / "tri.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+
+  const auto missing = run_isopart({"query", dir / "none.sqlite", dir / "ball.off"});
+  CHECK(missing.exit_code != 0);
+  CHECK_THAT(missing.err, Catch::Contains("none.sqlite"));
+
+  REQUIRE(run_isopart({"index", dir / "empty.sqlite", dir / "ball.off", "--json"}).exit_code == 0);
+  REQUIRE(run_isopart({"remove", dir / "empty.sqlite", "ball"}).exit_code == 0);
+  const auto empty = run_isopart({"query", dir / "empty.sqlite", dir / "ball.off"});
+  CHECK(empty.exit_code != 0);
+  CHECK_THAT(empty.err, Catch::Contains("no shapes stored"));
+
+  REQUIRE(run_isopart({"index", dir / "db.sqlite", dir / "ball.off", "--json"}).exit_code == 0);
+  const auto broken = run_isopart({"query", dir / "db.sqlite", dir / "broken.off"});
+  CHECK(broken.exit_code != 0);
+  CHECK_THAT(broken.err, Catch::Contains("broken.off"));
+  const auto tiny = run_isopart({"query", dir / "db.sqlite", dir / "tri.off"});
+  CHECK(tiny.exit_code != 0);
+  CHECK_THAT(tiny.err, Catch::Contains("tri.off") && Catch::Contains("too small"));
+}
