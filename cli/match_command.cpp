@@ -18,6 +18,7 @@ struct MatchOptions {
   std::string measure = "d1", backend = "heat";
   double radius_factor = 0.17;
   bool json = false;
+  bool paper = false;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -46,6 +47,7 @@ void run_match(const MatchOptions& options) {
   params.candidates = options.k;
   params.measure = parse_distortion_measure(options.measure);
   params.dense_radius_factor = options.radius_factor;
+  params.use_orientation = !options.paper;
   const MatchResult result = match_shapes(source_shape, target_shape, params);
   timings["combinatorial"] = result.seconds_combinatorial;
   timings["dense"] = result.seconds_dense;
@@ -69,6 +71,9 @@ void run_match(const MatchOptions& options) {
     candidates.push_back({{"d_iso1", scale_invariant_distortion(gs_m, gt_n, pairs)},
                           {"d_iso2", normalized_geodesic_distortion(gs_m, gt_n, pairs)},
                           {"kappa", result.kappas[c]},
+                          {"orientation", result.orientations[c]},
+                          {"mirror_composed", int(c) == int(result.candidates.size()) - 1 &&
+                                                  result.mirrored_from >= 0},
                           {"dhat_iso", result.dense_maps[c].dhat_iso},
                           {"dense_size", result.dense_maps[c].pairs.size()},
                           {"sparse", to_file_vertices(pairs, source_shape, target_shape)}});
@@ -80,6 +85,7 @@ void run_match(const MatchOptions& options) {
   out["d_iso1"] = candidates[result.chosen]["d_iso1"];
   out["d_iso2"] = candidates[result.chosen]["d_iso2"];
   out["dhat_iso"] = result.dense().dhat_iso;
+  out["orientation"] = result.orientations[result.chosen];
   out["sparse"] = to_file_vertices(chosen_sparse, source_shape, target_shape);
   out["dense"] = to_file_vertices(result.dense().pairs, source_shape, target_shape);
 
@@ -104,14 +110,17 @@ void run_match(const MatchOptions& options) {
              source.mesh.vertex_count(), source_shape.samples.size());
   fmt::print("target {}: {} vertices, {} samples\n\n", options.target_path,
              target.mesh.vertex_count(), target_shape.samples.size());
-  isopart_cli::Table table({"rank", "D_iso(1)", "D_iso(2)", "kappa", "D^_iso", "dense", ""});
+  isopart_cli::Table table(
+      {"candidate", "D_iso(1)", "D_iso(2)", "kappa", "D^_iso", "orient.", "dense", ""});
   for (std::size_t c = 0; c < candidates.size(); ++c)
     table.add({fmt::format("{}", c + 1), fmt::format("{:.4f}", double(candidates[c]["d_iso1"])),
                fmt::format("{:.4f}", double(candidates[c]["d_iso2"])),
                fmt::format("{:.4f}", double(candidates[c]["kappa"])),
                fmt::format("{:.4f}", double(candidates[c]["dhat_iso"])),
+               fmt::format("{:+.2f}", double(candidates[c]["orientation"])),
                fmt::format("{}", size_t(candidates[c]["dense_size"])),
-               int(c) == result.chosen ? "<- chosen" : ""});
+               std::string(candidates[c]["mirror_composed"] ? "mirror-composed " : "") +
+                   (int(c) == result.chosen ? "<- chosen" : "")});
   table.print();
   fmt::print("\nsparse map (source vertex -> target vertex):");
   for (const auto& pair : out["sparse"]) fmt::print(" {}->{}", int(pair[0]), int(pair[1]));
@@ -144,6 +153,8 @@ void add_match_command(CLI::App& app) {
   cmd->add_option("--radius-factor", options->radius_factor, "dense radius r = f sqrt(A/pi)");
   cmd->add_option("--gt", options->ground_truth_path,
                   "ground truth: line i = target vertex of source vertex i");
+  cmd->add_flag("--paper", options->paper,
+                "choose by D^_iso alone, as the paper (no orientation step)");
   cmd->add_flag("--json", options->json, "print one JSON object");
   cmd->callback([options] { run_match(*options); });
 }

@@ -16,7 +16,7 @@ struct QueryOptions {
   int m = 5, n = 10, k = 5, top = 10, refine = 5, threads = 1;
   std::string measure = "d1";
   double max_score = std::numeric_limits<double>::infinity();
-  bool exhaustive = false, json = false;
+  bool exhaustive = false, json = false, paper = false;
 };
 
 nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult& result,
@@ -28,6 +28,7 @@ nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult
     const MatchResult& match = hit.match;
     const ShapeDescriptor& stored = hit.shape.descriptor;
     j["dhat_iso"] = match.dense().dhat_iso;
+    j["orientation"] = match.orientations[match.chosen];
     j["sparse"] = to_file_vertices(sample_pairs(match.sparse()), result.scan_shape, stored);
     j["dense"] = to_file_vertices(match.dense().pairs, result.scan_shape, stored);
     j["chosen_candidate"] = match.chosen;
@@ -60,6 +61,7 @@ void run(const QueryOptions& options) {
   params.match.target_extremities = options.n;
   params.match.candidates = options.k;
   params.match.measure = parse_distortion_measure(options.measure);
+  params.match.use_orientation = !options.paper;
   params.top = options.top;
   params.refine = options.refine;
   if (!options.label.empty()) params.label = options.label;
@@ -133,6 +135,8 @@ void add_query_command(CLI::App& app) {
       ->check(CLI::IsMember({"d1", "d2"}));
   cmd->add_option("-j,--threads", options->threads, "threads for the ranking scan")
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("--paper", options->paper,
+                "choose dense maps by D^_iso alone, as the paper (no orientation step)");
   cmd->add_flag("--exhaustive", options->exhaustive, "brute-force every map (for checking)");
   cmd->add_option("--export", options->export_dir, "write colored PLY pairs of refined hits here");
   cmd->add_flag("--json", options->json, "print one JSON object");

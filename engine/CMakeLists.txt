@@ -11,6 +11,8 @@ add_library(isopart_engine STATIC
   match.cpp
   evaluation.cpp
   primitive_meshes.cpp
+  orientation.cpp
+  mirror_symmetry.cpp
 )
 target_include_directories(isopart_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_engine PUBLIC Eigen3::Eigen PRIVATE CGAL::CGAL isopart_warnings)

@@ -6,12 +6,20 @@
 #include <stdexcept>
 
 #include "dense_matching.hpp"
+#include "mirror_symmetry.hpp"
+#include "orientation.hpp"
 
 namespace isopart {
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+int max_target_sample(const SampleCorrespondence& pairs) {
+  int largest = -1;
+  for (const auto& pair : pairs) largest = std::max(largest, pair.second);
+  return largest;
 }
 
 }  // namespace
@@ -54,15 +62,48 @@ MatchResult match_shapes(const ShapeDescriptor& source, const ShapeDescriptor& t
 
   start = std::chrono::steady_clock::now();
   const double radius = params.dense_radius_factor * std::sqrt(target.area / std::numbers::pi);
-  for (const SparseMap& candidate : result.candidates) {
-    const SampleCorrespondence trusted = sample_pairs(candidate);
-    const double kappa = scale_factor(problem.source_geodesics, problem.target_geodesics, trusted);
+  const auto densify = [&](const SampleCorrespondence& trusted) {
+    const int extent = std::max(n, max_target_sample(trusted) + 1);
+    const double kappa = scale_factor(source.samples.geodesics, target.samples.geodesics, trusted);
     DenseMatch dense = dense_match(source, target, trusted, kappa, radius);
     result.kappas.push_back(kappa);
+    result.orientations.push_back(orientation_consistency(source, target, dense.pairs));
     result.dense_maps.push_back({std::move(dense.pairs), dense.dhat_iso});
+    return extent;
+  };
+  for (const SparseMap& candidate : result.candidates) densify(sample_pairs(candidate));
+
+  const auto least_dhat = [&](bool preserving_only) {
+    int best = -1;
+    for (int c = 0; c < static_cast<int>(result.dense_maps.size()); ++c) {
+      if (preserving_only && result.orientations[c] <= 0) continue;
+      if (best < 0 || result.dense_maps[c].dhat_iso < result.dense_maps[best].dhat_iso) best = c;
+    }
+    return best;
+  };
+  result.chosen = least_dhat(false);  // eq. 7
+  if (params.use_orientation) {
+    if (result.orientations[result.chosen] <= 0) {
+      // The least distorted result is mirrored: compose it with the target's mirror.
+      const MirrorSelfMap mirror = mirror_self_map(target, params.dense_radius_factor);
+      SampleCorrespondence composed = sample_pairs(result.candidates[result.chosen]);
+      bool defined = !mirror.mirror_of.empty();
+      for (auto& [s, t] : composed) {
+        defined = defined && t < static_cast<int>(mirror.mirror_of.size()) && mirror.mirror_of[t] >= 0;
+        if (defined) t = mirror.mirror_of[t];
+      }
+      if (defined) {
+        result.mirrored_from = result.chosen;
+        const int extent = densify(composed);
+        SparseMap map;
+        for (const auto& pair : composed) map.target_of.push_back(pair.second);
+        map.distortion = distortion(params.measure, problem.source_geodesics,
+                                    target.samples.geodesics.topLeftCorner(extent, extent), composed);
+        result.candidates.push_back(std::move(map));
+      }
+    }
+    if (const int preserving = least_dhat(true); preserving >= 0) result.chosen = preserving;
   }
-  for (int c = 1; c < static_cast<int>(result.dense_maps.size()); ++c)  // eq. 7
-    if (result.dense_maps[c].dhat_iso < result.dense_maps[result.chosen].dhat_iso) result.chosen = c;
   result.seconds_dense = seconds_since(start);
   return result;
 }

@@ -16,6 +16,10 @@ struct MatchParams {
   int candidates = 5;         // K best sparse maps kept and densified
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
   double dense_radius_factor = 0.17;  // r = factor * sqrt(A_target / pi)
+  // Choose among candidates by surface orientation first (orientation.hpp), and add the
+  // best candidate composed with the target's mirror self-map when it is reversing.
+  // false: the paper's rule, least D̂_iso only (eq. 7).
+  bool use_orientation = true;
 };
 
 // Pairs of sample indices (source sample i, target sample j) into the two sequences.
@@ -30,7 +34,11 @@ struct MatchResult {
   std::vector<SparseMap> candidates;  // the K best sparse maps, best first (eq. 1 or 4)
   std::vector<double> kappas;         // eq. 6 for each candidate
   std::vector<DenseMap> dense_maps;   // one per candidate
-  int chosen = 0;                     // eq. 7: candidate whose dense map has least D̂_iso
+  std::vector<double> orientations;   // orientation consistency of each dense map
+  // With use_orientation, a last candidate may be added: candidate `mirrored_from`
+  // composed with the target's mirror self-map (its target samples may lie beyond N).
+  int mirrored_from = -1;
+  int chosen = 0;  // least D̂_iso (eq. 7), among orientation-preserving ones if any
   double seconds_combinatorial = 0;
   double seconds_dense = 0;
 

@@ -65,6 +65,22 @@ std::vector<Polygon> largest_component(const std::vector<Polygon>& triangles, st
   return kept;
 }
 
+// Flips every face when the normals point inward on the whole: the volume of the cones
+// from the centroid to the faces is then negative (for a closed mesh, exactly its signed
+// volume; for a scanned piece of a body, the same test on the open surface).
+bool orient_outward(Mesh& mesh) {
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const auto& p : mesh.positions) centroid += p;
+  centroid /= mesh.vertex_count();
+  double volume = 0;
+  for (const auto& t : mesh.triangles)
+    volume += (mesh.positions[t[0]] - centroid)
+                  .dot((mesh.positions[t[1]] - centroid).cross(mesh.positions[t[2]] - centroid));
+  if (volume >= 0) return false;
+  for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
+  return true;
+}
+
 }  // namespace
 
 LoadedMesh load_mesh(const std::string& path) {
@@ -133,6 +149,7 @@ LoadedMesh load_mesh(const std::string& path) {
     mesh.triangles.push_back(tri);
   }
   if (mesh.face_count() == 0) fail(path, "no faces");
+  report.reoriented_outward = orient_outward(mesh);
   std::vector<int> distinct = mesh.file_vertex_ids;
   std::sort(distinct.begin(), distinct.end());
   const auto kept_file_vertices = std::unique(distinct.begin(), distinct.end()) - distinct.begin();

@@ -24,6 +24,7 @@ struct LoadReport {
   int dropped_faces = 0;         // degenerate, duplicate, or outside the kept component
   int split_vertices = 0;        // copies made to resolve non-manifold vertices
   int triangulated_polygons = 0; // faces with more than three corners, fanned
+  bool reoriented_outward = false;  // all faces flipped so that normals point outward
 };
 
 struct LoadedMesh {

@@ -10,7 +10,7 @@
 namespace isopart {
 
 // Bumped whenever a change alters the descriptor computed from the same mesh.
-inline constexpr int descriptor_algorithm_version = 1;
+inline constexpr int descriptor_algorithm_version = 2;  // 2: outward normals
 
 struct DescriptorParams {
   GeodesicBackend backend = GeodesicBackend::heat;

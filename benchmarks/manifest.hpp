@@ -1,0 +1,54 @@
+// The manifest of a shape collection (OUTDIR/manifest.json), shared by `isopart synth`,
+// the TOSCA/SCAPE-style folder reader and the benchmarks. Paths in it are relative to
+// the folder holding the manifest.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace isopart::synth {
+
+struct ManifestEntry {
+  std::string file;   // relative path of the mesh
+  std::string name;   // file stem
+  std::string label;  // class name
+  std::string kind;   // "complete" or "partial"
+  double scale = 1;   // uniform factor applied (1 for completes)
+  int vertex_count = 0;
+  std::string family;  // synth: classes differing only in proportions share it; else empty
+
+  // Completes.
+  int pose = 0;
+  std::string mirror;  // relative path of the class' mirror map; empty when unknown
+
+  // Partials.
+  std::string source;        // name of the complete shape (pose) it was cut from
+  int source_pose = 0;       // that shape's pose number
+  bool source_stored = true;  // false: that pose is not in the collection
+  std::string ground_truth;  // relative path: line i = source vertex id of vertex i
+  double area_fraction = 1;  // kept area / area of the source
+  bool remeshed = false;
+  int holes = 0;
+  std::string cut;  // how it was cut
+};
+
+struct Manifest {
+  std::string generator;              // "isopart synth" or "isopart folder reader"
+  std::optional<std::uint64_t> seed;  // synth only
+  nlohmann::json parameters = nlohmann::json::object();  // how it was made
+  std::vector<ManifestEntry> shapes;
+};
+
+nlohmann::json to_json(const Manifest& manifest);
+// Throws nlohmann::json::exception on a missing required field.
+Manifest manifest_from_json(const nlohmann::json& json);
+
+// Writes folder/manifest.json (2-space indented, keys sorted, trailing newline).
+void write_manifest(const Manifest& manifest, const std::filesystem::path& folder);
+Manifest read_manifest(const std::filesystem::path& manifest_file);
+
+}  // namespace isopart::synth

@@ -1,0 +1,169 @@
+// Per class: mesh, mirror map, poses, partials; then the manifest.
+#include "synth_collection.hpp"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <mutex>
+#include <stdexcept>
+
+#include "creature_catalog.hpp"
+#include "integer_map_file.hpp"
+#include "mesh_io.hpp"
+
+namespace isopart::synth {
+
+namespace {
+
+struct ClassOutput {
+  std::vector<ManifestEntry> entries;
+  nlohmann::json summary;
+};
+
+ClassOutput generate_class(const SynthOptions& options, const std::string& class_name,
+                           const std::filesystem::path& outdir, const Progress& progress) {
+  const ClassModel model = build_class_model(creature_class(class_name), meshing_params(options));
+  if (progress) progress(fmt::format("{}: meshed, {} vertices", class_name, model.rest.vertex_count()));
+  ClassOutput output;
+  const std::string mirror_file = "mirror/" + class_name + ".mirror.txt";
+  write_integer_lines(model.mirror, (outdir / mirror_file).string());
+  int midplane = 0;
+  for (int v = 0; v < model.rest.vertex_count(); ++v) midplane += model.mirror[v] == v;
+  output.summary = {{"family", model.creature.family},
+                    {"vertex_count", model.rest.vertex_count()},
+                    {"face_count", model.rest.face_count()},
+                    {"midplane_vertices", midplane},
+                    {"mirror", mirror_file},
+                    {"extremities", model.creature.extremities.size()}};
+
+  for (int k = 0; k < options.poses; ++k) {
+    const PosedShape posed = class_pose(model, options.seed, k);
+    ManifestEntry entry;
+    entry.name = complete_name(class_name, k);
+    entry.file = "complete/" + entry.name + ".off";
+    entry.label = class_name;
+    entry.family = model.creature.family;
+    entry.kind = "complete";
+    entry.vertex_count = posed.mesh.vertex_count();
+    entry.pose = k;
+    entry.mirror = mirror_file;
+    write_off(posed.mesh, (outdir / entry.file).string());
+    output.entries.push_back(std::move(entry));
+  }
+  if (progress && options.poses > 0)
+    progress(fmt::format("{}: {} poses written", class_name, options.poses));
+
+  for (int q = 0; q < options.partials; ++q) {
+    const int pose = source_pose_of_partial(options, q);
+    const PosedShape posed = class_pose(model, options.seed, pose);
+    DeterministicRandom random(derive_seed(options.seed, class_name + "/partial", q));
+    const PartialScan scan = make_partial_scan(model, posed, random, options.partial);
+    ManifestEntry entry;
+    entry.name = partial_name(class_name, q);
+    entry.file = "partial/" + entry.name + ".off";
+    entry.ground_truth = "partial/" + entry.name + ".gt.txt";
+    entry.label = class_name;
+    entry.family = model.creature.family;
+    entry.kind = "partial";
+    entry.scale = scan.scale;
+    entry.vertex_count = scan.mesh.vertex_count();
+    entry.source = complete_name(class_name, pose);
+    entry.source_pose = pose;
+    entry.source_stored = pose < options.poses;
+    entry.area_fraction = scan.area_fraction;
+    entry.remeshed = scan.remeshed;
+    entry.holes = scan.holes;
+    entry.cut = scan.cut;
+    write_off(scan.mesh, (outdir / entry.file).string());
+    write_integer_lines(scan.ground_truth, (outdir / entry.ground_truth).string());
+    output.entries.push_back(std::move(entry));
+  }
+  if (progress && options.partials > 0)
+    progress(fmt::format("{}: {} partial scans written", class_name, options.partials));
+  return output;
+}
+
+nlohmann::json parameters_json(const SynthOptions& options, const std::vector<std::string>& classes) {
+  const PartialOptions& p = options.partial;
+  return {{"classes", classes},
+          {"poses", options.poses},
+          {"partials", options.partials},
+          {"vertices", options.vertices},
+          {"partial_source", options.partials_from_unstored_poses ? "unstored" : "stored"},
+          {"area_fraction", {p.min_fraction, p.max_fraction}},
+          {"hole_probability", p.hole_probability},
+          {"remesh_probability", p.remesh_probability},
+          {"scale", {p.min_scale, p.max_scale}}};
+}
+
+void check(const SynthOptions& options) {
+  const PartialOptions& p = options.partial;
+  if (options.poses < 0 || options.partials < 0)
+    throw std::invalid_argument("poses and partials must be >= 0");
+  if (options.partials > 0 && options.poses == 0 && !options.partials_from_unstored_poses)
+    throw std::invalid_argument("partials cut from stored poses need --poses >= 1");
+  if (options.vertices < 500) throw std::invalid_argument("vertices must be >= 500");
+  if (!(0 < p.min_fraction && p.min_fraction <= p.max_fraction && p.max_fraction < 1))
+    throw std::invalid_argument("area fractions must satisfy 0 < min <= max < 1");
+  if (!(0 < p.min_scale && p.min_scale <= p.max_scale))
+    throw std::invalid_argument("scales must satisfy 0 < min <= max");
+}
+
+}  // namespace
+
+SymmetricMeshingParams meshing_params(const SynthOptions& options) {
+  SymmetricMeshingParams params;
+  params.target_vertices = options.vertices;
+  return params;
+}
+
+int source_pose_of_partial(const SynthOptions& options, int partial) {
+  return options.partials_from_unstored_poses ? options.poses + partial : partial % options.poses;
+}
+
+std::string complete_name(const std::string& class_name, int pose) {
+  return class_name + std::to_string(pose);
+}
+
+std::string partial_name(const std::string& class_name, int partial) {
+  return class_name + "_part" + std::to_string(partial);
+}
+
+Manifest generate_collection(const SynthOptions& options, const std::filesystem::path& outdir,
+                             const Progress& progress) {
+  check(options);
+  const std::vector<std::string> classes =
+      options.classes.empty() ? creature_class_names() : options.classes;
+  for (std::size_t c = 0; c < classes.size(); ++c) {
+    creature_class(classes[c]);  // throws for an unknown name
+    if (std::find(classes.begin(), classes.begin() + c, classes[c]) != classes.begin() + c)
+      throw std::invalid_argument("class '" + classes[c] + "' listed twice");
+  }
+  for (const char* folder : {"complete", "partial", "mirror"})
+    std::filesystem::create_directories(outdir / folder);
+
+  std::mutex progress_mutex;
+  const Progress serialized = [&](const std::string& message) {
+    if (!progress) return;
+    const std::lock_guard lock(progress_mutex);
+    progress(message);
+  };
+  std::vector<ClassOutput> outputs(classes.size());
+  tbb::parallel_for(std::size_t{0}, classes.size(), [&](std::size_t c) {
+    outputs[c] = generate_class(options, classes[c], outdir, serialized);
+  });
+
+  Manifest manifest;
+  manifest.generator = "isopart synth";
+  manifest.seed = options.seed;
+  manifest.parameters = parameters_json(options, classes);
+  for (std::size_t c = 0; c < classes.size(); ++c) {
+    manifest.parameters["class_meshes"][classes[c]] = outputs[c].summary;
+    for (auto& entry : outputs[c].entries) manifest.shapes.push_back(std::move(entry));
+  }
+  write_manifest(manifest, outdir);
+  return manifest;
+}
+
+}  // namespace isopart::synth

@@ -1,0 +1,249 @@
+// `isopart index DB PATH...`: index mesh files and folders into a shape database,
+// incrementally and in parallel, with a progress line on a terminal and a summary.
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <thread>
+
+#include "commands.hpp"
+#include "index_run.hpp"
+#include "progress_line.hpp"
+#include "store.hpp"
+
+namespace {
+
+using isopart::FileOutcome;
+using isopart::FileStatus;
+using isopart::IndexProgress;
+using isopart::IndexSummary;
+
+struct IndexCommandOptions {
+  std::string database;
+  std::vector<std::string> paths;
+  std::string label;
+  bool has_label = false;
+  int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  bool force = false;
+  bool include_partial_scans = false;
+  bool json = false;
+  bool quiet = false;
+  std::string backend = isopart::to_string(isopart::DescriptorParams{}.backend);
+  isopart::DescriptorParams params;
+};
+
+// Set by SIGINT/SIGTERM: no new file is started, finished ones are written. A second
+// signal ends the process at once (the database stays consistent either way).
+std::atomic<bool> stop_requested{false};
+
+extern "C" void request_stop(int signal_number) {
+  if (stop_requested.exchange(true)) {
+    std::signal(signal_number, SIG_DFL);
+    std::raise(signal_number);
+  }
+}
+
+// Installs request_stop for SIGINT and SIGTERM while alive.
+class StopOnSignal {
+ public:
+  StopOnSignal() {
+    stop_requested = false;
+    struct sigaction action {};
+    action.sa_handler = request_stop;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &previous_interrupt_);
+    sigaction(SIGTERM, &action, &previous_terminate_);
+  }
+  ~StopOnSignal() {
+    sigaction(SIGINT, &previous_interrupt_, nullptr);
+    sigaction(SIGTERM, &previous_terminate_, nullptr);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+
+ private:
+  struct sigaction previous_interrupt_ {};
+  struct sigaction previous_terminate_ {};
+};
+
+// Messages and the progress line on stderr; the line is redrawn below each message.
+class Reporter {
+ public:
+  Reporter(bool show_progress, bool show_notes)
+      : show_progress_(show_progress), show_notes_(show_notes) {}
+
+  void failure(const FileOutcome& outcome) {
+    if (outcome.status == FileStatus::failed) message(outcome.error);
+  }
+  void note(std::string_view text) {
+    if (show_notes_) message(fmt::format("note: {}", text));
+  }
+  void progress(const IndexProgress& progress) {
+    if (!show_progress_) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (progress.done < progress.total && now - last_draw_ < std::chrono::milliseconds(100)) return;
+    last_draw_ = now;
+    line_ = isopart::format_progress_line(progress);
+    fmt::print(stderr, "\r{}\033[K", line_);
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (!line_.empty()) fmt::print(stderr, "\r\033[K");
+    line_.clear();
+  }
+
+ private:
+  void message(std::string_view text) {
+    if (!line_.empty()) fmt::print(stderr, "\r\033[K");
+    fmt::print(stderr, "{}\n", text);
+    if (!line_.empty()) fmt::print(stderr, "{}", line_);
+    std::fflush(stderr);
+  }
+
+  bool show_progress_;
+  bool show_notes_;
+  std::string line_;
+  std::chrono::steady_clock::time_point last_draw_{};
+};
+
+double per_second(double count, double seconds) {
+  return seconds > 0 ? count / seconds : 0.0;
+}
+
+nlohmann::json stage_json(const isopart::StageSeconds& s) {
+  return {{"hash", s.hash}, {"load", s.load}, {"describe", s.describe}, {"write", s.write}};
+}
+
+nlohmann::json summary_json(const IndexSummary& summary, const IndexCommandOptions& options) {
+  nlohmann::json files = nlohmann::json::array(), failures = nlohmann::json::array();
+  for (const FileOutcome& file : summary.files) {
+    nlohmann::json entry = {{"file", file.path}, {"status", isopart::to_string(file.status)}};
+    if (file.status == FileStatus::failed) {
+      entry["error"] = file.error;
+      failures.push_back({{"file", file.path}, {"error", file.error}});
+    } else {
+      entry["name"] = file.name;
+    }
+    if (file.status == FileStatus::indexed) {
+      entry["vertices"] = file.vertices;
+      entry["samples"] = file.samples;
+      entry["seconds"] = stage_json(file.seconds);
+    }
+    files.push_back(std::move(entry));
+  }
+  return {{"database", options.database},
+          {"total", summary.total},
+          {"indexed", summary.indexed},
+          {"skipped", summary.skipped},
+          {"failed", summary.failed},
+          {"not_started", summary.not_started},
+          {"interrupted", summary.interrupted},
+          {"threads", options.jobs},
+          {"seconds", summary.seconds},
+          {"shapes_per_second", per_second(summary.indexed, summary.seconds)},
+          {"vertices_per_second", per_second(double(summary.vertices_indexed), summary.seconds)},
+          {"stage_seconds", stage_json(summary.stage_totals)},
+          {"failures", failures},
+          {"files", files}};
+}
+
+void print_summary(const IndexSummary& summary, const IndexCommandOptions& options) {
+  fmt::print("indexed {}, skipped {}, failed {} of {} files in {:.1f} s", summary.indexed,
+             summary.skipped, summary.failed, summary.total, summary.seconds);
+  if (summary.indexed > 0)
+    fmt::print(": {:.2f} shapes/s, {:.0f} vertices/s (-j{})",
+               per_second(summary.indexed, summary.seconds),
+               per_second(double(summary.vertices_indexed), summary.seconds), options.jobs);
+  fmt::print("\n");
+  const isopart::StageSeconds& s = summary.stage_totals;
+  if (summary.indexed > 0)
+    fmt::print(
+        "stages, summed over files: hash {:.2f} s, load {:.2f} s, describe {:.2f} s, "
+        "write {:.2f} s\n",
+        s.hash, s.load, s.describe, s.write);
+  if (summary.interrupted)
+    fmt::print("interrupted: {} files not started; the same command completes the set\n",
+               summary.not_started);
+}
+
+void run_index(IndexCommandOptions& options) {
+  options.params.backend = isopart::parse_geodesic_backend(options.backend);
+  isopart::Store store = isopart::Store::open(options.database);
+
+  const bool terminal = isatty(STDERR_FILENO) == 1;
+  Reporter reporter(terminal && !options.json && !options.quiet, !options.json && !options.quiet);
+  isopart::IndexCallbacks callbacks;
+  callbacks.on_file = [&](const FileOutcome& outcome) { reporter.failure(outcome); };
+  callbacks.on_note = [&](std::string_view text) { reporter.note(text); };
+  callbacks.on_progress = [&](const IndexProgress& progress) { reporter.progress(progress); };
+
+  isopart::IndexOptions index_options;
+  index_options.params = options.params;
+  index_options.threads = options.jobs;
+  index_options.force = options.force;
+  index_options.include_partial_scans = options.include_partial_scans;
+  index_options.stop = &stop_requested;
+  std::optional<std::string> label;
+  if (options.has_label) label = options.label;
+
+  IndexSummary summary;
+  {
+    StopOnSignal stop_on_signal;
+    summary = isopart::index_paths(store, options.paths, label, index_options, callbacks);
+  }
+  reporter.finish();
+  if (summary.total == 0) fmt::print(stderr, "isopart: no mesh files found in the given paths\n");
+  if (options.json)
+    fmt::print("{}\n", summary_json(summary, options).dump(2));
+  else
+    print_summary(summary, options);
+  if (summary.interrupted) throw ExitStatus{130};
+  if (summary.failed > 0) throw ExitStatus{1};
+}
+
+}  // namespace
+
+void add_index_command(CLI::App& app) {
+  auto options = std::make_shared<IndexCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "index", "Index mesh files and folders (recursively) into a shape database");
+  cmd->add_option("DB", options->database, "database file (created if missing)")->required();
+  cmd->add_option("PATH", options->paths, "mesh files (.off .obj .ply .stl) and folders")
+      ->required();
+  cmd->add_option("-j,--jobs", options->jobs, "files described in parallel")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_flag("--force", options->force, "recompute every file, changed or not");
+  cmd->add_flag("--partials", options->include_partial_scans,
+                "also index the partial scans (queries) a manifest lists");
+  CLI::Option* label =
+      cmd->add_option("--label", options->label, "class label of every file (overrides manifests)");
+  cmd->add_flag("--json", options->json, "no progress; print the summary as one JSON object");
+  cmd->add_flag("-q,--quiet", options->quiet, "no progress line and no notes");
+  cmd->add_option("--geodesics", options->backend, "geodesic backend: heat or dijkstra")
+      ->check(CLI::IsMember({"heat", "dijkstra"}))
+      ->capture_default_str();
+  cmd->add_option("--base-vertices", options->params.base_vertices,
+                  "sources of the integral geodesic estimate")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-samples", options->params.max_samples,
+                  "cap on the farthest-point sequence length U")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--radius-factor", options->params.dense_radius_factor,
+                  "dense radius r = f sqrt(A/pi)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--sampling-margin", options->params.sampling_margin, "sample down to margin * r")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->callback([options, label] {
+    options->has_label = label->count() > 0;
+    run_index(*options);
+  });
+}

@@ -1,0 +1,194 @@
+// `isopart info DB`, `isopart list DB`, `isopart remove DB NAME...`: looking into and
+// pruning a shape database. Tables by default, JSON with --json.
+#include <fmt/core.h>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "report_format.hpp"
+#include "store.hpp"
+
+namespace {
+
+struct StoreCommandOptions {
+  std::string database;
+  std::vector<std::string> names;
+  std::string label;
+  bool json = false;
+};
+
+isopart::Store open_existing(const std::string& path) {
+  isopart::StoreOptions options;
+  options.create_if_missing = false;
+  return isopart::Store::open(path, options);
+}
+
+std::string format_bytes(double bytes) {
+  if (bytes < 1024) return fmt::format("{:.0f} B", bytes);
+  if (bytes < 1024 * 1024) return fmt::format("{:.1f} KiB", bytes / 1024);
+  if (bytes < 1024.0 * 1024 * 1024) return fmt::format("{:.1f} MiB", bytes / (1024 * 1024));
+  return fmt::format("{:.2f} GiB", bytes / (1024.0 * 1024 * 1024));
+}
+
+std::string describe_params(const isopart::DescriptorParams& p, int algorithm_version) {
+  return fmt::format(
+      "{} geodesics, {} base vertices, at most {} samples, radius factor {}, "
+      "sampling margin {}, algorithm {}",
+      isopart::to_string(p.backend), p.base_vertices, p.max_samples, p.dense_radius_factor,
+      p.sampling_margin, algorithm_version);
+}
+
+nlohmann::json stats_json(const isopart::StoreStats& stats) {
+  nlohmann::json labels = nlohmann::json::object(), sets = nlohmann::json::array();
+  int unlabelled = 0;
+  for (const auto& [label, shapes] : stats.labels) {
+    if (label.empty())
+      unlabelled = shapes;
+    else
+      labels[label] = shapes;
+  }
+  for (const auto& set : stats.parameter_sets)
+    sets.push_back({{"geodesics", isopart::to_string(set.params.backend)},
+                    {"base_vertices", set.params.base_vertices},
+                    {"max_samples", set.params.max_samples},
+                    {"radius_factor", set.params.dense_radius_factor},
+                    {"sampling_margin", set.params.sampling_margin},
+                    {"algorithm_version", set.algorithm_version},
+                    {"shapes", set.shapes}});
+  nlohmann::json out = {
+      {"database", stats.path},
+      {"schema_version", stats.schema_version},
+      {"supported_schema_version", isopart::latest_schema_version()},
+      {"journal_mode", stats.journal_mode},
+      {"shapes", stats.shapes},
+      {"labels", labels},
+      {"unlabelled", unlabelled},
+      {"vertices", stats.vertices},
+      {"faces", stats.faces},
+      {"samples", stats.samples},
+      {"parameter_sets", sets},
+      {"bytes",
+       {{"file", stats.file_bytes},
+        {"free", stats.free_bytes},
+        {"geodesic_matrices", stats.geodesic_bytes},
+        {"extremity_blocks", stats.extremity_bytes},
+        {"sample_arrays", stats.sample_bytes},
+        {"per_shape", stats.shapes > 0 ? double(stats.file_bytes) / stats.shapes : 0.0}}}};
+  if (stats.last_run) {
+    const auto& r = *stats.last_run;
+    out["last_run"] = {{"finished_at", r.finished_at}, {"indexed", r.indexed},
+                       {"skipped", r.skipped},         {"failed", r.failed},
+                       {"interrupted", r.interrupted}, {"seconds", r.seconds},
+                       {"threads", r.threads}};
+  }
+  return out;
+}
+
+void print_stats(const isopart::StoreStats& stats) {
+  const int shapes = stats.shapes;
+  const auto mean = [shapes](double total) { return shapes > 0 ? total / shapes : 0.0; };
+  int classes = 0, labelled = 0;
+  for (const auto& [label, count] : stats.labels)
+    if (!label.empty()) ++classes, labelled += count;
+  fmt::print("database        {}\n", stats.path);
+  fmt::print("schema version  {} (this isopart writes {}), journal {}\n", stats.schema_version,
+             isopart::latest_schema_version(), stats.journal_mode);
+  fmt::print("shapes          {} ({} labelled, {} classes)\n", shapes, labelled, classes);
+  if (classes > 0) {
+    std::string list;
+    for (const auto& [label, count] : stats.labels)
+      list +=
+          fmt::format("{}{} {}", list.empty() ? "" : ", ", label.empty() ? "(none)" : label, count);
+    fmt::print("labels          {}\n", list);
+  }
+  fmt::print("vertices        {} ({:.0f} per shape), faces {}\n", stats.vertices,
+             mean(double(stats.vertices)), stats.faces);
+  fmt::print("samples         {} ({:.1f} per shape)\n", stats.samples, mean(double(stats.samples)));
+  for (const auto& set : stats.parameter_sets)
+    fmt::print("parameters      {}: {} shapes\n",
+               describe_params(set.params, set.algorithm_version), set.shapes);
+  fmt::print("size            {} on disk ({} per shape, {} free)\n", format_bytes(stats.file_bytes),
+             format_bytes(mean(double(stats.file_bytes))), format_bytes(stats.free_bytes));
+  fmt::print("                geodesic matrices {}, extremity blocks {}, other sample data {}\n",
+             format_bytes(stats.geodesic_bytes), format_bytes(stats.extremity_bytes),
+             format_bytes(stats.sample_bytes));
+  if (stats.last_run) {
+    const auto& r = *stats.last_run;
+    fmt::print("last index run  {}: indexed {}, skipped {}, failed {}{} in {:.1f} s (-j{})\n",
+               r.finished_at, r.indexed, r.skipped, r.failed, r.interrupted ? ", interrupted" : "",
+               r.seconds, r.threads);
+  }
+}
+
+void run_info(const StoreCommandOptions& options) {
+  isopart::Store store = open_existing(options.database);
+  const isopart::StoreStats stats = store.stats();
+  if (options.json)
+    fmt::print("{}\n", stats_json(stats).dump(2));
+  else
+    print_stats(stats);
+}
+
+void run_list(const StoreCommandOptions& options) {
+  isopart::Store store = open_existing(options.database);
+  std::vector<isopart::ShapeSummary> shapes = store.list();
+  if (!options.label.empty())
+    std::erase_if(shapes, [&](const auto& shape) { return shape.label != options.label; });
+  if (options.json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& s : shapes)
+      out.push_back({{"name", s.name},
+                     {"label", s.label},
+                     {"vertices", s.vertex_count},
+                     {"faces", s.face_count},
+                     {"samples", s.sample_count},
+                     {"area", s.area},
+                     {"source", s.source_path},
+                     {"indexed_at", s.indexed_at}});
+    fmt::print("{}\n", out.dump(2));
+    return;
+  }
+  isopart_cli::Table table({"name", "label", "vertices", "faces", "samples", "source"});
+  for (const auto& s : shapes)
+    table.add({s.name, s.label, std::to_string(s.vertex_count), std::to_string(s.face_count),
+               std::to_string(s.sample_count), s.source_path});
+  table.print();
+}
+
+void run_remove(const StoreCommandOptions& options) {
+  isopart::Store store = open_existing(options.database);
+  const std::vector<std::string> missing = store.remove(options.names);
+  const std::size_t removed = options.names.size() - missing.size();
+  if (options.json) {
+    fmt::print("{}\n", nlohmann::json{{"removed", removed}, {"not_found", missing}}.dump(2));
+  } else {
+    fmt::print("removed {} shape(s)\n", removed);
+    for (const std::string& name : missing)
+      fmt::print(stderr, "{}: no shape named '{}'\n", options.database, name);
+  }
+  if (!missing.empty()) throw ExitStatus{1};
+}
+
+}  // namespace
+
+void add_store_commands(CLI::App& app) {
+  auto options = std::make_shared<StoreCommandOptions>();
+
+  CLI::App* info = app.add_subcommand("info", "Counts, parameters, sizes and schema of a database");
+  info->add_option("DB", options->database, "database file")->required();
+  info->add_flag("--json", options->json, "print one JSON object");
+  info->callback([options] { run_info(*options); });
+
+  CLI::App* list = app.add_subcommand("list", "The stored shapes with labels and vertex counts");
+  list->add_option("DB", options->database, "database file")->required();
+  list->add_option("--label", options->label, "only shapes with this label");
+  list->add_flag("--json", options->json,
+                 "print an array of {name, label, vertices, faces, samples, area, source}");
+  list->callback([options] { run_list(*options); });
+
+  CLI::App* remove = app.add_subcommand("remove", "Remove shapes by name");
+  remove->add_option("DB", options->database, "database file")->required();
+  remove->add_option("NAME", options->names, "shape names")->required();
+  remove->add_flag("--json", options->json, "print {removed, not_found}");
+  remove->callback([options] { run_remove(*options); });
+}

@@ -1,0 +1,125 @@
+// `isopart synth OUTDIR`: writes a synthetic collection (posed creature classes, partial
+// scans, ground truth, mirror maps, manifest.json) deterministically from a seed; or,
+// with --from-folder, the manifest of a TOSCA/SCAPE-style folder of OFF files.
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "collection_reader.hpp"
+#include "commands.hpp"
+#include "creature_catalog.hpp"
+#include "report_format.hpp"
+#include "synth_collection.hpp"
+
+namespace {
+
+struct SynthCommandOptions {
+  std::string outdir;
+  std::string from_folder;
+  std::string partial_source = "stored";
+  bool json = false;
+  isopart::synth::SynthOptions synth;
+};
+
+void print_table(const isopart::synth::Manifest& manifest) {
+  isopart_cli::Table table({"name", "label", "kind", "vertices", "scale", "area", "source", "cut"});
+  for (const auto& e : manifest.shapes) {
+    const bool partial = e.kind == "partial";
+    table.add({e.name, e.label, e.kind, std::to_string(e.vertex_count), fmt::format("{:.3f}", e.scale),
+               partial ? fmt::format("{:.3f}", e.area_fraction) : "1",
+               partial ? e.source + (e.source_stored ? "" : " (not stored)") : "",
+               partial ? e.cut + (e.holes ? fmt::format(", {} hole(s)", e.holes) : "") +
+                             (e.remeshed ? ", remeshed" : "")
+                       : ""});
+  }
+  table.print();
+}
+
+void run_synth(SynthCommandOptions& options) {
+  using namespace isopart::synth;
+  const std::filesystem::path outdir(options.outdir);
+  Manifest manifest;
+  if (!options.from_folder.empty()) {
+    std::filesystem::create_directories(outdir);
+    const Collection collection = read_collection(options.from_folder);
+    manifest = rebased(collection.manifest, collection.root, outdir);
+    write_manifest(manifest, outdir);
+  } else {
+    options.synth.partials_from_unstored_poses = options.partial_source == "unstored";
+    const bool show_progress = isatty(fileno(stderr)) != 0;
+    manifest = generate_collection(options.synth, outdir, [&](const std::string& message) {
+      if (show_progress) fmt::print(stderr, "synth: {}\n", message);
+    });
+  }
+  if (options.json) {
+    nlohmann::json out = to_json(manifest);
+    out["outdir"] = outdir.string();
+    fmt::print("{}\n", out.dump(2));
+  } else {
+    print_table(manifest);
+    fmt::print("{} shapes, manifest {}\n", manifest.shapes.size(),
+               (outdir / "manifest.json").string());
+  }
+}
+
+}  // namespace
+
+void add_synth_command(CLI::App& app) {
+  auto options = std::make_shared<SynthCommandOptions>();
+  auto& synth = options->synth;
+  CLI::App* command = app.add_subcommand(
+      "synth",
+      "Write a synthetic collection with ground truth: posed articulated classes (shared "
+      "vertex ids within a class, exact mirror maps) and realistic partial scans");
+  command->add_option("OUTDIR", options->outdir, "Output folder")->required();
+  std::string class_help = "Classes to generate, comma separated (";
+  for (const auto& name : isopart::synth::creature_class_names()) class_help += name + " ";
+  class_help.back() = ')';
+  auto* classes = command->add_option("--classes", synth.classes, class_help + "; default all")
+                      ->delimiter(',')
+                      ->check(CLI::IsMember(isopart::synth::creature_class_names()));
+  auto* poses =
+      command->add_option("--poses", synth.poses, "Complete shapes (poses) per class")->capture_default_str();
+  auto* partials = command->add_option("--partials", synth.partials, "Partial scans per class")
+                       ->capture_default_str();
+  auto* seed = command->add_option("--seed", synth.seed, "Seed; same seed, same bytes")
+                   ->capture_default_str();
+  auto* vertices =
+      command->add_option("--vertices", synth.vertices, "Vertices per complete shape, roughly")
+          ->capture_default_str();
+  auto* source =
+      command
+          ->add_option("--partial-source", options->partial_source,
+                       "Cut partials from stored poses, or from extra poses never written "
+                       "(the manifest says source_stored: false)")
+          ->check(CLI::IsMember({"stored", "unstored"}))
+          ->capture_default_str();
+  auto& p = synth.partial;
+  std::vector<CLI::Option*> partial_options{
+      command->add_option("--min-fraction", p.min_fraction, "Least kept area fraction")
+          ->capture_default_str(),
+      command->add_option("--max-fraction", p.max_fraction, "Largest kept area fraction")
+          ->capture_default_str(),
+      command->add_option("--hole-probability", p.hole_probability, "Chance of 1-2 holes")
+          ->capture_default_str(),
+      command->add_option("--remesh-probability", p.remesh_probability,
+                          "Chance a partial is remeshed (new connectivity)")
+          ->capture_default_str(),
+      command->add_option("--min-scale", p.min_scale, "Least scale factor of a partial")
+          ->capture_default_str(),
+      command->add_option("--max-scale", p.max_scale, "Largest scale factor of a partial")
+          ->capture_default_str()};
+  auto* from_folder = command->add_option(
+      "--from-folder", options->from_folder,
+      "Instead of generating: write OUTDIR/manifest.json for a TOSCA/SCAPE-style folder "
+      "of OFF files (class = name without trailing digits)");
+  from_folder->check(CLI::ExistingDirectory);
+  for (CLI::Option* generation : {classes, poses, partials, seed, vertices, source})
+    from_folder->excludes(generation);
+  for (CLI::Option* generation : partial_options) from_folder->excludes(generation);
+  command->add_flag("--json", options->json, "Print the manifest as JSON instead of a table");
+  command->callback([options] { run_synth(*options); });
+}

@@ -1,0 +1,53 @@
+#include "orientation.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+namespace isopart {
+namespace {
+
+// Sign of det[a - o, b - o, n]: which way the frame turns, seen from the normal.
+int frame_sign(const Eigen::Vector3d& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+               const Eigen::Vector3d& normal) {
+  const Eigen::Vector3d u = a - o, v = b - o;
+  const double det = u.cross(v).dot(normal);
+  // Nearly collinear neighbours decide nothing.
+  if (std::abs(det) <= 1e-3 * u.norm() * v.norm()) return 0;
+  return det > 0 ? 1 : -1;
+}
+
+}  // namespace
+
+double orientation_consistency(const ShapeDescriptor& source, const ShapeDescriptor& target,
+                               const std::vector<std::pair<int, int>>& pairs, int neighbours) {
+  const int n = static_cast<int>(pairs.size());
+  if (n < 3) return 0;
+  const Eigen::MatrixXd& g = source.samples.geodesics;
+  const int k = std::min(neighbours, n - 1);
+  double sum = 0;
+  int votes = 0;
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) {
+    const auto [si, ti] = pairs[i];
+    std::iota(order.begin(), order.end(), 0);
+    std::partial_sort(order.begin(), order.begin() + k + 1, order.end(), [&](int a, int b) {
+      return g(si, pairs[a].first) < g(si, pairs[b].first);
+    });
+    // order[0] is i itself (distance 0); its k nearest mapped neighbours follow.
+    for (int a = 1; a <= k; ++a)
+      for (int b = a + 1; b <= k; ++b) {
+        const auto [sa, ta] = pairs[order[a]];
+        const auto [sb, tb] = pairs[order[b]];
+        const int s = frame_sign(source.sample_positions[si], source.sample_positions[sa],
+                                 source.sample_positions[sb], source.sample_normals[si]);
+        const int t = frame_sign(target.sample_positions[ti], target.sample_positions[ta],
+                                 target.sample_positions[tb], target.sample_normals[ti]);
+        if (s == 0 || t == 0) continue;
+        sum += s * t;
+        ++votes;
+      }
+  }
+  return votes ? sum / votes : 0;
+}
+
+}  // namespace isopart

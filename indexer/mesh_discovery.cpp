@@ -1,0 +1,133 @@
+// Discovery of mesh files from command-line paths (rules in mesh_discovery.hpp).
+#include "mesh_discovery.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <set>
+#include <stdexcept>
+
+#include "manifest.hpp"
+#include "shape_naming.hpp"
+
+namespace isopart {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* manifest_file_name = "manifest.json";
+
+struct Scan {
+  const std::optional<std::string>& label;
+  bool include_partial_scans;
+  Discovery& discovery;
+};
+
+void add_file(Scan& scan, const fs::path& path, std::optional<std::string> name,
+              std::optional<std::string> label) {
+  IndexEntry& entry = scan.discovery.entries.emplace_back();
+  entry.path = path.lexically_normal().string();
+  entry.absolute_path = fs::absolute(path).lexically_normal().string();
+  entry.name = name.value_or(path.stem().string());
+  entry.label = scan.label ? scan.label : std::move(label);
+}
+
+void add_manifest(Scan& scan, const fs::path& folder) {
+  std::vector<ManifestEntry> listed;
+  try {
+    listed = read_manifest(folder / manifest_file_name);
+  } catch (const std::exception& e) {
+    scan.discovery.errors.push_back(e.what());
+    return;
+  }
+  int partial_scans = 0;
+  for (ManifestEntry& shape : listed) {
+    if (shape.kind == "partial" && !scan.include_partial_scans) {
+      ++partial_scans;
+      continue;
+    }
+    const fs::path path = folder / shape.file;
+    if (!fs::is_regular_file(path)) {
+      scan.discovery.errors.push_back(fmt::format("{}: listed in {} but not found",
+                                                  path.lexically_normal().string(),
+                                                  (folder / manifest_file_name).string()));
+      continue;
+    }
+    add_file(scan, path, std::move(shape.name), std::move(shape.label));
+  }
+  if (partial_scans > 0)
+    scan.discovery.notes.push_back(fmt::format("{}: {} partial scans (queries) not indexed",
+                                               (folder / manifest_file_name).string(),
+                                               partial_scans));
+}
+
+void add_folder(Scan& scan, const fs::path& folder) {
+  if (fs::is_regular_file(folder / manifest_file_name)) return add_manifest(scan, folder);
+  std::vector<fs::path> files, folders;
+  std::error_code error;
+  for (const fs::directory_entry& item : fs::directory_iterator(folder, error)) {
+    const std::string file_name = item.path().filename().string();
+    if (file_name.starts_with('.')) continue;
+    // Symbolic links to folders are not followed (no cycles); links to files are.
+    if (item.is_directory() && !item.is_symlink())
+      folders.push_back(item.path());
+    else if (item.is_regular_file() && has_mesh_extension(item.path()))
+      files.push_back(item.path());
+  }
+  if (error) {
+    scan.discovery.errors.push_back(
+        fmt::format("{}: cannot list folder ({})", folder.string(), error.message()));
+    return;
+  }
+  std::sort(files.begin(), files.end());
+  std::sort(folders.begin(), folders.end());
+  for (const fs::path& file : files) add_file(scan, file, std::nullopt, std::nullopt);
+  for (const fs::path& sub : folders) add_folder(scan, sub);
+}
+
+// Keeps the first entry of each file given more than once.
+void drop_repeated_files(Discovery& discovery) {
+  std::set<std::string> seen;
+  int repeated = 0;
+  std::erase_if(discovery.entries, [&](const IndexEntry& entry) {
+    const bool again = !seen.insert(entry.absolute_path).second;
+    repeated += again ? 1 : 0;
+    return again;
+  });
+  if (repeated > 0)
+    discovery.notes.push_back(
+        fmt::format("{} file(s) given more than once, indexed once", repeated));
+}
+
+}  // namespace
+
+bool has_mesh_extension(const fs::path& path) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension == ".off" || extension == ".obj" || extension == ".ply" || extension == ".stl";
+}
+
+Discovery discover_mesh_files(std::span<const std::string> paths,
+                              const std::optional<std::string>& label, bool include_partial_scans) {
+  Discovery discovery;
+  Scan scan{label, include_partial_scans, discovery};
+  for (const std::string& given : paths) {
+    const fs::path path(given);
+    std::error_code error;
+    const fs::file_status status = fs::status(path, error);
+    if (fs::is_directory(status))
+      add_folder(scan, path);
+    else if (fs::exists(status))
+      add_file(scan, path, std::nullopt, std::nullopt);  // any extension: the loader judges
+    else
+      discovery.errors.push_back(fmt::format("{}: no such file or folder", given));
+  }
+  drop_repeated_files(discovery);
+  for (std::string& note : make_names_unique(discovery.entries))
+    discovery.notes.push_back(std::move(note));
+  return discovery;
+}
+
+}  // namespace isopart

@@ -1,0 +1,490 @@
+// The shape store over SQLite: opening and migrating, and every read and write of shape
+// records (tables in schema/migrations, BLOB layouts in blob_codec.hpp).
+#include "store.hpp"
+
+#include <fmt/format.h>
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <stdexcept>
+
+#include "blob_codec.hpp"
+#include "sqlite_connection.hpp"
+
+namespace isopart {
+namespace {
+
+constexpr std::int64_t isopart_application_id = 0x49534F50;  // 'ISOP'
+constexpr int busy_timeout_milliseconds = 10000;
+
+// Columns of a full record, in the order read_shape() expects them.
+constexpr std::string_view shape_columns =
+    "s.name, s.label, s.source_path, s.content_hash, s.file_size, s.vertex_count, "
+    "s.face_count, s.area, s.max_geodesic, s.bbox_min_x, s.bbox_min_y, s.bbox_min_z, "
+    "s.bbox_max_x, s.bbox_max_y, s.bbox_max_z, s.geodesic_backend, s.base_vertices, "
+    "s.max_samples, s.dense_radius_factor, s.sampling_margin, s.algorithm_version, "
+    "s.sample_count, p.vertex_ids, p.file_vertex_ids, p.insertion_radii, p.positions, "
+    "p.normals, p.geodesics";
+
+constexpr std::string_view extremity_columns =
+    "s.shape_id, s.name, s.label, s.vertex_count, s.sample_count, s.area, s.max_geodesic, "
+    "s.dense_radius_factor, s.extremity_count, s.extremity_geodesics";
+
+std::string full_record_query(std::string_view tail) {
+  return fmt::format("SELECT {} FROM shapes s JOIN shape_samples p USING (shape_id) {}",
+                     shape_columns, tail);
+}
+
+DescriptorParams read_params(const SqliteStatement& row, int first, int* algorithm_version) {
+  DescriptorParams params;
+  try {
+    params.backend = parse_geodesic_backend(row.column_text(first));
+  } catch (const std::invalid_argument& e) {
+    throw StoreError(e.what());
+  }
+  params.base_vertices = static_cast<int>(row.column_integer(first + 1));
+  params.max_samples = static_cast<int>(row.column_integer(first + 2));
+  params.dense_radius_factor = row.column_double(first + 3);
+  params.sampling_margin = row.column_double(first + 4);
+  *algorithm_version = static_cast<int>(row.column_integer(first + 5));
+  return params;
+}
+
+StoredShape read_shape(const SqliteStatement& row) {
+  StoredShape shape;
+  shape.name = row.column_text(0);
+  shape.label = row.column_text(1);
+  shape.source_path = row.column_text(2);
+  shape.content_hash = row.column_text(3);
+  shape.file_size = row.column_integer(4);
+  ShapeDescriptor& d = shape.descriptor;
+  d.vertex_count = static_cast<int>(row.column_integer(5));
+  d.face_count = static_cast<int>(row.column_integer(6));
+  d.area = row.column_double(7);
+  d.samples.max_geodesic = row.column_double(8);
+  for (int k = 0; k < 6; ++k) d.bounding_box[k] = row.column_double(9 + k);
+  d.params = read_params(row, 15, &d.algorithm_version);
+  const int u = static_cast<int>(row.column_integer(21));
+  const std::string& n = shape.name;
+  const auto count = static_cast<std::size_t>(u);
+  d.samples.vertices = decode_int32(row.column_blob(22), count, fmt::format("{}.vertex_ids", n));
+  d.sample_file_vertex_ids =
+      decode_int32(row.column_blob(23), count, fmt::format("{}.file_vertex_ids", n));
+  d.samples.insertion_radii =
+      decode_float64(row.column_blob(24), count, fmt::format("{}.insertion_radii", n));
+  d.sample_positions = decode_vectors3(row.column_blob(25), count, fmt::format("{}.positions", n));
+  d.sample_normals = decode_vectors3(row.column_blob(26), count, fmt::format("{}.normals", n));
+  d.samples.geodesics =
+      decode_float32_matrix(row.column_blob(27), u, u, fmt::format("{}.geodesics", n));
+  return shape;
+}
+
+// Empty when the descriptor is self-consistent, else what is wrong.
+std::string descriptor_problem(const ShapeDescriptor& d) {
+  const std::size_t u = d.samples.vertices.size();
+  if (d.samples.insertion_radii.size() != u) return "insertion radii and samples differ in count";
+  if (d.sample_file_vertex_ids.size() != u) return "file vertex ids and samples differ in count";
+  if (d.sample_positions.size() != u) return "positions and samples differ in count";
+  if (d.sample_normals.size() != u) return "normals and samples differ in count";
+  if (static_cast<std::size_t>(d.samples.geodesics.rows()) != u ||
+      static_cast<std::size_t>(d.samples.geodesics.cols()) != u)
+    return fmt::format("geodesic matrix is {}x{} for {} samples", d.samples.geodesics.rows(),
+                       d.samples.geodesics.cols(), u);
+  return {};
+}
+
+}  // namespace
+
+struct Store::Impl {
+  SqliteConnection connection;
+  int schema_version = 0;
+  // Prepared once, on first use (a table may not exist in an older test database).
+  std::unique_ptr<SqliteStatement> insert_shape, insert_samples, delete_samples, delete_shape,
+      select_by_name, select_all, select_extremities_by_name, select_all_extremities, select_matrix,
+      select_summaries, select_fingerprints, update_metadata, count_shapes, insert_run;
+
+  Impl(const std::string& path, int flags) : connection(path, flags) {}
+
+  SqliteStatement& statement(std::unique_ptr<SqliteStatement>& slot, std::string_view sql) {
+    if (!slot) slot = std::make_unique<SqliteStatement>(connection, sql);
+    return *slot;
+  }
+
+  [[noreturn]] void fail(std::string_view problem) const {
+    throw StoreError(fmt::format("{}: {}", connection.path(), problem));
+  }
+
+  void check_identity() {
+    std::int64_t version = 0;
+    try {
+      version = connection.query_integer("PRAGMA user_version");
+    } catch (const StoreError&) {
+      if (sqlite3_errcode(connection.handle()) == SQLITE_NOTADB)
+        fail("not an isopart database (not an SQLite file)");
+      throw;
+    }
+    const std::int64_t application_id = connection.query_integer("PRAGMA application_id");
+    const std::int64_t objects = connection.query_integer("SELECT count(*) FROM sqlite_schema");
+    if (version == 0 && objects > 0)
+      fail("not an isopart database (it has tables but no isopart schema version)");
+    if (version > 0 && application_id != isopart_application_id)
+      fail(fmt::format("not an isopart database (application id {:#x})", application_id));
+    if (version > latest_schema_version())
+      fail(fmt::format(
+          "schema version {} is newer than this isopart supports (version {}); use a newer "
+          "isopart",
+          version, latest_schema_version()));
+    schema_version = static_cast<int>(version);
+  }
+
+  void configure() {
+    sqlite3_busy_timeout(connection.handle(), busy_timeout_milliseconds);
+    connection.query_text("PRAGMA journal_mode = WAL");
+    connection.execute("PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;");
+  }
+
+  // Each pending migration in its own transaction, with the version it reaches.
+  void migrate(int target) {
+    for (const Migration& migration : schema_migrations()) {
+      if (migration.version <= schema_version || migration.version > target) continue;
+      SqliteTransaction transaction(connection);
+      // Another process may have migrated between our check and our write lock.
+      const auto current = static_cast<int>(connection.query_integer("PRAGMA user_version"));
+      if (current < migration.version) {
+        try {
+          connection.execute(migration.sql);
+        } catch (const StoreError& e) {
+          fail(fmt::format("migration {} failed: {}", migration.name, e.what()));
+        }
+        connection.execute(fmt::format("PRAGMA user_version = {}", migration.version));
+      }
+      transaction.commit();
+      schema_version = std::max(current, migration.version);
+    }
+  }
+
+  void write_shape(const StoredShape& shape) {
+    const ShapeDescriptor& d = shape.descriptor;
+    const int u = d.samples.size();
+    const int e = std::min(u, stored_extremity_count);
+    delete_by_name(shape.name);
+    {
+      StatementUse insert(statement(insert_shape,
+                                    "INSERT INTO shapes (name, label, source_path, content_hash, "
+                                    "file_size, vertex_count, face_count, area, max_geodesic, "
+                                    "bbox_min_x, bbox_min_y, bbox_min_z, bbox_max_x, bbox_max_y, "
+                                    "bbox_max_z, geodesic_backend, base_vertices, max_samples, "
+                                    "dense_radius_factor, sampling_margin, algorithm_version, "
+                                    "sample_count, extremity_count, extremity_geodesics) VALUES "
+                                    "(?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                                    "?, ?, ?, ?)"));
+      insert->bind(std::string_view(shape.name))
+          .bind_text_or_null(shape.label)
+          .bind(std::string_view(shape.source_path))
+          .bind(std::string_view(shape.content_hash))
+          .bind(shape.file_size)
+          .bind(d.vertex_count)
+          .bind(d.face_count)
+          .bind(d.area)
+          .bind(d.samples.max_geodesic);
+      for (double coordinate : d.bounding_box) insert->bind(coordinate);
+      insert->bind(std::string_view(to_string(d.params.backend)))
+          .bind(d.params.base_vertices)
+          .bind(d.params.max_samples)
+          .bind(d.params.dense_radius_factor)
+          .bind(d.params.sampling_margin)
+          .bind(d.algorithm_version)
+          .bind(u)
+          .bind(e)
+          .bind_blob(encode_float32_matrix(d.samples.geodesics, e, e));
+      insert->run();
+    }
+    const std::int64_t shape_id = sqlite3_last_insert_rowid(connection.handle());
+    StatementUse insert(statement(insert_samples,
+                                  "INSERT INTO shape_samples (shape_id, vertex_ids, "
+                                  "file_vertex_ids, insertion_radii, positions, normals, "
+                                  "geodesics) VALUES (?, ?, ?, ?, ?, ?, ?)"));
+    insert->bind(shape_id)
+        .bind_blob(encode_int32(d.samples.vertices))
+        .bind_blob(encode_int32(d.sample_file_vertex_ids))
+        .bind_blob(encode_float64(d.samples.insertion_radii))
+        .bind_blob(encode_vectors3(d.sample_positions))
+        .bind_blob(encode_vectors3(d.sample_normals))
+        .bind_blob(encode_float32_matrix(d.samples.geodesics));
+    insert->run();
+  }
+
+  // True when a shape of that name existed.
+  bool delete_by_name(std::string_view name) {
+    {
+      StatementUse remove(statement(delete_samples,
+                                    "DELETE FROM shape_samples WHERE shape_id = "
+                                    "(SELECT shape_id FROM shapes WHERE name = ?)"));
+      remove->bind(name).run();
+    }
+    StatementUse remove(statement(delete_shape, "DELETE FROM shapes WHERE name = ?"));
+    remove->bind(name).run();
+    return connection.changes() > 0;
+  }
+
+  void write_metadata(const ShapeMetadataUpdate& update) {
+    StatementUse write(statement(update_metadata,
+                                 "UPDATE shapes SET label = iif(?, ?, label), source_path = ? "
+                                 "WHERE name = ?"));
+    write->bind(update.label ? 1 : 0)
+        .bind_text_or_null(update.label.value_or(""))
+        .bind(std::string_view(update.source_path))
+        .bind(std::string_view(update.name))
+        .run();
+  }
+
+  // Reads the extremity columns of the current row, at most n x n.
+  ExtremityBlock read_extremities(const SqliteStatement& row, int n) {
+    ExtremityBlock block;
+    const std::int64_t shape_id = row.column_integer(0);
+    block.name = row.column_text(1);
+    block.label = row.column_text(2);
+    block.vertex_count = static_cast<int>(row.column_integer(3));
+    block.sample_count = static_cast<int>(row.column_integer(4));
+    block.area = row.column_double(5);
+    block.max_geodesic = row.column_double(6);
+    block.dense_radius_factor = row.column_double(7);
+    const int stored = static_cast<int>(row.column_integer(8));
+    const int wanted = std::clamp(n, 0, block.sample_count);
+    if (wanted <= stored) {
+      block.geodesics = decode_float32_block(row.column_blob(9), stored, stored, wanted,
+                                             fmt::format("{}.extremity_geodesics", block.name));
+      return block;
+    }
+    StatementUse matrix(
+        statement(select_matrix, "SELECT geodesics FROM shape_samples WHERE shape_id = ?"));
+    matrix->bind(shape_id);
+    if (!matrix->step()) fail(fmt::format("shape '{}' has no samples", block.name));
+    block.geodesics =
+        decode_float32_block(matrix->column_blob(0), block.sample_count, block.sample_count, wanted,
+                             fmt::format("{}.geodesics", block.name));
+    return block;
+  }
+};
+
+Store::Store(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Store::Store(Store&&) noexcept = default;
+Store& Store::operator=(Store&&) noexcept = default;
+Store::~Store() = default;
+
+Store Store::open(const std::string& path, const StoreOptions& options) {
+  if (!options.create_if_missing && !std::filesystem::exists(path))
+    throw StoreError(fmt::format("{}: no such database", path));
+  const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX |
+                    (options.create_if_missing ? SQLITE_OPEN_CREATE : 0);
+  auto impl = std::make_unique<Impl>(path, flags);
+  impl->check_identity();
+  impl->configure();
+  impl->migrate(options.schema_version > 0 ? options.schema_version : latest_schema_version());
+  return Store(std::move(impl));
+}
+
+const std::string& Store::path() const {
+  return impl_->connection.path();
+}
+
+int Store::schema_version() const {
+  return impl_->schema_version;
+}
+
+void Store::put(const StoredShape& shape) {
+  put_batch(std::span(&shape, 1));
+}
+
+void Store::put_batch(std::span<const StoredShape> shapes,
+                      std::span<const ShapeMetadataUpdate> updates) {
+  for (const StoredShape& shape : shapes) {
+    if (shape.name.empty()) impl_->fail("refusing to store a shape without a name");
+    const std::string problem = descriptor_problem(shape.descriptor);
+    if (!problem.empty()) impl_->fail(fmt::format("shape '{}': {}", shape.name, problem));
+  }
+  SqliteTransaction transaction(impl_->connection);
+  for (const StoredShape& shape : shapes) impl_->write_shape(shape);
+  for (const ShapeMetadataUpdate& update : updates) impl_->write_metadata(update);
+  transaction.commit();
+}
+
+std::optional<StoredShape> Store::get(std::string_view name) {
+  StatementUse select(
+      impl_->statement(impl_->select_by_name, full_record_query("WHERE s.name = ?")));
+  select->bind(name);
+  if (!select->step()) return std::nullopt;
+  return read_shape(*select);
+}
+
+void Store::for_each_shape(const std::function<void(const StoredShape&)>& visit) {
+  StatementUse select(impl_->statement(impl_->select_all, full_record_query("ORDER BY s.name")));
+  while (select->step()) visit(read_shape(*select));
+}
+
+std::optional<ExtremityBlock> Store::extremities(std::string_view name, int n) {
+  StatementUse select(
+      impl_->statement(impl_->select_extremities_by_name,
+                       fmt::format("SELECT {} FROM shapes s WHERE s.name = ?", extremity_columns)));
+  select->bind(name);
+  if (!select->step()) return std::nullopt;
+  return impl_->read_extremities(*select, n);
+}
+
+void Store::scan_extremities(int n, const std::function<void(const ExtremityBlock&)>& visit) {
+  StatementUse select(
+      impl_->statement(impl_->select_all_extremities,
+                       fmt::format("SELECT {} FROM shapes s ORDER BY s.name", extremity_columns)));
+  while (select->step()) visit(impl_->read_extremities(*select, n));
+}
+
+std::vector<ShapeSummary> Store::list() {
+  StatementUse select(impl_->statement(
+      impl_->select_summaries,
+      "SELECT name, label, source_path, indexed_at, vertex_count, face_count, sample_count, "
+      "area FROM shapes ORDER BY name"));
+  std::vector<ShapeSummary> summaries;
+  while (select->step()) {
+    ShapeSummary& s = summaries.emplace_back();
+    s.name = select->column_text(0);
+    s.label = select->column_text(1);
+    s.source_path = select->column_text(2);
+    s.indexed_at = select->column_text(3);
+    s.vertex_count = static_cast<int>(select->column_integer(4));
+    s.face_count = static_cast<int>(select->column_integer(5));
+    s.sample_count = static_cast<int>(select->column_integer(6));
+    s.area = select->column_double(7);
+  }
+  return summaries;
+}
+
+std::vector<ShapeFingerprint> Store::fingerprints() {
+  StatementUse select(impl_->statement(
+      impl_->select_fingerprints,
+      "SELECT name, label, source_path, content_hash, geodesic_backend, base_vertices, "
+      "max_samples, dense_radius_factor, sampling_margin, algorithm_version FROM shapes "
+      "ORDER BY name"));
+  std::vector<ShapeFingerprint> fingerprints;
+  while (select->step()) {
+    ShapeFingerprint& f = fingerprints.emplace_back();
+    f.name = select->column_text(0);
+    f.label = select->column_text(1);
+    f.source_path = select->column_text(2);
+    f.content_hash = select->column_text(3);
+    f.params = read_params(*select, 4, &f.algorithm_version);
+  }
+  return fingerprints;
+}
+
+int Store::shape_count() {
+  StatementUse count(impl_->statement(impl_->count_shapes, "SELECT count(*) FROM shapes"));
+  return count->step() ? static_cast<int>(count->column_integer(0)) : 0;
+}
+
+std::vector<std::string> Store::remove(std::span<const std::string> names) {
+  std::vector<std::string> missing;
+  SqliteTransaction transaction(impl_->connection);
+  for (const std::string& name : names)
+    if (!impl_->delete_by_name(name)) missing.push_back(name);
+  transaction.commit();
+  return missing;
+}
+
+void Store::record_run(const IndexRunRecord& run) {
+  SqliteTransaction transaction(impl_->connection);
+  {
+    StatementUse insert(impl_->statement(
+        impl_->insert_run,
+        "INSERT INTO index_runs (indexed, skipped, failed, interrupted, seconds, threads) "
+        "VALUES (?, ?, ?, ?, ?, ?)"));
+    insert->bind(run.indexed)
+        .bind(run.skipped)
+        .bind(run.failed)
+        .bind(run.interrupted ? 1 : 0)
+        .bind(run.seconds)
+        .bind(run.threads)
+        .run();
+  }
+  transaction.commit();
+}
+
+StoreStats Store::stats() {
+  SqliteConnection& c = impl_->connection;
+  StoreStats stats;
+  stats.path = c.path();
+  stats.schema_version = impl_->schema_version;
+  stats.journal_mode = c.query_text("PRAGMA journal_mode");
+  {
+    SqliteStatement totals(c,
+                           "SELECT count(*), total(vertex_count), total(face_count), "
+                           "total(sample_count), total(length(extremity_geodesics)) FROM shapes");
+    totals.step();
+    stats.shapes = static_cast<int>(totals.column_integer(0));
+    stats.vertices = totals.column_integer(1);
+    stats.faces = totals.column_integer(2);
+    stats.samples = totals.column_integer(3);
+    stats.extremity_bytes = totals.column_integer(4);
+  }
+  {
+    SqliteStatement bytes(c,
+                          "SELECT total(length(geodesics)), total(length(vertex_ids) + "
+                          "length(file_vertex_ids) + length(insertion_radii) + "
+                          "length(positions) + length(normals)) FROM shape_samples");
+    bytes.step();
+    stats.geodesic_bytes = bytes.column_integer(0);
+    stats.sample_bytes = bytes.column_integer(1);
+  }
+  {
+    SqliteStatement labels(c,
+                           "SELECT label, count(*) FROM shapes GROUP BY label "
+                           "ORDER BY label IS NULL, label");
+    while (labels.step())
+      stats.labels.push_back({labels.column_text(0), static_cast<int>(labels.column_integer(1))});
+  }
+  {
+    SqliteStatement sets(c,
+                         "SELECT geodesic_backend, base_vertices, max_samples, "
+                         "dense_radius_factor, sampling_margin, algorithm_version, count(*) "
+                         "FROM shapes GROUP BY 1, 2, 3, 4, 5, 6 ORDER BY 7 DESC");
+    while (sets.step()) {
+      ParameterSetCount& set = stats.parameter_sets.emplace_back();
+      set.params = read_params(sets, 0, &set.algorithm_version);
+      set.shapes = static_cast<int>(sets.column_integer(6));
+    }
+  }
+  if (impl_->schema_version >= 2) {
+    SqliteStatement run(c,
+                        "SELECT finished_at, indexed, skipped, failed, interrupted, seconds, "
+                        "threads FROM index_runs ORDER BY run_id DESC LIMIT 1");
+    if (run.step()) {
+      IndexRunRecord& r = stats.last_run.emplace();
+      r.finished_at = run.column_text(0);
+      r.indexed = static_cast<int>(run.column_integer(1));
+      r.skipped = static_cast<int>(run.column_integer(2));
+      r.failed = static_cast<int>(run.column_integer(3));
+      r.interrupted = run.column_integer(4) != 0;
+      r.seconds = run.column_double(5);
+      r.threads = static_cast<int>(run.column_integer(6));
+    }
+  }
+  stats.free_bytes = c.query_integer("PRAGMA freelist_count") * c.query_integer("PRAGMA page_size");
+  std::error_code error;
+  for (const std::string& file : {c.path(), c.path() + "-wal"}) {
+    const auto size = std::filesystem::file_size(file, error);
+    if (!error) stats.file_bytes += static_cast<std::int64_t>(size);
+  }
+  return stats;
+}
+
+std::string Store::integrity_check() {
+  SqliteStatement check(impl_->connection, "PRAGMA integrity_check");
+  std::string findings;
+  while (check.step()) {
+    if (!findings.empty()) findings += '\n';
+    findings += check.column_text(0);
+  }
+  return findings;
+}
+
+}  // namespace isopart

@@ -1,0 +1,72 @@
+// The shape store: one SQLite database, migrated on open, the only code that speaks SQL.
+// Every write is one transaction; WAL journal, prepared statements.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "migrations.hpp"
+#include "store_error.hpp"
+#include "stored_shape.hpp"
+
+namespace isopart {
+
+struct StoreOptions {
+  bool create_if_missing = true;
+  // Migrate up to this version (tests build older databases with it); 0 = latest.
+  int schema_version = 0;
+};
+
+class Store {
+ public:
+  // Opens (creating if asked) and migrates. Throws StoreError for a missing file, a file
+  // that is not an isopart database, or a schema newer than this build.
+  static Store open(const std::string& path, const StoreOptions& options = {});
+
+  Store(Store&&) noexcept;
+  Store& operator=(Store&&) noexcept;
+  ~Store();
+
+  const std::string& path() const;
+  int schema_version() const;
+
+  // Inserts or replaces (by name) each shape; all in one transaction. Validates every
+  // descriptor first (array sizes agree with U); nothing is written if one is invalid.
+  void put(const StoredShape& shape);
+  void put_batch(std::span<const StoredShape> shapes,
+                 std::span<const ShapeMetadataUpdate> updates = {});
+
+  std::optional<StoredShape> get(std::string_view name);
+  // Full records in name order, one at a time.
+  void for_each_shape(const std::function<void(const StoredShape&)>& visit);
+
+  // The top-left n x n block of the shape's geodesic matrix (n = min(n, U)), read from
+  // the extremity column when n <= the stored block, else from the full matrix.
+  std::optional<ExtremityBlock> extremities(std::string_view name, int n);
+  // The same for every shape, in name order: the ranking scan.
+  void scan_extremities(int n, const std::function<void(const ExtremityBlock&)>& visit);
+
+  std::vector<ShapeSummary> list();
+  std::vector<ShapeFingerprint> fingerprints();
+  int shape_count();
+
+  // Removes the named shapes in one transaction; returns the names that were not found.
+  std::vector<std::string> remove(std::span<const std::string> names);
+
+  void record_run(const IndexRunRecord& run);
+  StoreStats stats();
+  // "ok", or SQLite's findings one per line.
+  std::string integrity_check();
+
+ private:
+  struct Impl;
+  explicit Store(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace isopart

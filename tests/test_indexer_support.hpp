@@ -1,0 +1,180 @@
+// Helpers for the store and indexer tests: temporary folders, small test meshes written
+// as OFF files, bitwise comparisons, and running the isopart executable.
+#pragma once
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <Eigen/Core>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "mesh.hpp"
+#include "mesh_io.hpp"
+
+extern char** environ;
+
+namespace isopart_test {
+
+// A fresh folder under the system temporary folder, removed with its contents.
+class TempDir {
+ public:
+  TempDir() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "isopart_test_XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
+    path_ = pattern;
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Unit icosphere (12 vertices subdivided: 42, 162, 642, ...), each axis scaled by
+// `stretch`, so that different stretches give different shapes.
+inline isopart::Mesh icosphere(int subdivisions, const Eigen::Vector3d& stretch = {1, 1, 1}) {
+  const double t = (1 + std::sqrt(5.0)) / 2;
+  isopart::Mesh mesh;
+  mesh.positions = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  mesh.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  for (auto& p : mesh.positions) p.normalize();
+  for (int level = 0; level < subdivisions; ++level) {
+    std::map<std::pair<int, int>, int> midpoint;
+    auto middle = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto found = midpoint.find(key);
+      if (found != midpoint.end()) return found->second;
+      mesh.positions.push_back((mesh.positions[a] + mesh.positions[b]).normalized());
+      return midpoint[key] = mesh.vertex_count() - 1;
+    };
+    std::vector<std::array<int, 3>> finer;
+    for (const auto& [a, b, c] : mesh.triangles) {
+      const int ab = middle(a, b), bc = middle(b, c), ca = middle(c, a);
+      finer.push_back({a, ab, ca});
+      finer.push_back({b, bc, ab});
+      finer.push_back({c, ca, bc});
+      finer.push_back({ab, bc, ca});
+    }
+    mesh.triangles = std::move(finer);
+  }
+  for (auto& p : mesh.positions) p = p.cwiseProduct(stretch);
+  return mesh;
+}
+
+// Writes `count` distinct small meshes shape_000.off, shape_001.off, ... into `folder`.
+inline void write_test_collection(const std::filesystem::path& folder, int count,
+                                  int subdivisions = 2) {
+  std::filesystem::create_directories(folder);
+  for (int k = 0; k < count; ++k) {
+    const Eigen::Vector3d stretch(1.0 + 0.05 * (k % 10), 1.0 + 0.07 * (k / 10), 0.8);
+    char name[32];
+    std::snprintf(name, sizeof name, "shape_%03d.off", k);
+    isopart::write_off(icosphere(subdivisions, stretch), (folder / name).string());
+  }
+}
+
+inline void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+inline std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream content;
+  content << in.rdbuf();
+  return content.str();
+}
+
+inline bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+inline bool same_bits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  if (a.rows() != b.rows() || a.cols() != b.cols()) return false;
+  for (Eigen::Index i = 0; i < a.size(); ++i)
+    if (!same_bits(a.data()[i], b.data()[i])) return false;
+  return true;
+}
+
+inline bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!same_bits(a[i], b[i])) return false;
+  return true;
+}
+
+inline bool same_bits(const std::vector<Eigen::Vector3d>& a,
+                      const std::vector<Eigen::Vector3d>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (!same_bits(a[i][k], b[i][k])) return false;
+  return true;
+}
+
+// Starts the isopart executable with stdout and stderr sent to files; returns its pid.
+inline pid_t spawn_isopart(const std::vector<std::string>& arguments, const std::string& out_file,
+                           const std::string& err_file) {
+  std::vector<std::string> argv_strings = {ISOPART_BINARY};
+  argv_strings.insert(argv_strings.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (std::string& s : argv_strings) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out_file.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  const int result = posix_spawn(&pid, ISOPART_BINARY, &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (result != 0) throw std::runtime_error("posix_spawn failed for " ISOPART_BINARY);
+  return pid;
+}
+
+struct ProcessResult {
+  int exit_code = -1;  // -1 when ended by a signal
+  std::string out;
+  std::string err;
+};
+
+// Runs isopart to the end.
+inline ProcessResult run_isopart(const std::vector<std::string>& arguments) {
+  TempDir scratch;
+  const pid_t pid = spawn_isopart(arguments, scratch / "out", scratch / "err");
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ProcessResult result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = read_text(scratch / "out");
+  result.err = read_text(scratch / "err");
+  return result;
+}
+
+}  // namespace isopart_test
