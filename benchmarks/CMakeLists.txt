@@ -35,3 +35,7 @@ target_link_libraries(synth_accuracy PRIVATE isopart_benchmarks isopart_warnings
   CLI11::CLI11 TBB::tbb)
 
 target_link_libraries(isopart_cli_libs INTERFACE isopart_benchmarks)
+
+# Bounded vs exhaustive search and ranking, in one run (not a test: timings are noisy).
+add_executable(search_benchmark search_benchmark.cpp)
+target_link_libraries(search_benchmark PRIVATE isopart_engine isopart_query isopart_warnings fmt::fmt)
