@@ -102,7 +102,8 @@ Manifest rebased(const Manifest& manifest, const std::filesystem::path& from,
   const std::filesystem::path target = std::filesystem::weakly_canonical(to);
   auto rebase = [&](std::string& relative) {
     if (relative.empty()) return;
-    relative = std::filesystem::weakly_canonical(from / relative).lexically_relative(target).string();
+    relative =
+        std::filesystem::weakly_canonical(from / relative).lexically_relative(target).string();
   };
   Manifest result = manifest;
   for (auto& entry : result.shapes) {

@@ -18,9 +18,9 @@ struct JointRange {
 
 struct Bone {
   std::string name;
-  int parent = -1;          // -1: the root, which does not move
-  Eigen::Vector3d pivot;    // joint position in the rest pose; the bone rotates about it
-  Eigen::Vector3d head;     // the capsule's axis segment in the rest pose
+  int parent = -1;        // -1: the root, which does not move
+  Eigen::Vector3d pivot;  // joint position in the rest pose; the bone rotates about it
+  Eigen::Vector3d head;   // the capsule's axis segment in the rest pose
   Eigen::Vector3d tail;
   double head_radius = 0;
   double tail_radius = 0;

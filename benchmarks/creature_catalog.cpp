@@ -15,7 +15,9 @@ namespace {
 
 using Eigen::Vector3d;
 
-Vector3d mirrored(const Vector3d& p) { return {-p.x(), p.y(), p.z()}; }
+Vector3d mirrored(const Vector3d& p) {
+  return {-p.x(), p.y(), p.z()};
+}
 
 // Reflection S R S of a rotation about `axis` is the rotation about S axis by minus the
 // angle.
@@ -35,8 +37,8 @@ class ClassBuilder {
   // A bone on the midplane (its own mirror).
   int center(const std::string& name, int parent, Vector3d pivot, Vector3d head, Vector3d tail,
              double head_radius, double tail_radius, std::vector<JointRange> joint = {}) {
-    const int index = add({name, parent, pivot, head, tail, head_radius, tail_radius,
-                           std::move(joint), -1});
+    const int index =
+        add({name, parent, pivot, head, tail, head_radius, tail_radius, std::move(joint), -1});
     creature_.bones[index].mirror = index;
     return index;
   }
@@ -50,9 +52,8 @@ class ClassBuilder {
     const int left = add({"left_" + name, parent, pivot, head, tail, head_radius, tail_radius,
                           std::move(joint), -1});
     const int right_parent = parent < 0 ? -1 : creature_.bones[parent].mirror;
-    const int right =
-        add({"right_" + name, right_parent, mirrored(pivot), mirrored(head), mirrored(tail),
-             head_radius, tail_radius, std::move(right_joint), -1});
+    const int right = add({"right_" + name, right_parent, mirrored(pivot), mirrored(head),
+                           mirrored(tail), head_radius, tail_radius, std::move(right_joint), -1});
     creature_.bones[left].mirror = right;
     creature_.bones[right].mirror = left;
     return left;
@@ -64,8 +65,7 @@ class ClassBuilder {
   // The left chain and its mirror.
   void paired_extremity(const std::string& name, int left_root, int left_tip) {
     extremity("left_" + name, left_root, left_tip);
-    extremity("right_" + name, creature_.bones[left_root].mirror,
-              creature_.bones[left_tip].mirror);
+    extremity("right_" + name, creature_.bones[left_root].mirror, creature_.bones[left_tip].mirror);
   }
   void torso(int bone) { creature_.torso_bone = bone; }
   int mirror_of(int bone) const { return creature_.bones[bone].mirror; }
@@ -80,11 +80,19 @@ class ClassBuilder {
   CreatureClass creature_;
 };
 
-JointRange about_x(double lo, double hi) { return {Vector3d::UnitX(), lo, hi}; }
-JointRange about_y(double lo, double hi) { return {Vector3d::UnitY(), lo, hi}; }
-JointRange about_z(double lo, double hi) { return {Vector3d::UnitZ(), lo, hi}; }
+JointRange about_x(double lo, double hi) {
+  return {Vector3d::UnitX(), lo, hi};
+}
+JointRange about_y(double lo, double hi) {
+  return {Vector3d::UnitY(), lo, hi};
+}
+JointRange about_z(double lo, double hi) {
+  return {Vector3d::UnitZ(), lo, hi};
+}
 
-double radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
+double radians(double degrees) {
+  return degrees * std::numbers::pi / 180.0;
+}
 
 // A left arm hanging from `shoulder` at `angle_degrees` from vertical in the frontal
 // plane: upper arm, forearm and hand; elbow and wrist flex forward. Returns the hand.
@@ -100,13 +108,13 @@ std::pair<int, int> add_arm(ClassBuilder& builder, int parent, const Vector3d& s
   const Vector3d elbow = shoulder + arm.upper * direction;
   const Vector3d wrist = elbow + arm.fore * direction;
   const Vector3d tip = wrist + arm.hand * direction;
-  const int upper = builder.paired("upper_arm", parent, shoulder, shoulder, elbow,
-                                   arm.shoulder_radius, arm.elbow_radius,
-                                   {about_z(-20, 30), about_x(-40, 40)});
+  const int upper =
+      builder.paired("upper_arm", parent, shoulder, shoulder, elbow, arm.shoulder_radius,
+                     arm.elbow_radius, {about_z(-20, 30), about_x(-40, 40)});
   const int fore = builder.paired("forearm", upper, elbow, elbow, wrist, arm.elbow_radius,
                                   arm.wrist_radius, {{flex_axis, 0, 60}});
-  const int hand = builder.paired("hand", fore, wrist, wrist, tip, arm.wrist_radius,
-                                  arm.tip_radius, {{flex_axis, -20, 20}});
+  const int hand = builder.paired("hand", fore, wrist, wrist, tip, arm.wrist_radius, arm.tip_radius,
+                                  {{flex_axis, -20, 20}});
   return {upper, hand};
 }
 
@@ -125,10 +133,9 @@ struct LegShape {
 std::pair<int, int> add_leg(ClassBuilder& builder, int parent, const std::string& prefix,
                             const LegShape& leg) {
   const double s = leg.knee_sign;
-  const int upper = builder.paired(prefix + "upper_leg", parent, leg.hip, leg.hip, leg.knee,
-                                   leg.hip_radius, leg.knee_radius,
-                                   {about_x(-leg.swing_degrees, leg.swing_degrees),
-                                    about_z(-5, leg.abduction_degrees)});
+  const int upper = builder.paired(
+      prefix + "upper_leg", parent, leg.hip, leg.hip, leg.knee, leg.hip_radius, leg.knee_radius,
+      {about_x(-leg.swing_degrees, leg.swing_degrees), about_z(-5, leg.abduction_degrees)});
   const int lower = builder.paired(
       prefix + "lower_leg", upper, leg.knee, leg.knee, leg.ankle, leg.knee_radius, leg.ankle_radius,
       {s > 0 ? about_x(0, leg.knee_degrees) : about_x(-leg.knee_degrees, 5)});
@@ -146,9 +153,9 @@ std::pair<int, int> add_tail(ClassBuilder& builder, int parent, const std::vecto
                              const std::vector<double>& radii) {
   int previous = parent, first = -1;
   for (std::size_t i = 0; i + 1 < points.size(); ++i) {
-    previous = builder.center("tail" + std::to_string(i + 1), previous, points[i], points[i],
-                              points[i + 1], radii[i], radii[i + 1],
-                              {about_x(-15, 15), about_y(-25, 25)});
+    previous =
+        builder.center("tail" + std::to_string(i + 1), previous, points[i], points[i],
+                       points[i + 1], radii[i], radii[i + 1], {about_x(-15, 15), about_y(-25, 25)});
     if (first < 0) first = previous;
   }
   return {first, previous};
@@ -170,9 +177,9 @@ struct BipedShape {
 std::pair<int, int> add_upper_body(ClassBuilder& builder, int parent, const Vector3d& base,
                                    const BipedShape& shape) {
   const Vector3d top = base + Vector3d(0, shape.spine_length, 0);
-  const int spine =
-      builder.center("spine", parent, base, base, top, shape.spine_bottom_radius,
-                     shape.spine_top_radius, {about_x(-10, 20), about_y(-20, 20), about_z(-10, 10)});
+  const int spine = builder.center("spine", parent, base, base, top, shape.spine_bottom_radius,
+                                   shape.spine_top_radius,
+                                   {about_x(-10, 20), about_y(-20, 20), about_z(-10, 10)});
   const Vector3d chest_center = top + Vector3d(0, 0.4 * shape.chest_radius, 0);
   const int chest = builder.center("chest", spine, chest_center,
                                    chest_center - Vector3d(shape.chest_half_width, 0, 0),
@@ -183,10 +190,10 @@ std::pair<int, int> add_upper_body(ClassBuilder& builder, int parent, const Vect
   const int neck = builder.center("neck", chest, neck_base, neck_base, neck_top, shape.neck_radius,
                                   0.92 * shape.neck_radius, {about_x(-20, 20), about_z(-15, 15)});
   const Vector3d skull = neck_top + Vector3d(0, 0.85 * shape.head_radius, -0.005);
-  const int head = builder.center("head", neck, neck_top, skull,
-                                  skull + Vector3d(0, 0.3 * shape.head_radius, 0.45 * shape.head_radius),
-                                  shape.head_radius, 0.95 * shape.head_radius,
-                                  {about_y(-40, 40), about_x(-15, 15)});
+  const int head = builder.center(
+      "head", neck, neck_top, skull,
+      skull + Vector3d(0, 0.3 * shape.head_radius, 0.45 * shape.head_radius), shape.head_radius,
+      0.95 * shape.head_radius, {about_y(-40, 40), about_x(-15, 15)});
   builder.extremity("head", neck, head);
   const auto [upper_arm, hand] = add_arm(builder, chest, chest_center + shape.shoulder, shape.arm);
   builder.paired_extremity("hand", upper_arm, hand);
@@ -197,21 +204,21 @@ CreatureClass biped(const std::string& name, const BipedShape& shape, double ble
                     double skinning) {
   ClassBuilder builder(name, "biped", blend, skinning);
   const double y = shape.hip_height;
-  const int pelvis = builder.center("pelvis", -1, {0, y, 0}, {-shape.pelvis_half_width, y, 0},
-                                    {shape.pelvis_half_width, y, 0}, shape.pelvis_radius,
-                                    shape.pelvis_radius);
-  const auto [spine, chest] = add_upper_body(builder, pelvis, {0, y + 0.5 * shape.pelvis_radius, 0},
-                                             shape);
+  const int pelvis =
+      builder.center("pelvis", -1, {0, y, 0}, {-shape.pelvis_half_width, y, 0},
+                     {shape.pelvis_half_width, y, 0}, shape.pelvis_radius, shape.pelvis_radius);
+  const auto [spine, chest] =
+      add_upper_body(builder, pelvis, {0, y + 0.5 * shape.pelvis_radius, 0}, shape);
   (void)chest;
   builder.torso(spine);
   const Vector3d hip(shape.hip_x, y - 0.02, 0);
   const Vector3d knee(shape.hip_x + 0.01, hip.y() - shape.thigh, 0);
   const Vector3d ankle(shape.hip_x + 0.02, knee.y() - shape.shin, 0);
-  const auto [thigh, foot] =
-      add_leg(builder, pelvis, "",
-              {hip, knee, ankle, shape.thigh_radius, shape.knee_radius, shape.ankle_radius,
-               0.25 * shape.foot_length, 0.75 * shape.foot_length, shape.ankle_radius,
-               0.8 * shape.ankle_radius, +1, shape.hip_swing_degrees, shape.hip_abduction_degrees, 55, 20});
+  const auto [thigh, foot] = add_leg(
+      builder, pelvis, "",
+      {hip, knee, ankle, shape.thigh_radius, shape.knee_radius, shape.ankle_radius,
+       0.25 * shape.foot_length, 0.75 * shape.foot_length, shape.ankle_radius,
+       0.8 * shape.ankle_radius, +1, shape.hip_swing_degrees, shape.hip_abduction_degrees, 55, 20});
   builder.paired_extremity("foot", thigh, foot);
   return builder.build();
 }
@@ -284,35 +291,57 @@ struct QuadrupedShape {
 // body bone.
 int add_quadruped_body(ClassBuilder& builder, const QuadrupedShape& shape) {
   const double h = shape.body_height;
-  const int body = builder.center("body", -1, {0, h, 0}, {0, h, shape.body_back},
-                                  {0, h + 0.01, shape.body_front}, shape.back_radius,
-                                  shape.front_radius);
+  const int body =
+      builder.center("body", -1, {0, h, 0}, {0, h, shape.body_back},
+                     {0, h + 0.01, shape.body_front}, shape.back_radius, shape.front_radius);
   builder.torso(body);
   const Vector3d neck_base(0, h + 0.3 * shape.front_radius, shape.body_front);
-  const int neck = builder.center("neck", body, neck_base, neck_base, shape.neck_top,
-                                  shape.neck_radius, 0.9 * shape.neck_radius,
-                                  {about_x(-15, 15), about_y(-20, 20)});
-  const int head = builder.center("head", neck, shape.neck_top, shape.skull, shape.snout,
-                                  shape.skull_radius, shape.snout_radius,
-                                  {about_x(-10, 10), about_y(-15, 15)});
+  const int neck =
+      builder.center("neck", body, neck_base, neck_base, shape.neck_top, shape.neck_radius,
+                     0.9 * shape.neck_radius, {about_x(-15, 15), about_y(-20, 20)});
+  const int head =
+      builder.center("head", neck, shape.neck_top, shape.skull, shape.snout, shape.skull_radius,
+                     shape.snout_radius, {about_x(-10, 10), about_y(-15, 15)});
   builder.extremity("head", neck, head);
   const double r = shape.leg_radius;
   const double top = h - 0.35 * shape.front_radius;
   const double ground = shape.paw_radius;
   const double knee_height = ground + 0.5 * (top - ground);
-  const auto [front_leg, front_foot] = add_leg(
-      builder, body, "front_",
-      {{shape.leg_x, top, shape.shoulder_z},
-       {shape.leg_x + 0.005, knee_height, shape.shoulder_z + 0.1 * (top - ground)},
-       {shape.leg_x + 0.005, ground + 0.4 * r, shape.shoulder_z},
-       1.3 * r, r, 0.8 * r, 0.2 * r, 1.6 * r, shape.paw_radius, 0.9 * shape.paw_radius, +1, 22, 10, 40, 12});
+  const auto [front_leg, front_foot] =
+      add_leg(builder, body, "front_",
+              {{shape.leg_x, top, shape.shoulder_z},
+               {shape.leg_x + 0.005, knee_height, shape.shoulder_z + 0.1 * (top - ground)},
+               {shape.leg_x + 0.005, ground + 0.4 * r, shape.shoulder_z},
+               1.3 * r,
+               r,
+               0.8 * r,
+               0.2 * r,
+               1.6 * r,
+               shape.paw_radius,
+               0.9 * shape.paw_radius,
+               +1,
+               22,
+               10,
+               40,
+               12});
   builder.paired_extremity("front_foot", front_leg, front_foot);
-  const auto [hind_leg, hind_foot] = add_leg(
-      builder, body, "hind_",
-      {{shape.leg_x, top, shape.hip_z},
-       {shape.leg_x + 0.005, knee_height, shape.hip_z + 0.25 * (top - ground)},
-       {shape.leg_x + 0.005, ground + 0.4 * r, shape.hip_z},
-       1.6 * r, r, 0.8 * r, 0.2 * r, 1.6 * r, shape.paw_radius, 0.9 * shape.paw_radius, -1, 18, 10, 35, 12});
+  const auto [hind_leg, hind_foot] =
+      add_leg(builder, body, "hind_",
+              {{shape.leg_x, top, shape.hip_z},
+               {shape.leg_x + 0.005, knee_height, shape.hip_z + 0.25 * (top - ground)},
+               {shape.leg_x + 0.005, ground + 0.4 * r, shape.hip_z},
+               1.6 * r,
+               r,
+               0.8 * r,
+               0.2 * r,
+               1.6 * r,
+               shape.paw_radius,
+               0.9 * shape.paw_radius,
+               -1,
+               18,
+               10,
+               35,
+               12});
   builder.paired_extremity("hind_foot", hind_leg, hind_foot);
   const auto [tail_root, tail_tip] = add_tail(builder, body, shape.tail, shape.tail_radii);
   builder.extremity("tail", tail_root, tail_tip);
@@ -338,8 +367,8 @@ CreatureClass cat() {
   shape.snout = {0, 0.43, 0.4};
   shape.skull_radius = 0.065;
   shape.snout_radius = 0.045;
-  shape.tail = {{0, 0.32, -0.27}, {0, 0.35, -0.4}, {0, 0.41, -0.5}, {0, 0.49, -0.57},
-                {0, 0.59, -0.6}};
+  shape.tail = {
+      {0, 0.32, -0.27}, {0, 0.35, -0.4}, {0, 0.41, -0.5}, {0, 0.49, -0.57}, {0, 0.59, -0.6}};
   shape.tail_radii = {0.024, 0.021, 0.019, 0.017, 0.015};
   add_quadruped_body(builder, shape);
   return builder.build();
@@ -387,31 +416,51 @@ CreatureClass centaur() {
   shape.paw_radius = 0.048;
   const double h = shape.body_height;
   // The horse has no neck of its own: the human trunk stands where it would be.
-  const int body = builder.center("body", -1, {0, h, 0}, {0, h, shape.body_back},
-                                  {0, h + 0.02, shape.body_front}, shape.back_radius,
-                                  shape.front_radius);
+  const int body =
+      builder.center("body", -1, {0, h, 0}, {0, h, shape.body_back},
+                     {0, h + 0.02, shape.body_front}, shape.back_radius, shape.front_radius);
   builder.torso(body);
   const double r = shape.leg_radius;
   const double top = h - 0.35 * shape.front_radius;
   const double ground = shape.paw_radius;
   const double knee_height = ground + 0.5 * (top - ground);
-  const auto [front_leg, front_foot] = add_leg(
-      builder, body, "front_",
-      {{shape.leg_x, top, shape.shoulder_z},
-       {shape.leg_x + 0.01, knee_height, shape.shoulder_z + 0.05},
-       {shape.leg_x + 0.01, ground + 0.4 * r, shape.shoulder_z},
-       1.35 * r, r, 0.8 * r, 0.2 * r, 1.2 * r, shape.paw_radius, 0.9 * shape.paw_radius, +1, 22, 10, 40, 12});
+  const auto [front_leg, front_foot] =
+      add_leg(builder, body, "front_",
+              {{shape.leg_x, top, shape.shoulder_z},
+               {shape.leg_x + 0.01, knee_height, shape.shoulder_z + 0.05},
+               {shape.leg_x + 0.01, ground + 0.4 * r, shape.shoulder_z},
+               1.35 * r,
+               r,
+               0.8 * r,
+               0.2 * r,
+               1.2 * r,
+               shape.paw_radius,
+               0.9 * shape.paw_radius,
+               +1,
+               22,
+               10,
+               40,
+               12});
   builder.paired_extremity("front_foot", front_leg, front_foot);
-  const auto [hind_leg, hind_foot] = add_leg(
-      builder, body, "hind_",
-      {{shape.leg_x, top, shape.hip_z},
-       {shape.leg_x + 0.01, knee_height, shape.hip_z + 0.08},
-       {shape.leg_x + 0.01, ground + 0.4 * r, shape.hip_z},
-       1.6 * r, r, 0.8 * r, 0.2 * r, 1.2 * r, shape.paw_radius, 0.9 * shape.paw_radius, -1, 18, 10, 35, 12});
+  const auto [hind_leg, hind_foot] = add_leg(builder, body, "hind_",
+                                             {{shape.leg_x, top, shape.hip_z},
+                                              {shape.leg_x + 0.01, knee_height, shape.hip_z + 0.08},
+                                              {shape.leg_x + 0.01, ground + 0.4 * r, shape.hip_z},
+                                              1.6 * r,
+                                              r,
+                                              0.8 * r,
+                                              0.2 * r,
+                                              1.2 * r,
+                                              shape.paw_radius,
+                                              0.9 * shape.paw_radius,
+                                              -1,
+                                              18,
+                                              10,
+                                              35,
+                                              12});
   builder.paired_extremity("hind_foot", hind_leg, hind_foot);
-  const auto [tail_root, tail_tip] =
-      add_tail(builder, body, {{0, 1.0, -0.6}, {0, 0.92, -0.78}, {0, 0.74, -0.87}},
-               {0.05, 0.042, 0.034});
+  const auto [tail_root, tail_tip] = add_tail(
+      builder, body, {{0, 1.0, -0.6}, {0, 0.92, -0.78}, {0, 0.74, -0.87}}, {0.05, 0.042, 0.034});
   builder.extremity("tail", tail_root, tail_tip);
 
   BipedShape trunk{};

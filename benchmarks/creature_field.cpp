@@ -10,9 +10,9 @@ namespace isopart::synth {
 double capsule_distance(const Bone& bone, const Eigen::Vector3d& point) {
   const Eigen::Vector3d axis = bone.tail - bone.head;
   const double length_squared = axis.squaredNorm();
-  const double t =
-      length_squared > 0 ? std::clamp((point - bone.head).dot(axis) / length_squared, 0.0, 1.0)
-                         : 0.0;
+  const double t = length_squared > 0
+                       ? std::clamp((point - bone.head).dot(axis) / length_squared, 0.0, 1.0)
+                       : 0.0;
   const double radius = bone.head_radius + t * (bone.tail_radius - bone.head_radius);
   return (point - (bone.head + t * axis)).norm() - radius;
 }
@@ -30,7 +30,9 @@ double CreatureField::value(const Eigen::Vector3d& point) const {
     nearest = std::min(nearest, distances[b]);
   }
   double sum = 0;
-  for (const double d : distances) sum += std::exp(-(d - nearest) / blend_radius_);
+  const double negligible = 40 * blend_radius_;  // exp(-40): below double precision of the sum
+  for (const double d : distances)
+    if (d - nearest < negligible) sum += std::exp(-(d - nearest) / blend_radius_);
   return nearest - blend_radius_ * std::log(sum);
 }
 
@@ -70,13 +72,15 @@ std::array<Eigen::Vector3d, 2> CreatureField::bounds() const {
     }
   }
   // The soft union swells by at most blend_radius * log(bone count).
-  const double margin = blend_radius_ * (1 + std::log(double(bones_.size()))) + 0.02 * (hi - lo).maxCoeff();
+  const double margin =
+      blend_radius_ * (1 + std::log(double(bones_.size()))) + 0.02 * (hi - lo).maxCoeff();
   return {lo - Eigen::Vector3d::Constant(margin), hi + Eigen::Vector3d::Constant(margin)};
 }
 
 double CreatureField::thinnest_radius() const {
   double thinnest = std::numeric_limits<double>::infinity();
-  for (const auto& bone : bones_) thinnest = std::min({thinnest, bone.head_radius, bone.tail_radius});
+  for (const auto& bone : bones_)
+    thinnest = std::min({thinnest, bone.head_radius, bone.tail_radius});
   return thinnest;
 }
 

@@ -39,6 +39,8 @@ int DeterministicRandom::below(int count) {
   return static_cast<int>(uniform() * count) % count;
 }
 
-bool DeterministicRandom::chance(double probability) { return uniform() < probability; }
+bool DeterministicRandom::chance(double probability) {
+  return uniform() < probability;
+}
 
 }  // namespace isopart::synth

@@ -15,10 +15,10 @@ class DeterministicRandom {
  public:
   explicit DeterministicRandom(std::uint64_t seed) : state_(seed) {}
 
-  std::uint64_t next_bits();              // splitmix64
-  double uniform();                       // in [0, 1)
+  std::uint64_t next_bits();                // splitmix64
+  double uniform();                         // in [0, 1)
   double uniform(double low, double high);  // in [low, high)
-  int below(int count);                   // in [0, count), count > 0
+  int below(int count);                     // in [0, count), count > 0
   bool chance(double probability);
 
  private:

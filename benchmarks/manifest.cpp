@@ -9,8 +9,8 @@ namespace isopart::synth {
 namespace {
 
 nlohmann::json entry_to_json(const ManifestEntry& e) {
-  nlohmann::json j = {{"file", e.file},   {"name", e.name},   {"label", e.label},
-                      {"kind", e.kind},   {"scale", e.scale}, {"vertex_count", e.vertex_count}};
+  nlohmann::json j = {{"file", e.file}, {"name", e.name},   {"label", e.label},
+                      {"kind", e.kind}, {"scale", e.scale}, {"vertex_count", e.vertex_count}};
   if (!e.family.empty()) j["family"] = e.family;
   if (e.kind == "complete") {
     j["pose"] = e.pose;

@@ -26,11 +26,11 @@ struct ManifestEntry {
   std::string mirror;  // relative path of the class' mirror map; empty when unknown
 
   // Partials.
-  std::string source;        // name of the complete shape (pose) it was cut from
-  int source_pose = 0;       // that shape's pose number
+  std::string source;         // name of the complete shape (pose) it was cut from
+  int source_pose = 0;        // that shape's pose number
   bool source_stored = true;  // false: that pose is not in the collection
-  std::string ground_truth;  // relative path: line i = source vertex id of vertex i
-  double area_fraction = 1;  // kept area / area of the source
+  std::string ground_truth;   // relative path: line i = source vertex id of vertex i
+  double area_fraction = 1;   // kept area / area of the source
   bool remeshed = false;
   int holes = 0;
   std::string cut;  // how it was cut

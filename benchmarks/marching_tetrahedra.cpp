@@ -48,8 +48,10 @@ class Extractor {
     }
     if (inside_count == 0 || outside_count == 0) return;
     Eigen::Vector3d toward_outside = Eigen::Vector3d::Zero();
-    for (int o = 0; o < outside_count; ++o) toward_outside += grid_.position(outside[o]) / outside_count;
-    for (int i = 0; i < inside_count; ++i) toward_outside -= grid_.position(inside[i]) / inside_count;
+    for (int o = 0; o < outside_count; ++o)
+      toward_outside += grid_.position(outside[o]) / outside_count;
+    for (int i = 0; i < inside_count; ++i)
+      toward_outside -= grid_.position(inside[i]) / inside_count;
     if (inside_count == 1 || outside_count == 1) {
       const bool one_inside = inside_count == 1;
       const long long apex = one_inside ? inside[0] : outside[0];
@@ -75,7 +77,8 @@ class Extractor {
 
   int vertex_on(const Edge& e) {
     const long long a = std::min(e[0], e[1]), b = std::max(e[0], e[1]);
-    const std::uint64_t key = static_cast<std::uint64_t>(a) * 0x100000000ULL + static_cast<std::uint64_t>(b);
+    const std::uint64_t key =
+        static_cast<std::uint64_t>(a) * 0x100000000ULL + static_cast<std::uint64_t>(b);
     const auto [it, inserted] = vertex_of_edge_.try_emplace(key, mesh_.vertex_count());
     if (inserted) {
       const double fa = values_[a], fb = values_[b];
@@ -123,7 +126,8 @@ Mesh marching_tetrahedra(const ScalarField& field, const Eigen::Vector3d& lower,
         2 + static_cast<long long>(std::ceil((upper[axis] - lower[axis]) / cell_size));
   const long long node_count = grid.nodes[0] * grid.nodes[1] * grid.nodes[2];
   std::vector<double> values(node_count);
-  tbb::parallel_for(0LL, node_count, [&](long long node) { values[node] = field(grid.position(node)); });
+  tbb::parallel_for(0LL, node_count,
+                    [&](long long node) { values[node] = field(grid.position(node)); });
 
   Extractor extractor(grid, values);
   for (long long k = 0; k + 1 < grid.nodes[2]; ++k)

@@ -92,7 +92,7 @@ FractionCut cut_to_area_fraction(const Mesh& mesh, const MeshAdjacency& adjacenc
     }
   }
   return std::abs(below.area_fraction - target) < std::abs(best.area_fraction - target) ? below
-                                                                                       : best;
+                                                                                        : best;
 }
 
 std::vector<bool> punch_hole(const Mesh& mesh, const MeshAdjacency& adjacency,

@@ -98,28 +98,29 @@ struct Attempt {
   std::string description;
 };
 
+// A plane with normal n (through the torso centre, moved along n) on top of `fixed`,
+// keeping the piece of the vertex of `allowed` farthest back along n.
+FractionCut plane_cut(const RecipeContext& c, const Eigen::Vector3d& n, const Cuts& fixed,
+                      const std::vector<bool>& allowed, double target) {
+  const int anchor = argmin_vertex(
+      c.mesh, allowed, [&](const Eigen::Vector3d& p) { return (p - c.torso_center).dot(n); });
+  if (anchor < 0) return {fixed, std::vector<bool>(c.mesh.face_count(), false), 0.0};
+  return cut_to_area_fraction(c.mesh, c.adjacency, fixed, plane_family(c.mesh, c.torso_center, n),
+                              anchor, target);
+}
+
 Attempt plane_toward_extremity(const RecipeContext& c, DeterministicRandom& random, double target) {
   const auto& extremities = c.model.creature.extremities;
   const int e = random.below(static_cast<int>(extremities.size()));
   const Eigen::Vector3d n = (tip_position(c, e) - c.torso_center).normalized();
-  const int anchor = argmin_vertex(c.mesh, c.all_vertices, [&](const Eigen::Vector3d& p) {
-    return (p - c.torso_center).dot(n);
-  });
-  return {cut_to_area_fraction(c.mesh, c.adjacency, {}, plane_family(c.mesh, c.torso_center, n),
-                               anchor, target),
-          "plane toward " + extremities[e].name};
+  return {plane_cut(c, n, {}, c.all_vertices, target), "plane toward " + extremities[e].name};
 }
 
 Attempt side_plane(const RecipeContext& c, DeterministicRandom& random, double target) {
   const bool left = random.chance(0.5);
   const Eigen::Vector3d lateral =
       c.source.bone_transforms[c.model.creature.torso_bone].linear() * Eigen::Vector3d::UnitX();
-  const Eigen::Vector3d n = left ? lateral : Eigen::Vector3d(-lateral);
-  const int anchor = argmin_vertex(c.mesh, c.all_vertices, [&](const Eigen::Vector3d& p) {
-    return (p - c.torso_center).dot(n);
-  });
-  return {cut_to_area_fraction(c.mesh, c.adjacency, {}, plane_family(c.mesh, c.torso_center, n),
-                               anchor, target),
+  return {plane_cut(c, left ? lateral : Eigen::Vector3d(-lateral), {}, c.all_vertices, target),
           std::string("side plane removing the ") + (left ? "left" : "right")};
 }
 
@@ -128,7 +129,8 @@ LimbCut limb_cut(const RecipeContext& c, int extremity, double along) {
   const Bone& root = c.model.creature.bones[limb.root_bone];
   const Eigen::Isometry3d& transform = c.source.bone_transforms[limb.root_bone];
   const Eigen::Vector3d direction = (transform.linear() * (root.tail - root.head)).normalized();
-  const Eigen::Vector3d point = transform * root.pivot + along * (root.tail - root.head).norm() * direction;
+  const Eigen::Vector3d point =
+      transform * root.pivot + along * (root.tail - root.head).norm() * direction;
   return {{point, direction}, extremity_tip_vertex(c.model, extremity)};
 }
 
@@ -143,11 +145,7 @@ Attempt limb_and_plane(const RecipeContext& c, DeterministicRandom& random, doub
   const std::vector<bool> remaining =
       vertices_of(c.mesh, cut_faces(c.mesh, c.adjacency, fixed, torso_vertex));
   const Eigen::Vector3d n = (tip_position(c, toward) - c.torso_center).normalized();
-  const int anchor = argmin_vertex(c.mesh, remaining, [&](const Eigen::Vector3d& p) {
-    return (p - c.torso_center).dot(n);
-  });
-  return {cut_to_area_fraction(c.mesh, c.adjacency, fixed, plane_family(c.mesh, c.torso_center, n),
-                               anchor < 0 ? torso_vertex : anchor, target),
+  return {plane_cut(c, n, fixed, remaining, target),
           extremities[removed].name + " cut off, plane toward " + extremities[toward].name};
 }
 
@@ -158,8 +156,9 @@ Attempt ball_at_limb_root(const RecipeContext& c, DeterministicRandom& random, d
   const Eigen::Vector3d center = c.source.bone_transforms[extremities[e].root_bone] * root.pivot;
   const int anchor = argmin_vertex(c.mesh, c.all_vertices,
                                    [&](const Eigen::Vector3d& p) { return -(p - center).norm(); });
-  return {cut_to_area_fraction(c.mesh, c.adjacency, {}, ball_family(c.mesh, center), anchor, target),
-          "ball removed at the root of " + extremities[e].name};
+  return {
+      cut_to_area_fraction(c.mesh, c.adjacency, {}, ball_family(c.mesh, center), anchor, target),
+      "ball removed at the root of " + extremities[e].name};
 }
 
 Attempt draw_cut(const RecipeContext& context, DeterministicRandom& random, double target) {
@@ -231,10 +230,13 @@ PartialScan make_partial_scan(const ClassModel& model, const PosedShape& source,
   const Mesh& mesh = source.mesh;
   const MeshAdjacency adjacency = mesh_adjacency(mesh);
   const Bone& torso = model.creature.bones[model.creature.torso_bone];
-  const RecipeContext context{model, source, mesh, adjacency,
-                              source.bone_transforms[model.creature.torso_bone] *
-                                  (0.5 * (torso.head + torso.tail)),
-                              std::vector<bool>(mesh.vertex_count(), true)};
+  const RecipeContext context{
+      model,
+      source,
+      mesh,
+      adjacency,
+      source.bone_transforms[model.creature.torso_bone] * (0.5 * (torso.head + torso.tail)),
+      std::vector<bool>(mesh.vertex_count(), true)};
 
   Attempt chosen;
   double chosen_error = std::numeric_limits<double>::infinity();

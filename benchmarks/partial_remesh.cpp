@@ -46,7 +46,8 @@ RemeshedPiece remesh_piece(const Mesh& piece, double target_edge_length, int ite
 double mean_edge_length(const Mesh& mesh) {
   double sum = 0;
   for (const auto& t : mesh.triangles)
-    for (int i = 0; i < 3; ++i) sum += (mesh.positions[t[i]] - mesh.positions[t[(i + 1) % 3]]).norm();
+    for (int i = 0; i < 3; ++i)
+      sum += (mesh.positions[t[i]] - mesh.positions[t[(i + 1) % 3]]).norm();
   return mesh.triangles.empty() ? 0 : sum / (3.0 * mesh.face_count());
 }
 

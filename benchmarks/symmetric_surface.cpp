@@ -19,8 +19,12 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 using Vertex = SurfaceMesh::Vertex_index;
 using Halfedge = SurfaceMesh::Halfedge_index;
 
-Kernel::Point_3 to_point(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
-Eigen::Vector3d to_vector(const Kernel::Point_3& p) { return {p.x(), p.y(), p.z()}; }
+Kernel::Point_3 to_point(const Eigen::Vector3d& p) {
+  return {p.x(), p.y(), p.z()};
+}
+Eigen::Vector3d to_vector(const Kernel::Point_3& p) {
+  return {p.x(), p.y(), p.z()};
+}
 
 // An edge joining two midplane vertices that is not itself on the border would be shared
 // by four faces once the half is mirrored: flip every such chord.
@@ -52,17 +56,19 @@ SymmetricSurface mesh_symmetric_surface(const CreatureField& field,
   auto [lower, upper] = field.bounds();
   lower.x() = 0;
   const double cell = params.cell_size > 0 ? params.cell_size : field.thinnest_radius() / 2;
-  const Mesh marched = marching_tetrahedra(
-      [&](const Eigen::Vector3d& p) { return field.value(p); }, lower, upper, cell);
+  const Mesh marched = marching_tetrahedra([&](const Eigen::Vector3d& p) { return field.value(p); },
+                                           lower, upper, cell);
   SurfaceMesh half = to_surface_mesh(marched);
 
   const double area = 2 * PMP::area(half);
-  const double edge_length = std::sqrt(2 * area / (std::sqrt(3.0) * params.target_vertices));
-  PMP::isotropic_remeshing(
-      faces(half), edge_length, half,
-      CGAL::parameters::number_of_iterations(params.remeshing_iterations)
-          .projection_functor(
-              [&](Vertex v) { return to_point(field.project(to_vector(half.point(v)))); }));
+  // Equilateral triangles of side L: V = A / (sqrt(3)/2 L^2). CGAL's remeshing leaves
+  // edges somewhat shorter than its target; 1.08 brings the count to the one asked for.
+  const double edge_length = 1.08 * std::sqrt(2 * area / (std::sqrt(3.0) * params.target_vertices));
+  PMP::isotropic_remeshing(faces(half), edge_length, half,
+                           CGAL::parameters::number_of_iterations(params.remeshing_iterations)
+                               .projection_functor([&](Vertex v) {
+                                 return to_point(field.project(to_vector(half.point(v))));
+                               }));
   flip_midplane_chords(half);
   half.collect_garbage();
 

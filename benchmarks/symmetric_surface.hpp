@@ -12,8 +12,8 @@
 namespace isopart::synth {
 
 struct SymmetricMeshingParams {
-  int target_vertices = 5000;    // of the whole closed mesh, roughly
-  double cell_size = 0;          // marching grid spacing; 0: half the thinnest radius
+  int target_vertices = 5000;  // of the whole closed mesh, roughly
+  double cell_size = 0;        // marching grid spacing; 0: half the thinnest radius
   int remeshing_iterations = 6;
 };
 

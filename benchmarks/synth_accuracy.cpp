@@ -109,30 +109,38 @@ double mean(const std::vector<double>& values) {
   return count ? sum / count : NAN;
 }
 
+// Flips as "flipped/measured" (measured: the target has a mirror map).
+std::string flips_text(int flipped, int measured) {
+  return measured ? fmt::format("{}/{}", flipped, measured) : std::string("n/a");
+}
+
 void summarize(const std::string& group, const std::vector<Job>& jobs,
                const std::vector<Outcome>& outcomes, bool partial, nlohmann::json& summary) {
   std::vector<double> sparse, dense, dense_unflipped, best, kappa_error;
-  int sparse_flips = 0, dense_flips = 0, dense_good = 0, count = 0;
+  int sparse_flips = 0, dense_flips = 0, flips_measured = 0, dense_good = 0, count = 0;
   for (std::size_t j = 0; j < jobs.size(); ++j) {
     if (jobs[j].partial != partial) continue;
     const Outcome& o = outcomes[j];
     ++count;
     sparse.push_back(o.d_sparse);
     dense.push_back(o.d_dense);
-    dense_unflipped.push_back(std::isnan(o.d_dense_mirrored) ? o.d_dense
-                                                              : std::min(o.d_dense, o.d_dense_mirrored));
+    dense_unflipped.push_back(
+        std::isnan(o.d_dense_mirrored) ? o.d_dense : std::min(o.d_dense, o.d_dense_mirrored));
     best.push_back(o.best_candidate_sparse);
     kappa_error.push_back(std::abs(o.kappa / o.kappa_true - 1));
+    flips_measured += !std::isnan(o.d_dense_mirrored);
     sparse_flips += o.sparse_flip();
     dense_flips += o.dense_flip();
     dense_good += o.d_dense <= 0.1;
   }
   if (count == 0) return;
   fmt::print(
-      "{:<20} {:>3} | {:>6.3f} {:>6.3f} {:>5} | {:>6.3f} {:>6.3f} {:>5} {:>6} | {:>6.3f} | {:>6.3f} | "
-      "{:>6.3f}\n",
-      group, count, mean(sparse), median(sparse), sparse_flips, mean(dense), median(dense),
-      dense_flips, dense_good, mean(dense_unflipped), mean(best), median(kappa_error));
+      "{:<18} {:>3} | {:>6.3f} {:>6.3f} {:>6} | {:>6.3f} {:>6.3f} {:>6} {:>6} | {:>6.3f} | "
+      "{:>6.3f} "
+      "| {:>6.3f}\n",
+      group, count, mean(sparse), median(sparse), flips_text(sparse_flips, flips_measured),
+      mean(dense), median(dense), flips_text(dense_flips, flips_measured), dense_good,
+      mean(dense_unflipped), mean(best), median(kappa_error));
   summary[group] = {{"count", count},
                     {"sparse_mean", mean(sparse)},
                     {"sparse_median", median(sparse)},
@@ -140,6 +148,7 @@ void summarize(const std::string& group, const std::vector<Job>& jobs,
                     {"dense_mean", mean(dense)},
                     {"dense_median", median(dense)},
                     {"dense_flips", dense_flips},
+                    {"flips_measured", flips_measured},
                     {"dense_at_most_0.1", dense_good},
                     {"dense_mean_up_to_mirror", mean(dense_unflipped)},
                     {"best_candidate_sparse_mean", mean(best)},
@@ -150,7 +159,8 @@ void summarize(const std::string& group, const std::vector<Job>& jobs,
 
 int main(int argc, char** argv) {
   Options options;
-  CLI::App app{"D_grd of isopart's matcher on a collection with ground truth (synth or TOSCA-style)"};
+  CLI::App app{
+      "D_grd of isopart's matcher on a collection with ground truth (synth or TOSCA-style)"};
   app.add_option("COLLECTION", options.collection, "Folder with manifest.json, or of OFF files")
       ->required();
   app.add_option("--geodesics", options.backend, "heat or dijkstra")->capture_default_str();
@@ -217,16 +227,18 @@ int main(int argc, char** argv) {
     const auto solver = make_geodesic_solver(meshes[t], descriptor_params.backend);
     const double max_geodesic = target.samples.max_geodesic;
     auto d_grd = [&](const SampleCorrespondence& pairs, const std::vector<int>& map) {
-      return ground_truth_distortion(to_file_vertices(pairs, source, target), map, meshes[t], *solver,
-                                     max_geodesic);
+      return ground_truth_distortion(to_file_vertices(pairs, source, target), map, meshes[t],
+                                     *solver, max_geodesic);
     };
     o.d_sparse = d_grd(sample_pairs(result.sparse()), truth);
     o.d_dense = d_grd(result.dense().pairs, truth);
     o.best_candidate_sparse = o.d_sparse;
     for (const SparseMap& candidate : result.candidates)
-      o.best_candidate_sparse = std::min(o.best_candidate_sparse, d_grd(sample_pairs(candidate), truth));
+      o.best_candidate_sparse =
+          std::min(o.best_candidate_sparse, d_grd(sample_pairs(candidate), truth));
     if (!job.target->mirror.empty()) {
-      const std::vector<int> mirror = read_ground_truth(collection.path_of(job.target->mirror).string());
+      const std::vector<int> mirror =
+          read_ground_truth(collection.path_of(job.target->mirror).string());
       const std::vector<int> flipped = mirrored(truth, mirror);
       o.d_sparse_mirrored = d_grd(sample_pairs(result.sparse()), flipped);
       o.d_dense_mirrored = d_grd(result.dense().pairs, flipped);
@@ -244,14 +256,17 @@ int main(int argc, char** argv) {
     const Job& job = jobs[j];
     const Outcome& o = outcomes[j];
     auto flip_text = [](double d, double mirrored_d) {
-      return std::isnan(mirrored_d) ? std::string("?") : mirrored_d < d ? std::string("yes") : std::string("");
+      return std::isnan(mirrored_d) ? std::string("?")
+             : mirrored_d < d       ? std::string("yes")
+                                    : std::string("");
     };
-    fmt::print("{:<16} {:<16} {:>5.2f} {:>6.3f} | {:>7.4f} {:>7.4f} {:>6.4f} | {:>7.4f} {:>4} | {:>7.4f} "
-               "{:>4} | {:>5.2f}\n",
-               job.source->name, job.target->name, job.source->area_fraction, job.source->scale,
-               o.kappa, std::abs(o.kappa / o.kappa_true - 1), o.dhat_iso, o.d_sparse,
-               flip_text(o.d_sparse, o.d_sparse_mirrored), o.d_dense,
-               flip_text(o.d_dense, o.d_dense_mirrored), o.seconds);
+    fmt::print(
+        "{:<16} {:<16} {:>5.2f} {:>6.3f} | {:>7.4f} {:>7.4f} {:>6.4f} | {:>7.4f} {:>4} | {:>7.4f} "
+        "{:>4} | {:>5.2f}\n",
+        job.source->name, job.target->name, job.source->area_fraction, job.source->scale, o.kappa,
+        std::abs(o.kappa / o.kappa_true - 1), o.dhat_iso, o.d_sparse,
+        flip_text(o.d_sparse, o.d_sparse_mirrored), o.d_dense,
+        flip_text(o.d_dense, o.d_dense_mirrored), o.seconds);
     rows.push_back({{"source", job.source->name},
                     {"target", job.target->name},
                     {"partial", job.partial},
@@ -270,15 +285,17 @@ int main(int argc, char** argv) {
                     {"best_candidate_d_grd_sparse", o.best_candidate_sparse},
                     {"seconds", o.seconds}});
   }
-  fmt::print("\n{:<20} {:>3} | {:>6} {:>6} {:>5} | {:>6} {:>6} {:>5} {:>6} | {:>6} | {:>6} | {:>6}\n",
-             "group", "n", "sp:avg", "sp:med", "flips", "dn:avg", "dn:med", "flips", "dn<=.1",
-             "dn:mir", "bestK", "k_err");
+  fmt::print(
+      "\n{:<18} {:>3} | {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} {:>6} | {:>6} | {:>6} | {:>6}\n",
+      "group", "n", "sp:avg", "sp:med", "flips", "dn:avg", "dn:med", "flips", "dn<=.1", "dn:mir",
+      "bestK", "k_err");
   nlohmann::json summary = nlohmann::json::object();
   summarize("partial->complete", jobs, outcomes, true, summary);
   summarize("complete pairs", jobs, outcomes, false, summary);
   fmt::print(
       "(sp/dn: sparse/dense D_grd; flips: mirrored truth fits better; dn:mir: dense D_grd up to "
-      "mirror; bestK: least sparse D_grd among the K candidates; k_err: median |kappa/true - 1|)\n");
+      "mirror; bestK: least sparse D_grd among the K candidates; k_err: median |kappa/true - "
+      "1|)\n");
   if (!options.json_path.empty()) {
     std::ofstream out(options.json_path);
     out << nlohmann::json{{"matches", rows}, {"summary", summary}}.dump(2) << '\n';

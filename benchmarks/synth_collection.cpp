@@ -24,7 +24,8 @@ struct ClassOutput {
 ClassOutput generate_class(const SynthOptions& options, const std::string& class_name,
                            const std::filesystem::path& outdir, const Progress& progress) {
   const ClassModel model = build_class_model(creature_class(class_name), meshing_params(options));
-  if (progress) progress(fmt::format("{}: meshed, {} vertices", class_name, model.rest.vertex_count()));
+  if (progress)
+    progress(fmt::format("{}: meshed, {} vertices", class_name, model.rest.vertex_count()));
   ClassOutput output;
   const std::string mirror_file = "mirror/" + class_name + ".mirror.txt";
   write_integer_lines(model.mirror, (outdir / mirror_file).string());
@@ -84,7 +85,8 @@ ClassOutput generate_class(const SynthOptions& options, const std::string& class
   return output;
 }
 
-nlohmann::json parameters_json(const SynthOptions& options, const std::vector<std::string>& classes) {
+nlohmann::json parameters_json(const SynthOptions& options,
+                               const std::vector<std::string>& classes) {
   const PartialOptions& p = options.partial;
   return {{"classes", classes},
           {"poses", options.poses},

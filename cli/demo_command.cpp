@@ -58,8 +58,8 @@ void run(const DemoOptions& options) {
                          shape.name, shape.label});
   IndexOptions index_options;
   index_options.threads = options.threads;
-  if (progress) fmt::print("2/3 indexing {} complete shapes into {}\n", entries.size(),
-                           database.string());
+  if (progress)
+    fmt::print("2/3 indexing {} complete shapes into {}\n", entries.size(), database.string());
   const IndexSummary summary = index_entries(store, entries, index_options);
   if (summary.failed > 0) throw std::runtime_error("demo: indexing failed");
 
@@ -81,25 +81,32 @@ void run(const DemoOptions& options) {
     const double error = same_class ? dense_error(top, result, out / shape.ground_truth) : NAN;
     correct += same_class;
     ++queries;
-    rows.push_back({{"query", shape.name}, {"label", shape.label}, {"top_hit", top.name},
-                    {"top_label", top.label}, {"d_iso1", top.d_iso1},
-                    {"dhat_iso", top.match.dense().dhat_iso}, {"kappa", top.kappa},
-                    {"true_scale", shape.scale}, {"d_grd_dense", error}});
+    rows.push_back({{"query", shape.name},
+                    {"label", shape.label},
+                    {"top_hit", top.name},
+                    {"top_label", top.label},
+                    {"d_iso1", top.d_iso1},
+                    {"dhat_iso", top.match.dense().dhat_iso},
+                    {"kappa", top.kappa},
+                    {"true_scale", shape.scale},
+                    {"d_grd_dense", error}});
     table.add({shape.name, shape.label, top.name, fmt::format("{:.4f}", top.d_iso1),
                fmt::format("{:.4f}", top.match.dense().dhat_iso), fmt::format("{:.3f}", top.kappa),
                fmt::format("{:.3f}", shape.scale),
                same_class ? fmt::format("{:.3f}", error) : "wrong class"});
   }
   if (options.json) {
-    fmt::print("{}\n", nlohmann::json{{"queries", rows}, {"top_hit_class_correct", correct},
-                                      {"query_count", queries}}
-                           .dump(2));
+    fmt::print("{}\n",
+               nlohmann::json{
+                   {"queries", rows}, {"top_hit_class_correct", correct}, {"query_count", queries}}
+                   .dump(2));
     return;
   }
   table.print();
-  fmt::print("\ntop hit of the right class for {} of {} partial scans; kappa = query scale "
-             "relative to the hit, 'true' = the scale the scan was made at\n",
-             correct, queries);
+  fmt::print(
+      "\ntop hit of the right class for {} of {} partial scans; kappa = query scale "
+      "relative to the hit, 'true' = the scale the scan was made at\n",
+      correct, queries);
   fmt::print("try: isopart query {} {} --export {}/export\n", database.string(),
              (out / manifest.shapes.back().file).string(), out.string());
 }

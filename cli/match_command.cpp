@@ -9,6 +9,7 @@
 #include "match.hpp"
 #include "mesh_io.hpp"
 #include "report_format.hpp"
+#include "stopwatch.hpp"
 
 namespace {
 
@@ -20,10 +21,6 @@ struct MatchOptions {
   bool json = false;
   bool paper = false;
 };
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 void run_match(const MatchOptions& options) {
   using namespace isopart;
@@ -58,12 +55,19 @@ void run_match(const MatchOptions& options) {
   const Eigen::MatrixXd gt_n = gt.topLeftCorner(options.n, options.n);
 
   nlohmann::json out;
-  out["source"] = {{"file", options.source_path}, {"vertices", source.mesh.vertex_count()},
-                   {"components", source.report.components}, {"samples", source_shape.samples.size()}};
-  out["target"] = {{"file", options.target_path}, {"vertices", target.mesh.vertex_count()},
-                   {"components", target.report.components}, {"samples", target_shape.samples.size()}};
-  out["parameters"] = {{"M", options.m}, {"N", options.n}, {"K", options.k},
-                       {"measure", options.measure}, {"geodesics", options.backend},
+  out["source"] = {{"file", options.source_path},
+                   {"vertices", source.mesh.vertex_count()},
+                   {"components", source.report.components},
+                   {"samples", source_shape.samples.size()}};
+  out["target"] = {{"file", options.target_path},
+                   {"vertices", target.mesh.vertex_count()},
+                   {"components", target.report.components},
+                   {"samples", target_shape.samples.size()}};
+  out["parameters"] = {{"M", options.m},
+                       {"N", options.n},
+                       {"K", options.k},
+                       {"measure", options.measure},
+                       {"geodesics", options.backend},
                        {"radius_factor", options.radius_factor}};
   nlohmann::json candidates = nlohmann::json::array();
   for (std::size_t c = 0; c < result.candidates.size(); ++c) {
@@ -143,7 +147,8 @@ void add_match_command(CLI::App& app) {
   cmd->add_option("TARGET", options->target_path, "target (complete) mesh")->required();
   cmd->add_option("-M,--source-samples", options->m, "source samples matched (M)")
       ->check(CLI::Range(3, 8));
-  cmd->add_option("-N,--extremities", options->n, "target extremities (N)")->check(CLI::Range(3, 20));
+  cmd->add_option("-N,--extremities", options->n, "target extremities (N)")
+      ->check(CLI::Range(3, 20));
   cmd->add_option("-K,--candidates", options->k, "sparse candidates densified (K)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--measure", options->measure, "search measure: d1 (eq. 1) or d2 (eq. 4)")

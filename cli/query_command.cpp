@@ -22,7 +22,7 @@ struct QueryOptions {
 nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult& result,
                         int rank) {
   using namespace isopart;
-  nlohmann::json j = {{"rank", rank},       {"name", hit.name},   {"label", hit.label},
+  nlohmann::json j = {{"rank", rank},         {"name", hit.name},   {"label", hit.label},
                       {"d_iso1", hit.d_iso1}, {"kappa", hit.kappa}, {"refined", hit.refined}};
   if (hit.refined) {
     const MatchResult& match = hit.match;
@@ -72,8 +72,10 @@ void run(const QueryOptions& options) {
   if (!options.export_dir.empty()) export_hits(options, result);
 
   const QueryTimings& t = result.timings;
-  nlohmann::json timings = {{"preparation", t.preparation}, {"ranking_read", t.ranking_read},
-                            {"ranking_search", t.ranking_search}, {"refinement", t.refinement}};
+  nlohmann::json timings = {{"preparation", t.preparation},
+                            {"ranking_read", t.ranking_read},
+                            {"ranking_search", t.ranking_search},
+                            {"refinement", t.refinement}};
   if (options.json) {
     nlohmann::json out;
     out["query"] = options.scan;
@@ -108,10 +110,11 @@ void run(const QueryOptions& options) {
                hit.refined ? fmt::format("{:.3f}", hit.refine_seconds) : "-"});
   }
   table.print();
-  fmt::print("\nkappa = the query's scale relative to the hit. Timings (s): preparation {:.3f}, "
-             "ranking {:.3f} (read {:.3f}), refinement {:.3f}; {} of {} shapes abandoned early\n",
-             t.preparation, t.ranking_read + t.ranking_search, t.ranking_read, t.refinement,
-             result.ranking_stats.shapes_abandoned, result.ranking_stats.shapes_scanned);
+  fmt::print(
+      "\nkappa = the query's scale relative to the hit. Timings (s): preparation {:.3f}, "
+      "ranking {:.3f} (read {:.3f}), refinement {:.3f}; {} of {} shapes abandoned early\n",
+      t.preparation, t.ranking_read + t.ranking_search, t.ranking_read, t.refinement,
+      result.ranking_stats.shapes_abandoned, result.ranking_stats.shapes_scanned);
 }
 
 }  // namespace
@@ -128,7 +131,8 @@ void add_query_command(CLI::App& app) {
   cmd->add_option("--max-score", options->max_score, "only hits with D_iso at most this");
   cmd->add_option("-M,--source-samples", options->m, "query samples matched (M)")
       ->check(CLI::Range(3, 8));
-  cmd->add_option("-N,--extremities", options->n, "stored extremities (N)")->check(CLI::Range(3, 16));
+  cmd->add_option("-N,--extremities", options->n, "stored extremities (N)")
+      ->check(CLI::Range(3, 16));
   cmd->add_option("-K,--candidates", options->k, "sparse candidates densified per hit (K)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--measure", options->measure, "ranking measure: d1 (eq. 1) or d2 (eq. 4)")

@@ -28,7 +28,8 @@ void print_table(const isopart::synth::Manifest& manifest) {
   isopart_cli::Table table({"name", "label", "kind", "vertices", "scale", "area", "source", "cut"});
   for (const auto& e : manifest.shapes) {
     const bool partial = e.kind == "partial";
-    table.add({e.name, e.label, e.kind, std::to_string(e.vertex_count), fmt::format("{:.3f}", e.scale),
+    table.add({e.name, e.label, e.kind, std::to_string(e.vertex_count),
+               fmt::format("{:.3f}", e.scale),
                partial ? fmt::format("{:.3f}", e.area_fraction) : "1",
                partial ? e.source + (e.source_stored ? "" : " (not stored)") : "",
                partial ? e.cut + (e.holes ? fmt::format(", {} hole(s)", e.holes) : "") +
@@ -81,8 +82,8 @@ void add_synth_command(CLI::App& app) {
   auto* classes = command->add_option("--classes", synth.classes, class_help + "; default all")
                       ->delimiter(',')
                       ->check(CLI::IsMember(isopart::synth::creature_class_names()));
-  auto* poses =
-      command->add_option("--poses", synth.poses, "Complete shapes (poses) per class")->capture_default_str();
+  auto* poses = command->add_option("--poses", synth.poses, "Complete shapes (poses) per class")
+                    ->capture_default_str();
   auto* partials = command->add_option("--partials", synth.partials, "Partial scans per class")
                        ->capture_default_str();
   auto* seed = command->add_option("--seed", synth.seed, "Seed; same seed, same bytes")
@@ -105,8 +106,9 @@ void add_synth_command(CLI::App& app) {
           ->capture_default_str(),
       command->add_option("--hole-probability", p.hole_probability, "Chance of 1-2 holes")
           ->capture_default_str(),
-      command->add_option("--remesh-probability", p.remesh_probability,
-                          "Chance a partial is remeshed (new connectivity)")
+      command
+          ->add_option("--remesh-probability", p.remesh_probability,
+                       "Chance a partial is remeshed (new connectivity)")
           ->capture_default_str(),
       command->add_option("--min-scale", p.min_scale, "Least scale factor of a partial")
           ->capture_default_str(),

@@ -97,8 +97,9 @@ class BranchAndBound {
   void assign_ratios(int t) {
     const int s = static_cast<int>(target_of_.size());
     for (int x = 0; x < s; ++x)
-      ratios_(s, x) = ratios_(x, s) = geodesic_ratio(
-          p_.source_geodesics(s, x) / source_max_, p_.target_geodesics(t, target_of_[x]) / target_max_);
+      ratios_(s, x) = ratios_(x, s) =
+          geodesic_ratio(p_.source_geodesics(s, x) / source_max_,
+                         p_.target_geodesics(t, target_of_[x]) / target_max_);
   }
 
   // Sum of the new terms that assigning target t to source sample `depth` adds.

@@ -10,7 +10,7 @@
 namespace isopart {
 
 enum class DistortionMeasure { scale_invariant, normalized_geodesic };  // d1, d2
-DistortionMeasure parse_distortion_measure(const std::string& name);  // "d1" | "d2"
+DistortionMeasure parse_distortion_measure(const std::string& name);    // "d1" | "d2"
 std::string to_string(DistortionMeasure measure);
 
 // eq. 3: rho = max(g_s / g_t, g_t / g_s).

@@ -9,11 +9,11 @@
 namespace isopart {
 
 struct SampleSequence {
-  std::vector<int> vertices;           // internal vertex ids, in insertion order
-  std::vector<double> insertion_radii; // distance to the earlier samples when chosen;
-                                       // [0] is the first sample's eccentricity
-  Eigen::MatrixXd geodesics;           // U x U, symmetric, zero diagonal
-  double max_geodesic = 0;             // largest distance seen in any computed field
+  std::vector<int> vertices;            // internal vertex ids, in insertion order
+  std::vector<double> insertion_radii;  // distance to the earlier samples when chosen;
+                                        // [0] is the first sample's eccentricity
+  Eigen::MatrixXd geodesics;            // U x U, symmetric, zero diagonal
+  double max_geodesic = 0;              // largest distance seen in any computed field
 
   int size() const { return static_cast<int>(vertices.size()); }
   // Length of the prefix whose insertion radius is >= r (the r-separated, r-covering
@@ -22,10 +22,10 @@ struct SampleSequence {
 };
 
 struct SamplingParams {
-  int base_vertices = 32;   // sources for the integral geodesic estimate (Hilaga et al.)
-  int max_samples = 400;    // hard cap on U
-  int min_samples = 10;     // never stop before this many (the extremities)
-  double stop_radius = 0;   // stop once the next insertion radius falls below this
+  int base_vertices = 32;  // sources for the integral geodesic estimate (Hilaga et al.)
+  int max_samples = 400;   // hard cap on U
+  int min_samples = 10;    // never stop before this many (the extremities)
+  double stop_radius = 0;  // stop once the next insertion radius falls below this
 };
 
 // Vertex maximising the integral geodesic function, approximated by summing distance

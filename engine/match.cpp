@@ -8,13 +8,10 @@
 #include "dense_matching.hpp"
 #include "mirror_symmetry.hpp"
 #include "orientation.hpp"
+#include "stopwatch.hpp"
 
 namespace isopart {
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 int max_target_sample(const SampleCorrespondence& pairs) {
   int largest = -1;
@@ -89,7 +86,8 @@ MatchResult match_shapes(const ShapeDescriptor& source, const ShapeDescriptor& t
       SampleCorrespondence composed = sample_pairs(result.candidates[result.chosen]);
       bool defined = !mirror.mirror_of.empty();
       for (auto& [s, t] : composed) {
-        defined = defined && t < static_cast<int>(mirror.mirror_of.size()) && mirror.mirror_of[t] >= 0;
+        defined =
+            defined && t < static_cast<int>(mirror.mirror_of.size()) && mirror.mirror_of[t] >= 0;
         if (defined) t = mirror.mirror_of[t];
       }
       if (defined) {
@@ -97,8 +95,9 @@ MatchResult match_shapes(const ShapeDescriptor& source, const ShapeDescriptor& t
         const int extent = densify(composed);
         SparseMap map;
         for (const auto& pair : composed) map.target_of.push_back(pair.second);
-        map.distortion = distortion(params.measure, problem.source_geodesics,
-                                    target.samples.geodesics.topLeftCorner(extent, extent), composed);
+        map.distortion =
+            distortion(params.measure, problem.source_geodesics,
+                       target.samples.geodesics.topLeftCorner(extent, extent), composed);
         result.candidates.push_back(std::move(map));
       }
     }

@@ -11,9 +11,9 @@
 namespace isopart {
 
 struct MatchParams {
-  int source_samples = 5;     // M: first M samples of the source (query) sequence
+  int source_samples = 5;       // M: first M samples of the source (query) sequence
   int target_extremities = 10;  // N: first N samples of the target sequence
-  int candidates = 5;         // K best sparse maps kept and densified
+  int candidates = 5;           // K best sparse maps kept and densified
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
   double dense_radius_factor = 0.17;  // r = factor * sqrt(A_target / pi)
   // Choose among candidates by surface orientation first (orientation.hpp), and add the

@@ -26,7 +26,8 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 
 std::string lowercase_extension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
@@ -127,8 +128,7 @@ LoadedMesh load_mesh(const std::string& path) {
   const std::size_t points_before_orient = points.size();
   PMP::orient_polygon_soup(points, polygons);
   report.split_vertices = static_cast<int>(points.size() - points_before_orient);
-  if (!PMP::is_polygon_soup_a_polygon_mesh(polygons))
-    fail(path, "non-manifold beyond repair");
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) fail(path, "non-manifold beyond repair");
 
   polygons = largest_component(polygons, points.size(), report.components);
 

@@ -19,11 +19,11 @@ struct MeshError : std::runtime_error {
 struct LoadReport {
   int file_vertices = 0;
   int file_faces = 0;
-  int components = 0;            // connected components after repair
-  int dropped_vertices = 0;      // not in the kept component, unreferenced or merged
-  int dropped_faces = 0;         // degenerate, duplicate, or outside the kept component
-  int split_vertices = 0;        // copies made to resolve non-manifold vertices
-  int triangulated_polygons = 0; // faces with more than three corners, fanned
+  int components = 0;               // connected components after repair
+  int dropped_vertices = 0;         // not in the kept component, unreferenced or merged
+  int dropped_faces = 0;            // degenerate, duplicate, or outside the kept component
+  int split_vertices = 0;           // copies made to resolve non-manifold vertices
+  int triangulated_polygons = 0;    // faces with more than three corners, fanned
   bool reoriented_outward = false;  // all faces flipped so that normals point outward
 };
 

@@ -30,9 +30,8 @@ double orientation_consistency(const ShapeDescriptor& source, const ShapeDescrip
   for (int i = 0; i < n; ++i) {
     const auto [si, ti] = pairs[i];
     std::iota(order.begin(), order.end(), 0);
-    std::partial_sort(order.begin(), order.begin() + k + 1, order.end(), [&](int a, int b) {
-      return g(si, pairs[a].first) < g(si, pairs[b].first);
-    });
+    std::partial_sort(order.begin(), order.begin() + k + 1, order.end(),
+                      [&](int a, int b) { return g(si, pairs[a].first) < g(si, pairs[b].first); });
     // order[0] is i itself (distance 0); its k nearest mapped neighbours follow.
     for (int a = 1; a <= k; ++a)
       for (int b = a + 1; b <= k; ++b) {

@@ -17,7 +17,6 @@ namespace isopart {
 // pairs: near +1 for an orientation-preserving map, near -1 for a mirrored one, 0 when
 // undecided (fewer than three correspondences). Pairs are (source sample, target sample).
 double orientation_consistency(const ShapeDescriptor& source, const ShapeDescriptor& target,
-                               const std::vector<std::pair<int, int>>& pairs,
-                               int neighbours = 4);
+                               const std::vector<std::pair<int, int>>& pairs, int neighbours = 4);
 
 }  // namespace isopart

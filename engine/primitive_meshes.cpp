@@ -47,9 +47,18 @@ Mesh midpoint_subdivision(const Mesh& mesh) {
 Mesh icosphere(int subdivisions) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   Mesh mesh;
-  for (const auto& p : std::vector<Eigen::Vector3d>{
-           {-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-           {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}})
+  for (const auto& p : std::vector<Eigen::Vector3d>{{-1, t, 0},
+                                                    {1, t, 0},
+                                                    {-1, -t, 0},
+                                                    {1, -t, 0},
+                                                    {0, -1, t},
+                                                    {0, 1, t},
+                                                    {0, -1, -t},
+                                                    {0, 1, -t},
+                                                    {t, 0, -1},
+                                                    {t, 0, 1},
+                                                    {-t, 0, -1},
+                                                    {-t, 0, 1}})
     mesh.positions.push_back(p.normalized());
   mesh.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                     {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
@@ -101,7 +110,8 @@ Mesh permuted_vertices(const Mesh& mesh, const std::vector<int>& order) {
   for (int i = 0; i < static_cast<int>(order.size()); ++i) {
     new_of_old[order[i]] = i;
     result.positions.push_back(mesh.positions[order[i]]);
-    if (!mesh.file_vertex_ids.empty()) result.file_vertex_ids.push_back(mesh.file_vertex_ids[order[i]]);
+    if (!mesh.file_vertex_ids.empty())
+      result.file_vertex_ids.push_back(mesh.file_vertex_ids[order[i]]);
   }
   for (const auto& t : mesh.triangles)
     result.triangles.push_back({new_of_old[t[0]], new_of_old[t[1]], new_of_old[t[2]]});

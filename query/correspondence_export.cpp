@@ -16,7 +16,8 @@ std::vector<std::array<unsigned char, 3>> correspondence_palette(int count) {
     const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
     const double rgb[6][3] = {{v, t, p}, {q, v, p}, {p, v, t}, {p, q, v}, {t, p, v}, {v, p, q}};
     const auto& c = rgb[static_cast<int>(hue) % 6];
-    colors.push_back({static_cast<unsigned char>(255 * c[0]), static_cast<unsigned char>(255 * c[1]),
+    colors.push_back({static_cast<unsigned char>(255 * c[0]),
+                      static_cast<unsigned char>(255 * c[1]),
                       static_cast<unsigned char>(255 * c[2])});
   }
   return colors;
@@ -36,9 +37,9 @@ std::vector<std::array<unsigned char, 3>> color_by_nearest_sample(
   return colors;
 }
 
-void export_correspondence(const std::string& directory, const std::string& stem,
-                           const Mesh& query, const ShapeDescriptor& query_shape,
-                           const Mesh& target, const ShapeDescriptor& target_shape,
+void export_correspondence(const std::string& directory, const std::string& stem, const Mesh& query,
+                           const ShapeDescriptor& query_shape, const Mesh& target,
+                           const ShapeDescriptor& target_shape,
                            const std::vector<std::pair<int, int>>& pairs, double kappa) {
   std::filesystem::create_directories(directory);
   std::vector<Eigen::Vector3d> on_query, on_target;

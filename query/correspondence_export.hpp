@@ -21,9 +21,9 @@ std::vector<std::array<unsigned char, 3>> color_by_nearest_sample(
     const Mesh& mesh, const std::vector<Eigen::Vector3d>& sample_positions, double reach);
 
 // Writes DIR/STEM_query.ply and DIR/STEM_target.ply for pairs (query sample, target sample).
-void export_correspondence(const std::string& directory, const std::string& stem,
-                           const Mesh& query, const ShapeDescriptor& query_shape,
-                           const Mesh& target, const ShapeDescriptor& target_shape,
+void export_correspondence(const std::string& directory, const std::string& stem, const Mesh& query,
+                           const ShapeDescriptor& query_shape, const Mesh& target,
+                           const ShapeDescriptor& target_shape,
                            const std::vector<std::pair<int, int>>& pairs, double kappa);
 
 }  // namespace isopart

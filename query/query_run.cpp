@@ -4,14 +4,9 @@
 #include <chrono>
 #include <stdexcept>
 
+#include "stopwatch.hpp"
+
 namespace isopart {
-namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-}  // namespace
 
 DescriptorParams indexing_params(Store& store) {
   const StoreStats stats = store.stats();

@@ -17,7 +17,7 @@ namespace isopart {
 struct QueryParams {
   MatchParams match;  // M, N, K, measure, dense radius factor
   int top = 10;
-  int refine = 5;     // R
+  int refine = 5;                    // R
   std::optional<std::string> label;  // only shapes with this label
   double max_score = std::numeric_limits<double>::infinity();
   int threads = 1;
@@ -28,9 +28,9 @@ struct QueryHit {
   std::string name;
   std::string label;
   std::string source_path;
-  double d_iso1 = 0;          // ranking score (the search measure's value)
-  SparseMap best;             // the ranking's best map (query sample -> stored sample)
-  double kappa = 0;           // eq. 6 on `best`, or on the refined choice
+  double d_iso1 = 0;  // ranking score (the search measure's value)
+  SparseMap best;     // the ranking's best map (query sample -> stored sample)
+  double kappa = 0;   // eq. 6 on `best`, or on the refined choice
   // Filled for refined hits.
   bool refined = false;
   MatchResult match;
@@ -39,8 +39,8 @@ struct QueryHit {
 };
 
 struct QueryTimings {
-  double preparation = 0;  // load + sample the scan
-  double ranking_read = 0; // extremity blocks from the database
+  double preparation = 0;   // load + sample the scan
+  double ranking_read = 0;  // extremity blocks from the database
   double ranking_search = 0;
   double refinement = 0;
 };

@@ -17,15 +17,15 @@ namespace isopart {
 struct RankingParams {
   int extremities = 10;  // N (at most what each shape stores)
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
-  int top = 10;          // hits wanted
+  int top = 10;  // hits wanted
   double max_score = std::numeric_limits<double>::infinity();
   int threads = 1;
   bool exhaustive = false;  // brute force every map of every shape, no shared bound
 };
 
 struct RankedShape {
-  int block = 0;         // index into the blocks given
-  SparseMap best;        // the shape's least distorted map
+  int block = 0;   // index into the blocks given
+  SparseMap best;  // the shape's least distorted map
 };
 
 struct RankingStats {

@@ -1,6 +1,6 @@
 // Rectangular assignment against exhaustive enumeration.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <numeric>
 #include <random>
 

@@ -34,8 +34,7 @@ TEST_CASE("geodesic ratio is symmetric and at least one", "[distortion]") {
   CHECK(std::isfinite(geodesic_ratio(0, 1)));
 }
 
-TEST_CASE("D_iso^(1) is zero against a uniformly scaled copy and scale invariant",
-          "[distortion]") {
+TEST_CASE("D_iso^(1) is zero against a uniformly scaled copy and scale invariant", "[distortion]") {
   std::mt19937 rng(7);
   const Eigen::MatrixXd g = random_distances(8, rng);
   const IndexPairs identity = identity_map(8);
@@ -62,8 +61,7 @@ TEST_CASE("D_iso^(1) equals a hand computation on four points", "[distortion]") 
   CHECK(scale_invariant_distortion(s, t, identity_map(4)) == Approx(1.0 / 3.0));
 }
 
-TEST_CASE("D_iso^(2) equals a hand computation and normalises by the set maximum",
-          "[distortion]") {
+TEST_CASE("D_iso^(2) equals a hand computation and normalises by the set maximum", "[distortion]") {
   Eigen::MatrixXd s(3, 3), t(3, 3);
   s << 0, 1, 2, 1, 0, 1, 2, 1, 0;
   t = 10 * s;  // normalised geodesics coincide
@@ -85,7 +83,6 @@ TEST_CASE("dense distortion is zero for an isometry at the right kappa only", "[
   std::mt19937 rng(5);
   const Eigen::MatrixXd g = random_distances(20, rng);
   const double target_max = g.maxCoeff();
-  CHECK(dense_distortion(2.5 * g, g, identity_map(20), 2.5, target_max) ==
-        Approx(0).margin(1e-12));
+  CHECK(dense_distortion(2.5 * g, g, identity_map(20), 2.5, target_max) == Approx(0).margin(1e-12));
   CHECK(dense_distortion(2.5 * g, g, identity_map(20), 2.0, target_max) > 0.01);
 }

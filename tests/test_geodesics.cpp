@@ -40,7 +40,9 @@ ErrorSummary compare(const Mesh& mesh, GeodesicBackend backend, int source, Trut
 double great_circle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   return std::acos(std::clamp(a.dot(b), -1.0, 1.0));
 }
-double straight_line(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).norm(); }
+double straight_line(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return (a - b).norm();
+}
 
 }  // namespace
 
@@ -74,7 +76,7 @@ TEST_CASE("both backends match straight lines on a flat disc", "[geodesics]") {
       CHECK(e.max_relative < 0.05);
     } else {
       CHECK(e.min_signed_relative >= -1e-12);  // an edge path is never shorter than a line
-      CHECK(e.mean_relative < 0.12);  // measured: mean 7.9%, max 12%
+      CHECK(e.mean_relative < 0.12);           // measured: mean 7.9%, max 12%
     }
   }
 }

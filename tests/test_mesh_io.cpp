@@ -76,7 +76,8 @@ TEST_CASE("the largest component is kept and file numbers survive", "[mesh_io]")
   double volume = 0;
   for (const auto& t : loaded.mesh.triangles)
     volume += loaded.mesh.positions[t[0]].dot(
-                  loaded.mesh.positions[t[1]].cross(loaded.mesh.positions[t[2]])) / 6.0;
+                  loaded.mesh.positions[t[1]].cross(loaded.mesh.positions[t[2]])) /
+              6.0;
   CHECK(std::abs(volume) == Approx(1.0 / 6.0));
 }
 
@@ -105,7 +106,8 @@ TEST_CASE("bad input gives one line naming the file and the problem", "[mesh_io]
   const std::string text = write_text("notes.txt", "hello");
   CHECK_THAT(error_of(text), Catch::Contains("notes.txt") && Catch::Contains("unsupported"));
   CHECK_THAT(error_of((scratch_dir() / "missing.off").string()), Catch::Contains("no such file"));
-  const std::string flat = write_text("degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n");
+  const std::string flat =
+      write_text("degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n");
   CHECK_THAT(error_of(flat), Catch::Contains("degenerate"));
   for (const std::string& path : {empty, garbage, text, flat})
     CHECK(error_of(path).find('\n') == std::string::npos);

@@ -26,7 +26,8 @@ struct Shape {
 
 // Dense map made from the truth: each source sample to the target sample nearest (in
 // space) to its true image, or to the mirror of its true image.
-std::vector<std::pair<int, int>> truth_map(const Shape& source, const Shape& target, bool mirrored) {
+std::vector<std::pair<int, int>> truth_map(const Shape& source, const Shape& target,
+                                           bool mirrored) {
   const std::vector<int> internal = internal_vertex_of_file_vertex(target.mesh);
   std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < std::min(60, source.descriptor.samples.size()); ++i) {
@@ -48,7 +49,8 @@ bool is_flip(const MatchResult& result, const Shape& source, const Shape& target
              const GeodesicSolver& solver) {
   const auto pairs = to_file_vertices(result.dense().pairs, source.descriptor, target.descriptor);
   std::vector<int> mirrored(source.ground_truth.size());
-  for (std::size_t v = 0; v < mirrored.size(); ++v) mirrored[v] = source.mirror[source.ground_truth[v]];
+  for (std::size_t v = 0; v < mirrored.size(); ++v)
+    mirrored[v] = source.mirror[source.ground_truth[v]];
   const double g = target.descriptor.samples.max_geodesic;
   return ground_truth_distortion(pairs, mirrored, target.mesh, solver, g) <
          ground_truth_distortion(pairs, source.ground_truth, target.mesh, solver, g);
@@ -118,10 +120,10 @@ TEST_CASE("orientation: true maps preserve, mirrored maps reverse, and flips dro
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const Shape& source = *pairs[p].first;
     const Shape& target = *pairs[p].second;
-    preserving_truth +=
-        orientation_consistency(source.descriptor, target.descriptor, truth_map(source, target, false)) > 0;
-    reversing_mirror +=
-        orientation_consistency(source.descriptor, target.descriptor, truth_map(source, target, true)) < 0;
+    preserving_truth += orientation_consistency(source.descriptor, target.descriptor,
+                                                truth_map(source, target, false)) > 0;
+    reversing_mirror += orientation_consistency(source.descriptor, target.descriptor,
+                                                truth_map(source, target, true)) < 0;
     const auto solver = make_geodesic_solver(target.mesh, GeodesicBackend::heat);
     MatchParams params;
     params.use_orientation = false;
@@ -133,10 +135,10 @@ TEST_CASE("orientation: true maps preserve, mirrored maps reverse, and flips dro
                                     source, target, *solver);
   }
   const int n = static_cast<int>(pairs.size());
-  WARN("pairs " << n << " (" << complete_pairs << " complete); true map preserving " << preserving_truth
-                << ", mirrored map reversing " << reversing_mirror << "; flips paper complete "
-                << flips_paper[0] << " partial " << flips_paper[1] << ", oriented complete "
-                << flips_oriented[0] << " partial " << flips_oriented[1]);
+  WARN("pairs " << n << " (" << complete_pairs << " complete); true map preserving "
+                << preserving_truth << ", mirrored map reversing " << reversing_mirror
+                << "; flips paper complete " << flips_paper[0] << " partial " << flips_paper[1]
+                << ", oriented complete " << flips_oriented[0] << " partial " << flips_oriented[1]);
   CHECK(preserving_truth >= n * 9 / 10);
   CHECK(reversing_mirror >= n * 9 / 10);
   CHECK(flips_oriented[0] + flips_oriented[1] < flips_paper[0] + flips_paper[1]);

@@ -1,7 +1,7 @@
 // The whole pipeline against ground truth: the bunny matched into itself at another
 // scale and vertex order recovers the identity.
-#include <catch2/catch.hpp>
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <random>
 

@@ -33,7 +33,7 @@ TEST_CASE("the bounded ranking equals the exhaustive ranking", "[query]") {
     blocks[b].name = "shape" + std::to_string(b);
     blocks[b].geodesics = random_metric(b % 7 == 0 ? 8 : 10, rng);  // some store fewer
   }
-  blocks[17].geodesics = blocks[3].geodesics;  // a tie, broken by name
+  blocks[17].geodesics = blocks[3].geodesics;                              // a tie, broken by name
   Eigen::MatrixXd query = blocks[42].geodesics.topLeftCorner(5, 5) * 0.3;  // a planted hit
   for (int top : {1, 5, 40})
     for (int threads : {1, 2}) {
@@ -59,8 +59,7 @@ TEST_CASE("the bounded ranking equals the exhaustive ranking", "[query]") {
   for (const auto& hit : rank_shapes(query, blocks, limited)) CHECK(hit.best.distortion <= 0.05);
 }
 
-TEST_CASE("isopart query ranks a synthetic collection like --exhaustive, in full JSON",
-          "[query]") {
+TEST_CASE("isopart query ranks a synthetic collection like --exhaustive, in full JSON", "[query]") {
   TempDir dir;
   synth::SynthOptions options;
   options.classes = {"human", "wolf"};

@@ -203,22 +203,26 @@ TEST_CASE("synth: a cut keeps the requested area fraction as one manifold piece"
   // so the kept area grows continuously.
   const Eigen::Vector3d forward = Eigen::Vector3d::UnitZ();
   const int back = extreme_vertex(-forward), front = extreme_vertex(forward);
-  const CutFamily planes{[&](double t) { return KeepCut{CutPlane{t * forward, forward}}; },
+  const CutFamily planes{[&](double t) {
+                           return KeepCut{CutPlane{t * forward, forward}};
+                         },
                          mesh.positions[back].z(), mesh.positions[front].z()};
   // Balls around the top of the head: the arms may fall off at once when the ball
   // reaches the shoulders, so the fraction can only come within such a jump.
   const int top = extreme_vertex(Eigen::Vector3d::UnitY());
   const int bottom = extreme_vertex(-Eigen::Vector3d::UnitY());
   const Eigen::Vector3d head = mesh.positions[top];
-  const CutFamily balls{[&](double t) { return KeepCut{CutBall{head, -t, false}}; },
+  const CutFamily balls{[&](double t) {
+                          return KeepCut{CutBall{head, -t, false}};
+                        },
                         -box_diagonal(mesh), 0};
   for (const double target : {0.5, 0.7, 0.9}) {
     for (const auto* family : {&planes, &balls}) {
       const int anchor = family == &planes ? back : bottom;
       const FractionCut cut = cut_to_area_fraction(mesh, adjacency, {}, *family, anchor, target);
       const double tolerance = family == &planes ? 0.005 : 0.03;
-      INFO((family == &planes ? "plane" : "ball") << ", target " << target << ", kept "
-                                                  << cut.area_fraction);
+      INFO((family == &planes ? "plane" : "ball")
+           << ", target " << target << ", kept " << cut.area_fraction);
       CHECK(std::abs(cut.area_fraction - target) < tolerance);
       const Submesh piece = extract_submesh(mesh, cut.selected);
       CHECK_NOTHROW(to_surface_mesh(piece.mesh));
@@ -299,7 +303,8 @@ TEST_CASE("synth: collection files, manifest and ground truth agree", "[synth]")
     const Mesh& source = completes[entry.source];
     const std::vector<int> source_vertex = internal_vertex_of_file_vertex(source);
     const LoadedMesh partial = load_mesh(collection.path_of(entry.file).string());
-    const std::vector<int> truth = read_ground_truth(collection.path_of(entry.ground_truth).string());
+    const std::vector<int> truth =
+        read_ground_truth(collection.path_of(entry.ground_truth).string());
     REQUIRE(truth.size() == partial.mesh.positions.size());
     const double tolerance = entry.remeshed ? 1.5 * mean_edge_length(source) : 1e-9;
     for (int v = 0; v < partial.mesh.vertex_count(); ++v) {
@@ -355,6 +360,10 @@ TEST_CASE("collection reader: a TOSCA-style folder becomes a manifest", "[synth]
     CHECK(e.mirror.empty());
     CHECK(fs::exists(collection.path_of(e.file)));
   }
+
+  // Written elsewhere (isopart synth OUTDIR --from-folder DIR), paths stay valid.
+  const Manifest moved = rebased(manifest, dir.path(), dir.path() / "elsewhere");
+  CHECK(moved.shapes[0].file == "../cat0.off");
 
   // The same structure round-trips through manifest.json, and is then what is read.
   write_manifest(manifest, dir.path());
