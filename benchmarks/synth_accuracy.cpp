@@ -32,6 +32,7 @@ struct Options {
   int m = 5, n = 10, k = 5;
   int max_partials = -1;        // -1: all
   int max_complete_pairs = -1;  // -1: all
+  bool paper_rule = false;      // choose by least D^_iso only (no orientation step)
   std::string json_path;
 };
 
@@ -173,6 +174,9 @@ int main(int argc, char** argv) {
   app.add_option("--complete-pairs", options.max_complete_pairs,
                  "At most this many complete pairs (-1: all)")
       ->capture_default_str();
+  app.add_flag("--paper-rule", options.paper_rule,
+               "Choose among the K candidates by least D^_iso only (eq. 7), without the "
+               "engine's orientation step");
   app.add_option("--json", options.json_path, "Also write every match and the summary here");
   CLI11_PARSE(app, argc, argv);
 
@@ -185,6 +189,7 @@ int main(int argc, char** argv) {
   match_params.target_extremities = options.n;
   match_params.candidates = options.k;
   match_params.measure = parse_distortion_measure(options.measure);
+  match_params.use_orientation = !options.paper_rule;
 
   // Load and describe every shape involved once.
   std::vector<const ManifestEntry*> files;
@@ -245,9 +250,10 @@ int main(int argc, char** argv) {
     }
   });
 
-  fmt::print("collection {}: {} matches, geodesics {}, measure {}, M={} N={} K={}\n",
+  fmt::print("collection {}: {} matches, geodesics {}, measure {}, M={} N={} K={}, choice by {}\n",
              options.collection, jobs.size(), options.backend, options.measure, options.m,
-             options.n, options.k);
+             options.n, options.k,
+             options.paper_rule ? "least D^_iso (paper)" : "orientation, then D^_iso (engine)");
   fmt::print("{:<16} {:<16} {:>5} {:>6} | {:>7} {:>7} {:>6} | {:>7} {:>4} | {:>7} {:>4} | {:>5}\n",
              "source", "target", "area", "scale", "kappa", "k_err", "dhat", "D_sp", "flip", "D_dn",
              "flip", "sec");
