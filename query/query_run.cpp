@@ -9,11 +9,9 @@
 namespace isopart {
 
 DescriptorParams indexing_params(Store& store) {
-  const StoreStats stats = store.stats();
-  const ParameterSetCount* most = nullptr;
-  for (const auto& set : stats.parameter_sets)
-    if (!most || set.shapes > most->shapes) most = &set;
-  return most ? most->params : DescriptorParams{};
+  // Sorted most shapes first: no sizes or run logs need reading for a query.
+  const std::vector<ParameterSetCount> sets = store.parameter_sets();
+  return sets.empty() ? DescriptorParams{} : sets.front().params;
 }
 
 QueryResult run_query(Store& store, const std::string& scan_path, const QueryParams& params) {

@@ -409,6 +409,20 @@ void Store::record_run(const IndexRunRecord& run) {
   transaction.commit();
 }
 
+std::vector<ParameterSetCount> Store::parameter_sets() {
+  SqliteStatement sets(impl_->connection,
+                       "SELECT geodesic_backend, base_vertices, max_samples, "
+                       "dense_radius_factor, sampling_margin, algorithm_version, count(*) "
+                       "FROM shapes GROUP BY 1, 2, 3, 4, 5, 6 ORDER BY 7 DESC");
+  std::vector<ParameterSetCount> result;
+  while (sets.step()) {
+    ParameterSetCount& set = result.emplace_back();
+    set.params = read_params(sets, 0, &set.algorithm_version);
+    set.shapes = static_cast<int>(sets.column_integer(6));
+  }
+  return result;
+}
+
 StoreStats Store::stats() {
   SqliteConnection& c = impl_->connection;
   StoreStats stats;
@@ -442,17 +456,7 @@ StoreStats Store::stats() {
     while (labels.step())
       stats.labels.push_back({labels.column_text(0), static_cast<int>(labels.column_integer(1))});
   }
-  {
-    SqliteStatement sets(c,
-                         "SELECT geodesic_backend, base_vertices, max_samples, "
-                         "dense_radius_factor, sampling_margin, algorithm_version, count(*) "
-                         "FROM shapes GROUP BY 1, 2, 3, 4, 5, 6 ORDER BY 7 DESC");
-    while (sets.step()) {
-      ParameterSetCount& set = stats.parameter_sets.emplace_back();
-      set.params = read_params(sets, 0, &set.algorithm_version);
-      set.shapes = static_cast<int>(sets.column_integer(6));
-    }
-  }
+  stats.parameter_sets = parameter_sets();
   if (impl_->schema_version >= 2) {
     SqliteStatement run(c,
                         "SELECT finished_at, indexed, skipped, failed, interrupted, seconds, "

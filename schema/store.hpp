@@ -59,6 +59,8 @@ class Store {
   std::vector<std::string> remove(std::span<const std::string> names);
 
   void record_run(const IndexRunRecord& run);
+  // The descriptor parameter sets in use, most shapes first.
+  std::vector<ParameterSetCount> parameter_sets();
   StoreStats stats();
   // "ok", or SQLite's findings one per line.
   std::string integrity_check();
