@@ -39,3 +39,9 @@ target_link_libraries(isopart_cli_libs INTERFACE isopart_benchmarks)
 # Bounded vs exhaustive search and ranking, in one run (not a test: timings are noisy).
 add_executable(search_benchmark search_benchmark.cpp)
 target_link_libraries(search_benchmark PRIVATE isopart_engine isopart_query isopart_warnings fmt::fmt)
+
+# Micro-benchmarks of the hot paths (search, assignment, geodesics), fast against brute
+# force in one run: scripts/microbench.
+add_executable(micro_benchmarks micro_benchmarks.cpp)
+target_link_libraries(micro_benchmarks PRIVATE isopart_benchmarks isopart_engine isopart_warnings
+  fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)

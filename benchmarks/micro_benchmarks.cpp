@@ -1,0 +1,2 @@
+// micro_benchmarks: placeholder, being written.
+int main() { return 0; }
