@@ -19,6 +19,9 @@ add_library(isopart_benchmarks STATIC
   manifest.cpp
   collection_reader.cpp
   synth_collection.cpp
+  correspondence_evaluation.cpp
+  retrieval_metrics.cpp
+  svg_plot.cpp
 )
 target_include_directories(isopart_benchmarks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_benchmarks

@@ -16,9 +16,10 @@
 #include <optional>
 
 #include "collection_reader.hpp"
-#include "evaluation.hpp"
+#include "correspondence_evaluation.hpp"
 #include "match.hpp"
 #include "mesh_io.hpp"
+#include "stopwatch.hpp"
 
 namespace {
 
@@ -36,59 +37,8 @@ struct Options {
   std::string json_path;
 };
 
-struct Job {
-  const ManifestEntry* source;
-  const ManifestEntry* target;
-  bool partial;
-};
-
-struct Outcome {
-  double d_sparse = NAN, d_sparse_mirrored = NAN, d_dense = NAN, d_dense_mirrored = NAN;
-  double best_candidate_sparse = NAN;  // the least D_grd among the K sparse candidates
-  double kappa = NAN, kappa_true = NAN, dhat_iso = NAN, seconds = 0;
-  int dense_size = 0;
-  bool sparse_flip() const { return d_sparse_mirrored < d_sparse; }
-  bool dense_flip() const { return d_dense_mirrored < d_dense; }
-};
-
-std::vector<Job> plan(const Manifest& manifest, const Options& options) {
-  std::map<std::string, std::vector<const ManifestEntry*>> completes;  // label -> by pose
-  for (const auto& e : manifest.shapes)
-    if (e.kind == "complete") completes[e.label].push_back(&e);
-  for (auto& [label, list] : completes)
-    std::stable_sort(list.begin(), list.end(),
-                     [](const auto* a, const auto* b) { return a->pose < b->pose; });
-  std::vector<Job> jobs;
-  int partials = 0;
-  for (const auto& e : manifest.shapes) {
-    if (e.kind != "partial" || !completes.count(e.label)) continue;
-    if (options.max_partials >= 0 && partials >= options.max_partials) break;
-    const auto& list = completes[e.label];
-    std::size_t target = static_cast<std::size_t>(e.source_pose) % list.size();
-    for (std::size_t i = 0; i < list.size(); ++i)
-      if (list[i]->name == e.source) target = (i + 1) % list.size();  // another pose
-    jobs.push_back({&e, list[target], true});
-    ++partials;
-  }
-  int pairs = 0;
-  for (const auto& [label, list] : completes) {
-    if (list.size() < 2) continue;
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      if (options.max_complete_pairs >= 0 && pairs >= options.max_complete_pairs) break;
-      if (list.size() == 2 && i == 1) break;  // the only pair, once
-      jobs.push_back({list[i], list[(i + 1) % list.size()], false});
-      ++pairs;
-    }
-  }
-  return jobs;
-}
-
-std::vector<int> mirrored(const std::vector<int>& truth, const std::vector<int>& mirror) {
-  std::vector<int> result;
-  for (const int t : truth)
-    result.push_back(t >= 0 && t < static_cast<int>(mirror.size()) ? mirror[t] : -1);
-  return result;
-}
+using bench::CorrespondencePair;
+using bench::MatchEvaluation;
 
 double median(std::vector<double> values) {
   values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }),
@@ -115,24 +65,26 @@ std::string flips_text(int flipped, int measured) {
   return measured ? fmt::format("{}/{}", flipped, measured) : std::string("n/a");
 }
 
-void summarize(const std::string& group, const std::vector<Job>& jobs,
-               const std::vector<Outcome>& outcomes, bool partial, nlohmann::json& summary) {
+void summarize(const std::string& group, const std::vector<CorrespondencePair>& jobs,
+               const std::vector<MatchEvaluation>& outcomes, bool partial,
+               nlohmann::json& summary) {
   std::vector<double> sparse, dense, dense_unflipped, best, kappa_error;
   int sparse_flips = 0, dense_flips = 0, flips_measured = 0, dense_good = 0, count = 0;
   for (std::size_t j = 0; j < jobs.size(); ++j) {
-    if (jobs[j].partial != partial) continue;
-    const Outcome& o = outcomes[j];
+    if ((jobs[j].type == bench::PairType::partial) != partial) continue;
+    const MatchEvaluation& o = outcomes[j];
     ++count;
-    sparse.push_back(o.d_sparse);
-    dense.push_back(o.d_dense);
-    dense_unflipped.push_back(
-        std::isnan(o.d_dense_mirrored) ? o.d_dense : std::min(o.d_dense, o.d_dense_mirrored));
-    best.push_back(o.best_candidate_sparse);
+    sparse.push_back(o.d_grd_sparse);
+    dense.push_back(o.d_grd_dense);
+    dense_unflipped.push_back(std::isnan(o.d_grd_dense_mirrored)
+                                  ? o.d_grd_dense
+                                  : std::min(o.d_grd_dense, o.d_grd_dense_mirrored));
+    best.push_back(o.best_candidate_d_grd_sparse);
     kappa_error.push_back(std::abs(o.kappa / o.kappa_true - 1));
-    flips_measured += !std::isnan(o.d_dense_mirrored);
+    flips_measured += o.flip_known();
     sparse_flips += o.sparse_flip();
     dense_flips += o.dense_flip();
-    dense_good += o.d_dense <= 0.1;
+    dense_good += o.d_grd_dense <= 0.1;
   }
   if (count == 0) return;
   fmt::print(
@@ -181,7 +133,11 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const Collection collection = read_collection(options.collection);
-  const std::vector<Job> jobs = plan(collection.manifest, options);
+  bench::PairPlanOptions plan;
+  plan.max_partials = options.max_partials;
+  plan.max_complete_pairs = options.max_complete_pairs;
+  const std::vector<CorrespondencePair> jobs =
+      bench::plan_correspondence_pairs(collection.manifest, plan);
   DescriptorParams descriptor_params;
   descriptor_params.backend = parse_geodesic_backend(options.backend);
   MatchParams match_params;
@@ -193,7 +149,7 @@ int main(int argc, char** argv) {
 
   // Load and describe every shape involved once.
   std::vector<const ManifestEntry*> files;
-  for (const Job& job : jobs)
+  for (const CorrespondencePair& job : jobs)
     for (const ManifestEntry* e : {job.source, job.target})
       if (std::find(files.begin(), files.end(), e) == files.end()) files.push_back(e);
   std::vector<Mesh> meshes(files.size());
@@ -206,48 +162,21 @@ int main(int argc, char** argv) {
     return static_cast<std::size_t>(std::find(files.begin(), files.end(), e) - files.begin());
   };
 
-  std::vector<Outcome> outcomes(jobs.size());
+  std::vector<MatchEvaluation> outcomes(jobs.size());
+  std::vector<double> match_seconds(jobs.size());
   tbb::parallel_for(std::size_t{0}, jobs.size(), [&](std::size_t j) {
-    const Job& job = jobs[j];
+    const CorrespondencePair& job = jobs[j];
     const std::size_t s = index_of(job.source), t = index_of(job.target);
-    const ShapeDescriptor &source = descriptors[s], &target = descriptors[t];
-    Outcome& o = outcomes[j];
     const auto start = std::chrono::steady_clock::now();
-    const MatchResult result = match_shapes(source, target, match_params);
-    o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    o.kappa = result.kappa();
-    o.kappa_true = job.source->scale / job.target->scale;
-    o.dhat_iso = result.dense().dhat_iso;
-    o.dense_size = static_cast<int>(result.dense().pairs.size());
-
-    std::vector<int> truth;
-    if (job.partial) {
-      truth = read_ground_truth(collection.path_of(job.source->ground_truth).string());
-    } else if (meshes[s].vertex_count() == meshes[t].vertex_count()) {
-      truth.resize(meshes[s].vertex_count());
-      std::iota(truth.begin(), truth.end(), 0);  // same connectivity: same ids
-    } else {
-      return;  // no ground truth
-    }
+    const MatchResult result = match_shapes(descriptors[s], descriptors[t], match_params);
+    const double seconds = seconds_since(start);
     const auto solver = make_geodesic_solver(meshes[t], descriptor_params.backend);
-    const double max_geodesic = target.samples.max_geodesic;
-    auto d_grd = [&](const SampleCorrespondence& pairs, const std::vector<int>& map) {
-      return ground_truth_distortion(to_file_vertices(pairs, source, target), map, meshes[t],
-                                     *solver, max_geodesic);
-    };
-    o.d_sparse = d_grd(sample_pairs(result.sparse()), truth);
-    o.d_dense = d_grd(result.dense().pairs, truth);
-    o.best_candidate_sparse = o.d_sparse;
-    for (const SparseMap& candidate : result.candidates)
-      o.best_candidate_sparse =
-          std::min(o.best_candidate_sparse, d_grd(sample_pairs(candidate), truth));
-    if (!job.target->mirror.empty()) {
-      const std::vector<int> mirror =
-          read_ground_truth(collection.path_of(job.target->mirror).string());
-      const std::vector<int> flipped = mirrored(truth, mirror);
-      o.d_sparse_mirrored = d_grd(sample_pairs(result.sparse()), flipped);
-      o.d_dense_mirrored = d_grd(result.dense().pairs, flipped);
-    }
+    const bench::PairTruth truth = bench::pair_truth(collection, job, meshes[s].vertex_count(),
+                                                     meshes[t].vertex_count());
+    outcomes[j] =
+        bench::evaluate_match(result, descriptors[s], descriptors[t], meshes[t], *solver, truth);
+    outcomes[j].kappa_true = job.source->scale / job.target->scale;
+    match_seconds[j] = seconds;
   });
 
   fmt::print("collection {}: {} matches, geodesics {}, measure {}, M={} N={} K={}, choice by {}\n",
@@ -259,8 +188,8 @@ int main(int argc, char** argv) {
              "flip", "sec");
   nlohmann::json rows = nlohmann::json::array();
   for (std::size_t j = 0; j < jobs.size(); ++j) {
-    const Job& job = jobs[j];
-    const Outcome& o = outcomes[j];
+    const CorrespondencePair& job = jobs[j];
+    const MatchEvaluation& o = outcomes[j];
     auto flip_text = [](double d, double mirrored_d) {
       return std::isnan(mirrored_d) ? std::string("?")
              : mirrored_d < d       ? std::string("yes")
@@ -270,12 +199,12 @@ int main(int argc, char** argv) {
         "{:<16} {:<16} {:>5.2f} {:>6.3f} | {:>7.4f} {:>7.4f} {:>6.4f} | {:>7.4f} {:>4} | {:>7.4f} "
         "{:>4} | {:>5.2f}\n",
         job.source->name, job.target->name, job.source->area_fraction, job.source->scale, o.kappa,
-        std::abs(o.kappa / o.kappa_true - 1), o.dhat_iso, o.d_sparse,
-        flip_text(o.d_sparse, o.d_sparse_mirrored), o.d_dense,
-        flip_text(o.d_dense, o.d_dense_mirrored), o.seconds);
+        std::abs(o.kappa / o.kappa_true - 1), o.dhat_iso, o.d_grd_sparse,
+        flip_text(o.d_grd_sparse, o.d_grd_sparse_mirrored), o.d_grd_dense,
+        flip_text(o.d_grd_dense, o.d_grd_dense_mirrored), match_seconds[j]);
     rows.push_back({{"source", job.source->name},
                     {"target", job.target->name},
-                    {"partial", job.partial},
+                    {"partial", job.type == bench::PairType::partial},
                     {"area_fraction", job.source->area_fraction},
                     {"scale", job.source->scale},
                     {"remeshed", job.source->remeshed},
@@ -284,12 +213,12 @@ int main(int argc, char** argv) {
                     {"kappa_true", o.kappa_true},
                     {"dhat_iso", o.dhat_iso},
                     {"dense_size", o.dense_size},
-                    {"d_grd_sparse", o.d_sparse},
-                    {"d_grd_sparse_mirrored", o.d_sparse_mirrored},
-                    {"d_grd_dense", o.d_dense},
-                    {"d_grd_dense_mirrored", o.d_dense_mirrored},
-                    {"best_candidate_d_grd_sparse", o.best_candidate_sparse},
-                    {"seconds", o.seconds}});
+                    {"d_grd_sparse", o.d_grd_sparse},
+                    {"d_grd_sparse_mirrored", o.d_grd_sparse_mirrored},
+                    {"d_grd_dense", o.d_grd_dense},
+                    {"d_grd_dense_mirrored", o.d_grd_dense_mirrored},
+                    {"best_candidate_d_grd_sparse", o.best_candidate_d_grd_sparse},
+                    {"seconds", match_seconds[j]}});
   }
   fmt::print(
       "\n{:<18} {:>3} | {:>6} {:>6} {:>6} | {:>6} {:>6} {:>6} {:>6} | {:>6} | {:>6} | {:>6}\n",

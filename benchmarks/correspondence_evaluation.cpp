@@ -1,0 +1,115 @@
+#include "correspondence_evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include "evaluation.hpp"
+
+namespace isopart::bench {
+
+using synth::ManifestEntry;
+
+std::string to_string(PairType type) {
+  switch (type) {
+    case PairType::partial: return "partial";
+    case PairType::complete: return "complete";
+    case PairType::hybrid: return "hybrid";
+  }
+  return "?";
+}
+
+std::vector<CorrespondencePair> plan_correspondence_pairs(const synth::Manifest& manifest,
+                                                          const PairPlanOptions& options) {
+  std::map<std::string, std::vector<const ManifestEntry*>> completes;  // label -> by pose
+  for (const auto& e : manifest.shapes)
+    if (e.kind == "complete") completes[e.label].push_back(&e);
+  for (auto& [label, list] : completes)
+    std::stable_sort(list.begin(), list.end(),
+                     [](const auto* a, const auto* b) { return a->pose < b->pose; });
+  std::vector<CorrespondencePair> pairs;
+  int partials = 0;
+  for (const auto& e : manifest.shapes) {
+    if (e.kind != "partial" || !completes.count(e.label)) continue;
+    if (options.max_partials >= 0 && partials >= options.max_partials) break;
+    const auto& list = completes[e.label];
+    std::size_t target = static_cast<std::size_t>(e.source_pose) % list.size();
+    for (std::size_t i = 0; i < list.size(); ++i)
+      if (list[i]->name == e.source) target = (i + 1) % list.size();  // another pose
+    pairs.push_back({&e, list[target], PairType::partial});
+    ++partials;
+  }
+  int complete_pairs = 0;
+  for (const auto& [label, list] : completes) {
+    if (list.size() < 2) continue;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      if (options.max_complete_pairs >= 0 && complete_pairs >= options.max_complete_pairs) break;
+      if (list.size() == 2 && i == 1) break;  // the only pair, once
+      pairs.push_back({list[i], list[(i + 1) % list.size()], PairType::complete});
+      ++complete_pairs;
+    }
+  }
+  if (options.hybrids)
+    for (auto a = completes.begin(); a != completes.end(); ++a)
+      for (auto b = std::next(a); b != completes.end(); ++b) {
+        const ManifestEntry* first = a->second.front();
+        const ManifestEntry* second = b->second.front();
+        if (!first->family.empty() && first->family == second->family)
+          pairs.push_back({first, second, PairType::hybrid});
+      }
+  return pairs;
+}
+
+PairTruth pair_truth(const synth::Collection& collection, const CorrespondencePair& pair,
+                     int source_vertex_count, int target_vertex_count) {
+  PairTruth result;
+  if (pair.type == PairType::partial) {
+    result.truth = read_ground_truth(collection.path_of(pair.source->ground_truth).string());
+  } else if (pair.type == PairType::complete && source_vertex_count == target_vertex_count) {
+    result.truth.resize(static_cast<std::size_t>(source_vertex_count));
+    std::iota(result.truth.begin(), result.truth.end(), 0);  // shared connectivity
+  }
+  if (!result.truth.empty() && !pair.target->mirror.empty()) {
+    const std::vector<int> mirror =
+        read_ground_truth(collection.path_of(pair.target->mirror).string());
+    for (const int t : result.truth)
+      result.mirrored.push_back(t >= 0 && t < static_cast<int>(mirror.size()) ? mirror[t] : -1);
+  }
+  return result;
+}
+
+MatchEvaluation evaluate_match(const MatchResult& result, const ShapeDescriptor& source,
+                               const ShapeDescriptor& target, const Mesh& target_mesh,
+                               const GeodesicSolver& target_solver, const PairTruth& truth) {
+  MatchEvaluation e;
+  e.search_distortion = result.sparse().distortion;
+  e.dhat_iso = result.dense().dhat_iso;
+  e.kappa = result.kappa();
+  e.dense_size = static_cast<int>(result.dense().pairs.size());
+  e.seconds_combinatorial = result.seconds_combinatorial;
+  e.seconds_dense = result.seconds_dense;
+  if (truth.truth.empty()) return e;
+  const double max_geodesic = target.samples.max_geodesic;
+  auto d_grd = [&](const SampleCorrespondence& pairs, const std::vector<int>& map) {
+    return ground_truth_distortion(to_file_vertices(pairs, source, target), map, target_mesh,
+                                   target_solver, max_geodesic);
+  };
+  e.d_grd_sparse = d_grd(sample_pairs(result.sparse()), truth.truth);
+  e.dense_errors = ground_truth_errors(to_file_vertices(result.dense().pairs, source, target),
+                                       truth.truth, target_mesh, target_solver, max_geodesic);
+  if (!e.dense_errors.empty())
+    e.d_grd_dense = std::accumulate(e.dense_errors.begin(), e.dense_errors.end(), 0.0) /
+                    static_cast<double>(e.dense_errors.size());
+  e.best_candidate_d_grd_sparse = e.d_grd_sparse;
+  for (const SparseMap& candidate : result.candidates)
+    e.best_candidate_d_grd_sparse =
+        std::min(e.best_candidate_d_grd_sparse, d_grd(sample_pairs(candidate), truth.truth));
+  if (!truth.mirrored.empty()) {
+    e.d_grd_sparse_mirrored = d_grd(sample_pairs(result.sparse()), truth.mirrored);
+    e.d_grd_dense_mirrored = d_grd(result.dense().pairs, truth.mirrored);
+  }
+  return e;
+}
+
+}  // namespace isopart::bench
