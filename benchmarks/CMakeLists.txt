@@ -39,6 +39,14 @@ target_link_libraries(synth_accuracy PRIVATE isopart_benchmarks isopart_warnings
 
 target_link_libraries(isopart_cli_libs INTERFACE isopart_benchmarks)
 
+# isopart bench: index, query and match a labelled collection, write the report folder.
+add_library(isopart_bench STATIC bench_presets.cpp bench_run.cpp bench_report.cpp)
+target_include_directories(isopart_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(isopart_bench
+  PUBLIC isopart_benchmarks isopart_indexer isopart_query nlohmann_json::nlohmann_json
+  PRIVATE fmt::fmt TBB::tbb isopart_warnings)
+target_link_libraries(isopart_cli_libs INTERFACE isopart_bench)
+
 # Bounded vs exhaustive search and ranking, in one run (not a test: timings are noisy).
 add_executable(search_benchmark search_benchmark.cpp)
 target_link_libraries(search_benchmark PRIVATE isopart_engine isopart_query isopart_warnings fmt::fmt)

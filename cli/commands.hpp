@@ -14,3 +14,4 @@ void add_store_commands(CLI::App& app);  // info, list, remove (cli/store_comman
 void add_synth_command(CLI::App& app);   // synth (cli/synth_command.cpp)
 void add_query_command(CLI::App& app);   // query (cli/query_command.cpp)
 void add_demo_command(CLI::App& app);    // demo (cli/demo_command.cpp)
+void add_bench_command(CLI::App& app);   // bench (cli/bench_command.cpp)

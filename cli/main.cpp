@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   add_query_command(app);
   add_synth_command(app);
   add_demo_command(app);
+  add_bench_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

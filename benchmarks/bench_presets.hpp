@@ -1,0 +1,24 @@
+// The named benchmark presets of `isopart bench`: which synthetic collection is made
+// (when no collection is given) and at which mesh sizes the speed probes run.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "synth_collection.hpp"
+
+namespace isopart::bench {
+
+struct BenchPreset {
+  std::string name;
+  std::string description;
+  synth::SynthOptions collection;
+  std::vector<int> speed_probe_vertices;  // one synthetic human meshed at each size
+};
+
+// "small" (the default, about a minute: CI's smoke test), "medium", "large". Throws
+// std::invalid_argument for another name.
+BenchPreset bench_preset(const std::string& name);
+std::vector<std::string> bench_preset_names();
+
+}  // namespace isopart::bench

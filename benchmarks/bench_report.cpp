@@ -1,0 +1,513 @@
+#include "bench_report.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <fstream>
+#include <numeric>
+#include <set>
+#include <thread>
+
+#include "svg_plot.hpp"
+
+namespace isopart::bench {
+
+namespace {
+
+// The paper's reference figures (DESIGN.md; 2.53 GHz PC, 2012).
+struct PaperTiming {
+  const char* dataset;
+  int vertices;
+  double feature_selection, combinatorial, dense;
+};
+constexpr PaperTiming paper_timings[] = {{"SHREC'11", 50000, 30, 0.6, 0.4},
+                                         {"SCAPE", 12500, 3.6, 0.3, 0.3}};
+constexpr const char* paper_table1 =
+    "SCAPE complete .026/.058, Dog complete .032/.037, Horse partial .028/.048, Dancing Man "
+    "partial .037/.055 (flipped pairs excluded)";
+
+std::string number(double value, int digits = 3) {
+  return std::isnan(value) ? std::string("n/a") : fmt::format("{:.{}f}", value, digits);
+}
+
+std::string seconds_text(double s) {
+  if (std::isnan(s)) return "n/a";
+  if (s < 1e-3) return fmt::format("{:.1f} µs", s * 1e6);
+  if (s < 1) return fmt::format("{:.2f} ms", s * 1e3);
+  return fmt::format("{:.2f} s", s);
+}
+
+std::string pair_text(double a, double b) { return number(a) + ", " + number(b); }
+
+std::string fraction_text(int part, int whole) {
+  return whole ? fmt::format("{}/{}", part, whole) : std::string("n/a");
+}
+
+// A Markdown table, built row by row.
+struct MarkdownTable {
+  explicit MarkdownTable(std::vector<std::string> columns) : header(std::move(columns)) {}
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+
+  std::string text() const {
+    auto line = [](const std::vector<std::string>& cells) {
+      std::string out = "|";
+      for (const std::string& c : cells) out += " " + c + " |";
+      return out + "\n";
+    };
+    std::string out = line(header);
+    out += line(std::vector<std::string>(header.size(), "---"));
+    for (const auto& row : rows) out += line(row);
+    return out + "\n";
+  }
+};
+
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return NAN;
+  std::sort(values.begin(), values.end());
+  const double position = p * static_cast<double>(values.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, values.size() - 1);
+  return values[below] + (position - below) * (values[above] - values[below]);
+}
+
+double mean(const std::vector<double>& values) {
+  return values.empty() ? NAN
+                        : std::accumulate(values.begin(), values.end(), 0.0) /
+                              static_cast<double>(values.size());
+}
+
+std::string utc_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%d %H:%M UTC", &tm);
+  return text;
+}
+
+nlohmann::json scores_json(const RetrievalScores& s) {
+  return {{"queries", s.queries},
+          {"nearest_neighbour", s.nearest_neighbour},
+          {"first_tier", s.first_tier},
+          {"second_tier", s.second_tier},
+          {"dcg", s.dcg},
+          {"mean_average_precision", s.mean_average_precision},
+          {"recall_levels", s.recall_levels},
+          {"precision", s.precision}};
+}
+
+nlohmann::json evaluation_json(const MatchEvaluation& e) {
+  return {{"search_distortion", e.search_distortion},
+          {"dhat_iso", e.dhat_iso},
+          {"kappa", e.kappa},
+          {"kappa_true", e.kappa_true},
+          {"dense_size", e.dense_size},
+          {"d_grd_sparse", e.d_grd_sparse},
+          {"d_grd_sparse_mirrored", e.d_grd_sparse_mirrored},
+          {"d_grd_dense", e.d_grd_dense},
+          {"d_grd_dense_mirrored", e.d_grd_dense_mirrored},
+          {"best_candidate_d_grd_sparse", e.best_candidate_d_grd_sparse},
+          {"dense_flip", e.flip_known() ? nlohmann::json(e.dense_flip()) : nlohmann::json()},
+          {"seconds_combinatorial", e.seconds_combinatorial},
+          {"seconds_dense", e.seconds_dense}};
+}
+
+nlohmann::json summary_json(const MeasureSummary& s) {
+  return {{"pairs", s.pairs},
+          {"with_truth", s.with_truth},
+          {"flips_known", s.flips_known},
+          {"sparse_flips", s.sparse_flips},
+          {"dense_flips", s.dense_flips},
+          {"dense_within_0_1", s.dense_within_0_1},
+          {"search_distortion", s.search_distortion},
+          {"dhat_iso", s.dhat_iso},
+          {"sparse_d_grd", s.sparse_d_grd},
+          {"dense_d_grd", s.dense_d_grd},
+          {"unflipped", s.unflipped},
+          {"search_distortion_unflipped", s.search_distortion_unflipped},
+          {"dhat_iso_unflipped", s.dhat_iso_unflipped},
+          {"sparse_d_grd_unflipped", s.sparse_d_grd_unflipped},
+          {"dense_d_grd_unflipped", s.dense_d_grd_unflipped},
+          {"kappa_error_median", s.kappa_error_median}};
+}
+
+std::string row_name(const CorrespondenceRow& row) {
+  return fmt::format("{} ({})", row.group, to_string(row.type));
+}
+
+std::string measure_name(DistortionMeasure m) {
+  return m == DistortionMeasure::scale_invariant ? "D_iso^(1)" : "D_iso^(2)";
+}
+
+}  // namespace
+
+nlohmann::json report_json(const BenchResults& r) {
+  nlohmann::json j;
+  j["preset"] = r.preset;
+  j["collection"] = r.collection.string();
+  j["database"] = r.database.string();
+  j["stored_shapes"] = r.stored_shapes;
+  j["partial_queries"] = r.retrieval.queries.size();
+  j["parameters"] = {{"M", r.match.source_samples},
+                     {"N", r.match.target_extremities},
+                     {"K", r.match.candidates},
+                     {"retrieval_measure", to_string(r.match.measure)},
+                     {"orientation_step", r.match.use_orientation},
+                     {"refine", r.refine},
+                     {"threads", r.threads},
+                     {"geodesics", to_string(r.indexing.backend)}};
+  j["total_seconds"] = r.total_seconds;
+  j["failures"] = r.failures;
+
+  nlohmann::json retrieval;
+  retrieval["overall"] = scores_json(r.retrieval.overall);
+  for (const auto& [label, s] : r.retrieval.by_class) retrieval["by_class"][label] = scores_json(s);
+  retrieval["queries"] = nlohmann::json::array();
+  for (const QueryOutcome& q : r.retrieval.queries) {
+    const RankedRelevance rel = q.relevance();
+    retrieval["queries"].push_back({{"name", q.name},
+                                    {"label", q.label},
+                                    {"ranked", q.ranked_names},
+                                    {"relevant_total", q.relevant_total},
+                                    {"average_precision", average_precision(rel)},
+                                    {"nearest_neighbour", nearest_neighbour(rel)},
+                                    {"kappa", q.kappa},
+                                    {"kappa_true", q.kappa_true},
+                                    {"seconds", q.seconds},
+                                    {"timings",
+                                     {{"preparation", q.timings.preparation},
+                                      {"ranking_read", q.timings.ranking_read},
+                                      {"ranking_search", q.timings.ranking_search},
+                                      {"refinement", q.timings.refinement}}}});
+  }
+  j["retrieval"] = retrieval;
+
+  nlohmann::json correspondence;
+  correspondence["rows"] = nlohmann::json::array();
+  for (const CorrespondenceRow& row : r.correspondence.rows)
+    correspondence["rows"].push_back({{"group", row.group},
+                                      {"type", to_string(row.type)},
+                                      {"d1", summary_json(row.d1)},
+                                      {"d2", summary_json(row.d2)}});
+  correspondence["pairs"] = nlohmann::json::array();
+  for (const PairRecord& p : r.correspondence.pairs)
+    correspondence["pairs"].push_back({{"source", p.source},
+                                       {"target", p.target},
+                                       {"label", p.label},
+                                       {"type", to_string(p.type)},
+                                       {"d1", evaluation_json(p.d1)},
+                                       {"d2", evaluation_json(p.d2)}});
+  nlohmann::json curve = {{"thresholds", r.correspondence.error_curve.thresholds},
+                          {"series", nlohmann::json::array()}};
+  for (const auto& s : r.correspondence.error_curve.series)
+    curve["series"].push_back(
+        {{"name", s.name}, {"correspondences", s.correspondences}, {"fraction", s.fraction}});
+  correspondence["error_curve"] = curve;
+  j["correspondence"] = correspondence;
+
+  const SpeedReport& s = r.speed;
+  nlohmann::json speed;
+  speed["indexing"] = {{"shapes_indexed", s.shapes_indexed},
+                       {"shapes_reused", s.shapes_reused},
+                       {"seconds", s.index_seconds},
+                       {"describe_seconds_summed", s.index_describe_seconds},
+                       {"vertices", s.index_vertices},
+                       {"shapes_per_second",
+                        s.index_seconds > 0 ? s.shapes_indexed / s.index_seconds : NAN}};
+  speed["queries"] = {{"count", s.query_seconds.size()},
+                      {"mean_vertices", s.query_mean_vertices},
+                      {"latency_mean", mean(s.query_seconds)},
+                      {"latency_median", percentile(s.query_seconds, 0.5)},
+                      {"latency_p95", percentile(s.query_seconds, 0.95)},
+                      {"stage_means",
+                       {{"preparation", s.query_stage_means.preparation},
+                        {"ranking_read", s.query_stage_means.ranking_read},
+                        {"ranking_search", s.query_stage_means.ranking_search},
+                        {"refinement", s.query_stage_means.refinement}}}};
+  speed["ranking"] = nlohmann::json::array();
+  for (const auto& c : s.ranking)
+    speed["ranking"].push_back({{"top", c.top},
+                                {"bounded_seconds", c.bounded_seconds},
+                                {"exhaustive_seconds", c.exhaustive_seconds},
+                                {"bounded_maps", c.bounded_maps},
+                                {"bounded_partial_maps", c.bounded_partial_maps},
+                                {"exhaustive_maps", c.exhaustive_maps},
+                                {"identical", c.identical}});
+  speed["pairs"] = {{"combinatorial_mean", s.combinatorial_mean},
+                    {"dense_mean", s.dense_mean},
+                    {"dense_size_mean", s.dense_size_mean},
+                    {"mean_vertices", s.pair_mean_vertices}};
+  speed["probes"] = nlohmann::json::array();
+  for (const SpeedProbe& p : s.probes)
+    speed["probes"].push_back({{"vertices", p.vertices},
+                               {"feature_selection", p.feature_selection},
+                               {"combinatorial", p.combinatorial},
+                               {"dense", p.dense},
+                               {"dense_size", p.dense_size}});
+  speed["paper"] = nlohmann::json::array();
+  for (const PaperTiming& p : paper_timings)
+    speed["paper"].push_back({{"dataset", p.dataset},
+                              {"vertices", p.vertices},
+                              {"feature_selection", p.feature_selection},
+                              {"combinatorial", p.combinatorial},
+                              {"dense", p.dense}});
+  j["speed"] = speed;
+  return j;
+}
+
+std::string report_markdown(const BenchResults& r) {
+  std::string md = "# isopart benchmark report\n\n";
+  std::set<std::string> classes;
+  for (const auto& e : r.manifest.shapes) classes.insert(e.label);
+  md += fmt::format(
+      "{} · collection `{}` · {} stored shapes, {} partial queries, {} classes  \n"
+      "Search M={}, N={}, K={}; retrieval measure {}; top R={} refined; geodesics {}; "
+      "orientation step {}; {} threads (this machine has {}); {:.1f} s in all; {}.\n\n",
+      r.preset.empty() ? std::string("Given collection")
+                       : fmt::format("Preset `{}`", r.preset),
+      r.collection.string(), r.stored_shapes, r.retrieval.queries.size(), classes.size(),
+      r.match.source_samples, r.match.target_extremities, r.match.candidates,
+      measure_name(r.match.measure), r.refine, to_string(r.indexing.backend),
+      r.match.use_orientation ? "on" : "off (the paper's rule)", r.threads,
+      std::thread::hardware_concurrency(), r.total_seconds, utc_now());
+
+  // 1. Retrieval.
+  md += "## 1. Retrieval\n\n";
+  md += "Every partial scan queries the whole store; a stored shape is relevant when it has "
+        "the query's class. Nearest neighbour (P@1), first and second tier, normalised DCG "
+        "and mean average precision, as in the Princeton Shape Benchmark.\n\n";
+  MarkdownTable retrieval({"class", "queries", "P@1", "first tier", "second tier", "DCG", "mAP"});
+  auto scores_row = [](const std::string& name, const RetrievalScores& s) {
+    return std::vector<std::string>{name,
+                                    std::to_string(s.queries),
+                                    number(s.nearest_neighbour),
+                                    number(s.first_tier),
+                                    number(s.second_tier),
+                                    number(s.dcg),
+                                    number(s.mean_average_precision)};
+  };
+  for (const auto& [label, s] : r.retrieval.by_class) retrieval.rows.push_back(scores_row(label, s));
+  retrieval.rows.push_back(scores_row("**all**", r.retrieval.overall));
+  md += retrieval.text();
+  md += "![Precision-recall](precision_recall.svg)\n\n";
+  MarkdownTable queries({"query", "class", "top hit", "first relevant rank", "AP",
+                         "κ top hit / true", "seconds"});
+  for (const QueryOutcome& q : r.retrieval.queries) {
+    const auto first = std::find(q.ranked_labels.begin(), q.ranked_labels.end(), q.label);
+    queries.rows.push_back(
+        {q.name, q.label, q.ranked_names.empty() ? "-" : q.ranked_names.front(),
+         first == q.ranked_labels.end() ? "-" : std::to_string(first - q.ranked_labels.begin() + 1),
+         number(average_precision(q.relevance())),
+         fmt::format("{:.3f} / {:.3f}", q.kappa, q.kappa_true), fmt::format("{:.2f}", q.seconds)});
+  }
+  md += "<details><summary>Per query</summary>\n\n" + queries.text() + "</details>\n\n";
+
+  // 2. Correspondence.
+  md += "## 2. Correspondence (the paper's Table 1)\n\n";
+  md += "Partial pairs: each partial scan to a stored pose of its class other than the one it "
+        "was cut from. Complete pairs: each pose to the next pose of its class. Hybrid pairs: "
+        "classes of one family (no ground truth). Each cell is the search measure's value "
+        "(extremity map) or D̂_iso (dense map, eq. 7), then D_grd (eq. 8, target's maximal "
+        "geodesic = 1). A *flip* is a map the mirrored ground truth fits better.\n\n";
+  auto table1 = [&](bool unflipped) {
+    MarkdownTable t({"pairs", "n (D2 / D1)", "extremity, D2 search: D_iso^(2), D_grd",
+                     "extremity, D1 search: D_iso^(1), D_grd", "dense, D2 search: D̂_iso, D_grd",
+                     "dense, D1 search: D̂_iso, D_grd"});
+    for (const CorrespondenceRow& row : r.correspondence.rows) {
+      const MeasureSummary &d1 = row.d1, &d2 = row.d2;
+      if (unflipped && row.type == PairType::hybrid) continue;
+      auto cell = [&](const MeasureSummary& s, bool dense) {
+        if (unflipped)
+          return dense ? pair_text(s.dhat_iso_unflipped, s.dense_d_grd_unflipped)
+                       : pair_text(s.search_distortion_unflipped, s.sparse_d_grd_unflipped);
+        return dense ? pair_text(s.dhat_iso, s.dense_d_grd)
+                     : pair_text(s.search_distortion, s.sparse_d_grd);
+      };
+      t.rows.push_back({row_name(row),
+                        unflipped ? fmt::format("{} / {}", d2.unflipped, d1.unflipped)
+                                  : fmt::format("{} / {}", d2.pairs, d1.pairs),
+                        cell(d2, false), cell(d1, false), cell(d2, true), cell(d1, true)});
+    }
+    return t.text();
+  };
+  md += "### All pairs, flips included\n\n" + table1(false);
+  md += "### Without flips (the paper's convention: pairs whose dense map is a flip are left "
+        "out)\n\n" +
+        table1(true);
+  md += std::string("Paper, Table 1 (extremity / dense D_grd with D_iso^(1)): ") + paper_table1 +
+        ".\n\n";
+  MarkdownTable flips({"pairs", "sparse flips D2", "dense flips D2", "sparse flips D1",
+                       "dense flips D1", "dense D_grd ≤ 0.1 (D2 / D1)",
+                       "median abs(κ/true − 1) (D2 / D1)"});
+  for (const CorrespondenceRow& row : r.correspondence.rows) {
+    if (row.type == PairType::hybrid) continue;
+    flips.rows.push_back(
+        {row_name(row), fraction_text(row.d2.sparse_flips, row.d2.flips_known),
+         fraction_text(row.d2.dense_flips, row.d2.flips_known),
+         fraction_text(row.d1.sparse_flips, row.d1.flips_known),
+         fraction_text(row.d1.dense_flips, row.d1.flips_known),
+         fmt::format("{} / {}", fraction_text(row.d2.dense_within_0_1, row.d2.with_truth),
+                     fraction_text(row.d1.dense_within_0_1, row.d1.with_truth)),
+         fmt::format("{} / {}", number(row.d2.kappa_error_median, 4),
+                     number(row.d1.kappa_error_median, 4))});
+  }
+  md += "### Flips and scale\n\n" + flips.text();
+
+  // 3. Error curve.
+  md += "## 3. Dense error curve\n\n";
+  md += "Fraction of dense correspondences whose geodesic error (target's maximal geodesic = 1) "
+        "is at most e, pooled over the pairs of a type.\n\n";
+  md += "![Dense error curve](error_curve.svg)\n\n";
+  MarkdownTable curve({"series", "correspondences", "e ≤ 0.05", "e ≤ 0.10", "e ≤ 0.25"});
+  const ErrorCurve& ec = r.correspondence.error_curve;
+  auto at = [&](const ErrorCurve::Series& s, double e) {
+    for (std::size_t i = 0; i < ec.thresholds.size(); ++i)
+      if (std::abs(ec.thresholds[i] - e) < 1e-9) return number(s.fraction[i]);
+    return std::string("n/a");
+  };
+  for (const auto& s : ec.series)
+    curve.rows.push_back(
+        {s.name, std::to_string(s.correspondences), at(s, 0.05), at(s, 0.10), at(s, 0.25)});
+  md += curve.text();
+
+  // 4. Speed.
+  const SpeedReport& s = r.speed;
+  md += "## 4. Speed\n\n";
+  md += "### Stages next to the paper's figures\n\n";
+  MarkdownTable stages({"run", "vertices", "feature selection (one shape)",
+                        "combinatorial (M=5, K candidates)", "dense (samples)"});
+  for (const PaperTiming& p : paper_timings)
+    stages.rows.push_back({fmt::format("paper, {} (2.53 GHz PC, 2012)", p.dataset),
+                           std::to_string(p.vertices), seconds_text(p.feature_selection),
+                           seconds_text(p.combinatorial), seconds_text(p.dense) + " (U=100)"});
+  for (const SpeedProbe& p : s.probes)
+    stages.rows.push_back({"isopart, synthetic human probe", std::to_string(p.vertices),
+                           seconds_text(p.feature_selection), seconds_text(p.combinatorial),
+                           fmt::format("{} (U={})", seconds_text(p.dense), p.dense_size)});
+  const double describe_per_shape =
+      s.shapes_indexed ? s.index_describe_seconds / s.shapes_indexed : NAN;
+  stages.rows.push_back({"isopart, this collection (means)",
+                         fmt::format("{:.0f}", s.pair_mean_vertices),
+                         s.shapes_indexed ? seconds_text(describe_per_shape) : "n/a (reused)",
+                         seconds_text(s.combinatorial_mean),
+                         fmt::format("{} (U={:.0f})", seconds_text(s.dense_mean),
+                                     s.dense_size_mean)});
+  md += stages.text();
+  md += "Combinatorial here is the K-best branch-and-bound of one pair; dense includes one "
+        "dense map per candidate and the orientation step.\n\n";
+
+  md += "### Indexing\n\n";
+  if (s.shapes_indexed == 0) {
+    md += fmt::format(
+        "The index was reused: {} shapes unchanged, none indexed in this run (run with "
+        "`--force-index` to measure indexing).\n\n",
+        s.shapes_reused);
+  } else {
+    MarkdownTable indexing({"shapes indexed", "reused", "wall", "shapes/s", "vertices/s",
+                            "describe per shape (summed over threads)"});
+    indexing.rows.push_back(
+        {std::to_string(s.shapes_indexed), std::to_string(s.shapes_reused),
+         seconds_text(s.index_seconds), fmt::format("{:.2f}", s.shapes_indexed / s.index_seconds),
+         fmt::format("{:.0f}", static_cast<double>(s.index_vertices) / s.index_seconds),
+         seconds_text(describe_per_shape)});
+    md += indexing.text();
+  }
+
+  md += "### Queries\n\n";
+  MarkdownTable latency({"queries", "mean scan vertices", "latency mean", "median", "p95",
+                         "preparation", "ranking read", "ranking search", "refinement"});
+  latency.rows.push_back(
+      {std::to_string(s.query_seconds.size()), fmt::format("{:.0f}", s.query_mean_vertices),
+       seconds_text(mean(s.query_seconds)), seconds_text(percentile(s.query_seconds, 0.5)),
+       seconds_text(percentile(s.query_seconds, 0.95)), seconds_text(s.query_stage_means.preparation),
+       seconds_text(s.query_stage_means.ranking_read),
+       seconds_text(s.query_stage_means.ranking_search),
+       seconds_text(s.query_stage_means.refinement)});
+  md += latency.text();
+  md += fmt::format(
+      "One thread per query; the ranking covers all {} stored shapes and the top {} are "
+      "refined (preparation = loading and sampling the scan; stage columns are means).\n\n",
+      r.stored_shapes, r.refine);
+
+  md += "### Bounded against exhaustive ranking\n\n";
+  MarkdownTable ranking({"top", "complete maps scored, bounded", "exhaustive", "ratio",
+                         "tree nodes visited, bounded", "seconds, bounded", "exhaustive",
+                         "speed-up", "same hits"});
+  for (const auto& c : s.ranking)
+    ranking.rows.push_back(
+        {std::to_string(c.top), std::to_string(c.bounded_maps), std::to_string(c.exhaustive_maps),
+         c.bounded_maps ? fmt::format("{:.1f}×", static_cast<double>(c.exhaustive_maps) /
+                                                     static_cast<double>(c.bounded_maps))
+                        : "n/a",
+         std::to_string(c.bounded_partial_maps), seconds_text(c.bounded_seconds),
+         seconds_text(c.exhaustive_seconds),
+         c.bounded_seconds > 0 ? fmt::format("{:.1f}×", c.exhaustive_seconds / c.bounded_seconds)
+                               : "n/a",
+         c.identical ? "yes" : "**no**"});
+  md += ranking.text();
+  md += fmt::format("Summed over the {} queries, on the same stored extremity blocks.\n\n",
+                    s.query_seconds.size());
+
+  md += "## Left out\n\n";
+  if (r.failures.empty()) md += "Nothing: every shape indexed, every query and pair ran.\n";
+  for (const std::string& f : r.failures) md += "- " + f + "\n";
+  return md;
+}
+
+std::string precision_recall_svg(const BenchResults& r) {
+  LinePlot plot;
+  plot.title = "Precision-recall (interpolated, mean over queries)";
+  plot.x_label = "recall";
+  plot.y_label = "precision";
+  auto series = [](const std::string& name, const RetrievalScores& s, bool dashed) {
+    PlotSeries out{name, {}, dashed};
+    for (std::size_t i = 0; i < s.recall_levels.size(); ++i)
+      out.points.emplace_back(s.recall_levels[i], s.precision[i]);
+    return out;
+  };
+  plot.series.push_back(series("all queries", r.retrieval.overall, false));
+  for (const auto& [label, s] : r.retrieval.by_class) plot.series.push_back(series(label, s, true));
+  return render_svg(plot);
+}
+
+std::string error_curve_svg(const BenchResults& r) {
+  LinePlot plot;
+  plot.title = "Dense correspondences within geodesic error e";
+  plot.x_label = "e (geodesic error / target's maximal geodesic)";
+  plot.y_label = "fraction of correspondences";
+  plot.x_max = 0.25;
+  const ErrorCurve& curve = r.correspondence.error_curve;
+  for (const auto& s : curve.series) {
+    PlotSeries out{s.name, {}, s.name.find("D2") != std::string::npos};
+    for (std::size_t i = 0; i < curve.thresholds.size(); ++i)
+      out.points.emplace_back(curve.thresholds[i], s.fraction[i]);
+    plot.series.push_back(std::move(out));
+  }
+  return render_svg(plot);
+}
+
+std::vector<std::filesystem::path> write_report(const BenchResults& results,
+                                                const std::filesystem::path& folder) {
+  std::filesystem::create_directories(folder);
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"report.md", report_markdown(results)},
+      {"report.json", report_json(results).dump(2) + "\n"},
+      {"precision_recall.svg", precision_recall_svg(results)},
+      {"error_curve.svg", error_curve_svg(results)}};
+  std::vector<std::filesystem::path> written;
+  for (const auto& [name, text] : files) {
+    const std::filesystem::path path = folder / name;
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error(path.string() + ": cannot write");
+    written.push_back(path);
+  }
+  return written;
+}
+
+}  // namespace isopart::bench

@@ -1,0 +1,27 @@
+// The report folder of `isopart bench`: report.md (tables in the form the field
+// publishes: retrieval measures, the paper's Table 1, the dense error curve, stage
+// timings next to the paper's), report.json (every figure and every query and pair), and
+// the SVG plots the Markdown shows.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bench_run.hpp"
+
+namespace isopart::bench {
+
+nlohmann::json report_json(const BenchResults& results);
+std::string report_markdown(const BenchResults& results);
+std::string precision_recall_svg(const BenchResults& results);
+std::string error_curve_svg(const BenchResults& results);
+
+// Writes report.md, report.json, precision_recall.svg and error_curve.svg into the
+// folder (created if needed) and returns their paths. Throws std::runtime_error naming a
+// file that cannot be written.
+std::vector<std::filesystem::path> write_report(const BenchResults& results,
+                                                const std::filesystem::path& folder);
+
+}  // namespace isopart::bench

@@ -1,0 +1,480 @@
+#include "bench_run.hpp"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <numeric>
+#include <set>
+#include <stdexcept>
+
+#include "class_model.hpp"
+#include "creature_catalog.hpp"
+#include "index_run.hpp"
+#include "mesh_io.hpp"
+#include "ranking.hpp"
+#include "stopwatch.hpp"
+#include "store.hpp"
+
+namespace isopart::bench {
+
+using synth::ManifestEntry;
+
+RankedRelevance QueryOutcome::relevance() const {
+  RankedRelevance r;
+  r.relevant_total = relevant_total;
+  for (const std::string& l : ranked_labels) r.relevant.push_back(l == label);
+  return r;
+}
+
+namespace {
+
+void report(const BenchOptions& options, const std::string& stage, int done, int total) {
+  if (options.progress) options.progress(stage, done, total);
+}
+
+double mean_of(const std::vector<double>& values) {
+  double sum = 0;
+  int count = 0;
+  for (const double v : values)
+    if (!std::isnan(v)) {
+      sum += v;
+      ++count;
+    }
+  return count ? sum / count : NAN;
+}
+
+double median_of(std::vector<double> values) {
+  std::erase_if(values, [](double v) { return std::isnan(v); });
+  if (values.empty()) return NAN;
+  std::sort(values.begin(), values.end());
+  const std::size_t h = values.size() / 2;
+  return values.size() % 2 ? values[h] : 0.5 * (values[h - 1] + values[h]);
+}
+
+synth::Collection prepare_collection(const BenchOptions& options, std::string& preset_name) {
+  if (!options.collection.empty()) {
+    preset_name.clear();
+    return synth::read_collection(options.collection);
+  }
+  const BenchPreset preset = bench_preset(options.preset);
+  preset_name = preset.name;
+  const std::filesystem::path folder = options.out / "collection";
+  report(options, "synth " + preset.name, 0, 1);
+  // Deterministic from the seed: regenerated files are byte-identical, so the index of an
+  // earlier run is reused.
+  synth::generate_collection(preset.collection, folder);
+  report(options, "synth " + preset.name, 1, 1);
+  return synth::read_collection(folder);
+}
+
+// Every complete shape of the collection into the store (incremental).
+void index_collection(Store& store, const synth::Collection& collection,
+                      const BenchOptions& options, SpeedReport& speed,
+                      std::vector<std::string>& failures) {
+  std::vector<IndexEntry> entries;
+  for (const ManifestEntry& e : collection.manifest.shapes) {
+    if (e.kind != "complete") continue;
+    IndexEntry entry;
+    entry.path = collection.path_of(e.file).string();
+    entry.absolute_path = std::filesystem::absolute(entry.path).lexically_normal().string();
+    entry.name = e.name;
+    entry.label = e.label;
+    entries.push_back(std::move(entry));
+  }
+  if (entries.empty())
+    throw std::runtime_error(collection.root.string() + ": no complete shapes to index");
+  IndexOptions index_options;
+  index_options.threads = options.threads;
+  index_options.force = options.force_index;
+  IndexCallbacks callbacks;
+  callbacks.on_progress = [&](const IndexProgress& p) {
+    report(options, "index", p.done, p.total);
+  };
+  const IndexSummary summary = index_entries(store, entries, index_options, callbacks);
+  if (summary.failed == summary.total)
+    throw std::runtime_error(store.path() + ": every shape of " + collection.root.string() +
+                             " failed to index (first: " + summary.files.front().error + ")");
+  for (const FileOutcome& file : summary.files)
+    if (file.status == FileStatus::failed) failures.push_back("index " + file.error);
+  speed.shapes_indexed = summary.indexed;
+  speed.shapes_reused = summary.skipped;
+  speed.index_seconds = summary.seconds;
+  speed.index_describe_seconds = summary.stage_totals.describe;
+  speed.index_vertices = summary.vertices_indexed;
+}
+
+RetrievalScores scores_of(const std::vector<QueryOutcome>& queries, const std::string* label) {
+  std::vector<RankedRelevance> rankings;
+  for (const QueryOutcome& q : queries)
+    if (!label || q.label == *label) rankings.push_back(q.relevance());
+  return mean_retrieval_scores(rankings);
+}
+
+// Every partial scan as a query: a full ranking of the store, the top R refined.
+RetrievalReport run_queries(Store& store, const synth::Collection& collection,
+                            const BenchOptions& options,
+                            std::map<std::string, ShapeDescriptor>& query_shapes,
+                            SpeedReport& speed, std::vector<std::string>& failures) {
+  std::map<std::string, int> stored_of_label;
+  for (const ShapeSummary& s : store.list()) ++stored_of_label[s.label];
+  QueryParams params;
+  params.match = options.match;
+  params.top = store.shape_count();
+  params.refine = options.refine;
+  params.threads = 1;  // latency of one query on one core
+
+  std::vector<const ManifestEntry*> partials;
+  for (const ManifestEntry& e : collection.manifest.shapes)
+    if (e.kind == "partial") partials.push_back(&e);
+  if (partials.empty())
+    throw std::runtime_error(collection.root.string() + ": no partial scans to query with");
+
+  // Stored blocks once, for the bounded-vs-exhaustive comparison.
+  std::vector<ExtremityBlock> blocks;
+  store.scan_extremities(options.match.target_extremities,
+                         [&](const ExtremityBlock& b) { blocks.push_back(b); });
+  speed.ranking = {{.top = 10}, {.top = static_cast<int>(blocks.size())}};
+
+  RetrievalReport retrieval;
+  std::vector<double> vertices;
+  for (std::size_t q = 0; q < partials.size(); ++q) {
+    const ManifestEntry& e = *partials[q];
+    const auto start = std::chrono::steady_clock::now();
+    QueryResult result;
+    try {
+      result = run_query(store, collection.path_of(e.file).string(), params);
+    } catch (const std::exception& error) {  // a bad scan is reported, the others go on
+      failures.push_back(std::string("query ") + error.what());
+      report(options, "queries", static_cast<int>(q + 1), static_cast<int>(partials.size()));
+      continue;
+    }
+    QueryOutcome outcome;
+    outcome.seconds = seconds_since(start);
+    outcome.name = e.name;
+    outcome.label = e.label;
+    outcome.relevant_total = stored_of_label[e.label];
+    outcome.timings = result.timings;
+    for (const QueryHit& hit : result.hits) {
+      outcome.ranked_names.push_back(hit.name);
+      outcome.ranked_labels.push_back(hit.label);
+    }
+    if (!result.hits.empty()) outcome.kappa = result.hits.front().kappa;
+    outcome.kappa_true = e.scale;  // completes are stored at scale 1
+    vertices.push_back(result.scan.mesh.vertex_count());
+
+    const int m = options.match.source_samples;
+    const Eigen::MatrixXd query_geodesics = result.scan_shape.samples.geodesics.topLeftCorner(m, m);
+    for (SpeedReport::RankingComparison& c : speed.ranking) {
+      RankingParams ranking;
+      ranking.extremities = options.match.target_extremities;
+      ranking.measure = options.match.measure;
+      ranking.top = c.top;
+      std::vector<RankedShape> hits[2];
+      for (const bool exhaustive : {false, true}) {
+        ranking.exhaustive = exhaustive;
+        RankingStats stats;
+        const auto ranking_start = std::chrono::steady_clock::now();
+        hits[exhaustive] = rank_shapes(query_geodesics, blocks, ranking, &stats);
+        (exhaustive ? c.exhaustive_seconds : c.bounded_seconds) += seconds_since(ranking_start);
+        (exhaustive ? c.exhaustive_maps : c.bounded_maps) += stats.complete_maps_scored;
+        if (!exhaustive) c.bounded_partial_maps += stats.partial_maps_visited;
+      }
+      c.identical = c.identical && hits[0].size() == hits[1].size() &&
+                    std::equal(hits[0].begin(), hits[0].end(), hits[1].begin(),
+                               [](const RankedShape& a, const RankedShape& b) {
+                                 return a.block == b.block &&
+                                        a.best.target_of == b.best.target_of &&
+                                        a.best.distortion == b.best.distortion;
+                               });
+    }
+    query_shapes[e.name] = std::move(result.scan_shape);
+    speed.query_seconds.push_back(outcome.seconds);
+    speed.query_stage_means.preparation += result.timings.preparation;
+    speed.query_stage_means.ranking_read += result.timings.ranking_read;
+    speed.query_stage_means.ranking_search += result.timings.ranking_search;
+    speed.query_stage_means.refinement += result.timings.refinement;
+    retrieval.queries.push_back(std::move(outcome));
+    report(options, "queries", static_cast<int>(q + 1), static_cast<int>(partials.size()));
+  }
+  if (retrieval.queries.empty())
+    throw std::runtime_error(collection.root.string() + ": every partial scan failed as a query (" +
+                             failures.front() + ")");
+  speed.query_mean_vertices = mean_of(vertices);
+  const double n = static_cast<double>(retrieval.queries.size());
+  for (double* stage : {&speed.query_stage_means.preparation, &speed.query_stage_means.ranking_read,
+                        &speed.query_stage_means.ranking_search,
+                        &speed.query_stage_means.refinement})
+    *stage /= n;
+  retrieval.overall = scores_of(retrieval.queries, nullptr);
+  std::set<std::string> labels;
+  for (const QueryOutcome& q : retrieval.queries) labels.insert(q.label);
+  for (const std::string& label : labels)
+    retrieval.by_class[label] = scores_of(retrieval.queries, &label);
+  return retrieval;
+}
+
+// The correspondence pairs, each matched with both search measures; descriptors from
+// the store (completes) and from the queries (partials), target meshes for eq. 8.
+std::vector<PairRecord> run_correspondences(Store& store, const synth::Collection& collection,
+                                            const BenchOptions& options,
+                                            const std::map<std::string, ShapeDescriptor>& queries,
+                                            SpeedReport& speed, std::vector<std::string>& failures) {
+  PairPlanOptions plan;
+  plan.hybrids = true;
+  // Pairs whose shapes are available: stored (complete) or queried (partial).
+  std::set<std::string> available;
+  for (const ShapeSummary& s : store.list()) available.insert(s.name);
+  for (const auto& [name, shape] : queries) available.insert(name);
+  std::vector<CorrespondencePair> pairs;
+  for (const CorrespondencePair& p : plan_correspondence_pairs(collection.manifest, plan)) {
+    const bool source = available.count(p.source->name) > 0;
+    const bool target = available.count(p.target->name) > 0;
+    if (source && target)
+      pairs.push_back(p);
+    else
+      failures.push_back(fmt::format("pair {} -> {}: left out, {} failed above", p.source->name,
+                                     p.target->name, source ? p.target->name : p.source->name));
+  }
+
+  // Every shape involved, loaded once: descriptor, and for targets mesh and solver.
+  struct Involved {
+    const ManifestEntry* entry = nullptr;
+    ShapeDescriptor descriptor;
+    int vertex_count = 0;
+    Mesh mesh;  // targets only
+    std::unique_ptr<GeodesicSolver> solver;
+  };
+  std::map<std::string, Involved> involved;
+  std::set<std::string> targets;
+  for (const CorrespondencePair& p : pairs) {
+    involved[p.source->name].entry = p.source;
+    involved[p.target->name].entry = p.target;
+    targets.insert(p.target->name);
+  }
+  const DescriptorParams indexing = indexing_params(store);
+  for (auto& [name, shape] : involved) {
+    if (const auto q = queries.find(name); q != queries.end()) {
+      shape.descriptor = q->second;
+    } else {
+      std::optional<StoredShape> stored = store.get(name);
+      if (!stored) throw std::runtime_error(store.path() + ": " + name + " is not stored");
+      shape.descriptor = std::move(stored->descriptor);
+    }
+    shape.vertex_count = shape.descriptor.vertex_count;
+  }
+  std::vector<Involved*> target_list;
+  for (const std::string& t : targets) target_list.push_back(&involved[t]);
+  tbb::parallel_for(std::size_t{0}, target_list.size(), [&](std::size_t i) {
+    Involved& t = *target_list[i];
+    t.mesh = load_mesh(collection.path_of(t.entry->file).string()).mesh;
+    t.solver = make_geodesic_solver(t.mesh, indexing.backend);
+  });
+
+  std::vector<PairRecord> records(pairs.size());
+  std::mutex progress_mutex;
+  int done = 0;
+  auto evaluate = [&](std::size_t i) {
+    const CorrespondencePair& p = pairs[i];
+    const Involved& source = involved.at(p.source->name);
+    const Involved& target = involved.at(p.target->name);
+    const PairTruth truth = pair_truth(collection, p, source.vertex_count, target.vertex_count);
+    PairRecord& record = records[i];
+    record.source = p.source->name;
+    record.target = p.target->name;
+    record.label = p.source->label;
+    record.type = p.type;
+    for (const DistortionMeasure measure :
+         {DistortionMeasure::scale_invariant, DistortionMeasure::normalized_geodesic}) {
+      MatchParams params = options.match;
+      params.measure = measure;
+      params.target_extremities =
+          std::min(params.target_extremities, target.descriptor.samples.size());
+      const MatchResult result = match_shapes(source.descriptor, target.descriptor, params);
+      MatchEvaluation e =
+          evaluate_match(result, source.descriptor, target.descriptor, target.mesh,
+                         *target.solver, truth);
+      e.kappa_true = p.source->scale / p.target->scale;
+      (measure == DistortionMeasure::scale_invariant ? record.d1 : record.d2) = std::move(e);
+    }
+    const std::lock_guard lock(progress_mutex);
+    report(options, "correspondences", ++done, static_cast<int>(pairs.size()));
+  };
+  if (options.threads > 1) {
+    tbb::parallel_for(std::size_t{0}, pairs.size(), evaluate);
+  } else {
+    for (std::size_t i = 0; i < pairs.size(); ++i) evaluate(i);
+  }
+
+  std::vector<double> combinatorial, dense, dense_size, vertices;
+  for (const PairRecord& r : records) {
+    combinatorial.push_back(r.d1.seconds_combinatorial);
+    dense.push_back(r.d1.seconds_dense);
+    dense_size.push_back(r.d1.dense_size);
+    vertices.push_back(involved.at(r.target).vertex_count);
+  }
+  speed.combinatorial_mean = mean_of(combinatorial);
+  speed.dense_mean = mean_of(dense);
+  speed.dense_size_mean = mean_of(dense_size);
+  speed.pair_mean_vertices = mean_of(vertices);
+  return records;
+}
+
+// Stage timings at the paper's mesh sizes: a synthetic human meshed at each size, matched
+// against a copy of itself scaled by 0.37.
+std::vector<SpeedProbe> run_speed_probes(const std::vector<int>& sizes, const BenchOptions& options,
+                                         const DescriptorParams& indexing) {
+  std::vector<SpeedProbe> probes;
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    if (sizes[i] <= 0) continue;  // none asked for
+    report(options, fmt::format("speed probe {} vertices", sizes[i]), 0, 1);
+    synth::SymmetricMeshingParams meshing;
+    meshing.target_vertices = sizes[i];
+    const synth::ClassModel model =
+        synth::build_class_model(synth::creature_class("human"), meshing);
+    SpeedProbe probe;
+    probe.vertices = model.rest.vertex_count();
+    auto start = std::chrono::steady_clock::now();
+    const ShapeDescriptor target = describe_shape(model.rest, indexing);
+    probe.feature_selection = seconds_since(start);
+    const ShapeDescriptor source = describe_shape(scaled(model.rest, 0.37), indexing);
+    const MatchResult result = match_shapes(source, target, options.match);
+    probe.combinatorial = result.seconds_combinatorial;
+    probe.dense = result.seconds_dense;
+    probe.dense_size = static_cast<int>(result.dense().pairs.size());
+    probes.push_back(probe);
+    report(options, fmt::format("speed probe {} vertices", sizes[i]), 1, 1);
+  }
+  return probes;
+}
+
+MeasureSummary summarize_measure(const std::vector<const PairRecord*>& records, bool d1) {
+  MeasureSummary s;
+  std::vector<double> search, dhat, sparse, dense, search_u, dhat_u, sparse_u, dense_u, kappa;
+  for (const PairRecord* r : records) {
+    const MatchEvaluation& e = d1 ? r->d1 : r->d2;
+    ++s.pairs;
+    search.push_back(e.search_distortion);
+    dhat.push_back(e.dhat_iso);
+    kappa.push_back(std::abs(e.kappa / e.kappa_true - 1));
+    if (e.has_truth()) {
+      ++s.with_truth;
+      sparse.push_back(e.d_grd_sparse);
+      dense.push_back(e.d_grd_dense);
+      s.dense_within_0_1 += e.d_grd_dense <= 0.1;
+    }
+    if (e.flip_known()) {
+      ++s.flips_known;
+      s.sparse_flips += e.sparse_flip();
+      s.dense_flips += e.dense_flip();
+    }
+    if (e.flip_known() && !e.dense_flip()) {
+      ++s.unflipped;
+      search_u.push_back(e.search_distortion);
+      dhat_u.push_back(e.dhat_iso);
+      sparse_u.push_back(e.d_grd_sparse);
+      dense_u.push_back(e.d_grd_dense);
+    }
+  }
+  s.search_distortion = mean_of(search);
+  s.dhat_iso = mean_of(dhat);
+  s.sparse_d_grd = mean_of(sparse);
+  s.dense_d_grd = mean_of(dense);
+  s.search_distortion_unflipped = mean_of(search_u);
+  s.dhat_iso_unflipped = mean_of(dhat_u);
+  s.sparse_d_grd_unflipped = mean_of(sparse_u);
+  s.dense_d_grd_unflipped = mean_of(dense_u);
+  // kappa is only known for pairs of one class (hybrids have no true relative scale).
+  s.kappa_error_median = median_of(kappa);
+  return s;
+}
+
+}  // namespace
+
+std::vector<CorrespondenceRow> summarize_pairs(const std::vector<PairRecord>& pairs) {
+  std::vector<CorrespondenceRow> rows;
+  for (const PairType type : {PairType::partial, PairType::complete, PairType::hybrid}) {
+    std::map<std::string, std::vector<const PairRecord*>> by_group;
+    std::vector<const PairRecord*> all;
+    for (const PairRecord& r : pairs)
+      if (r.type == type) {
+        by_group[type == PairType::hybrid ? r.source + "-" + r.target : r.label].push_back(&r);
+        all.push_back(&r);
+      }
+    if (all.empty()) continue;
+    for (const auto& [group, records] : by_group)
+      rows.push_back({group, type, summarize_measure(records, true),
+                      summarize_measure(records, false)});
+    if (by_group.size() > 1)
+      rows.push_back({"all", type, summarize_measure(all, true), summarize_measure(all, false)});
+  }
+  return rows;
+}
+
+ErrorCurve dense_error_curve(const std::vector<PairRecord>& pairs) {
+  ErrorCurve curve;
+  for (int i = 0; i <= 25; ++i) curve.thresholds.push_back(i / 100.0);
+  auto add = [&](const std::string& name, PairType type, bool d1, bool without_flips) {
+    std::vector<double> errors;
+    for (const PairRecord& r : pairs) {
+      const MatchEvaluation& e = d1 ? r.d1 : r.d2;
+      if (r.type != type || !e.has_truth()) continue;
+      if (without_flips && (!e.flip_known() || e.dense_flip())) continue;
+      errors.insert(errors.end(), e.dense_errors.begin(), e.dense_errors.end());
+    }
+    if (errors.empty()) return;
+    std::sort(errors.begin(), errors.end());
+    ErrorCurve::Series series{name, static_cast<int>(errors.size()), {}};
+    for (const double e : curve.thresholds) {
+      const auto within = std::upper_bound(errors.begin(), errors.end(), e + 1e-12) - errors.begin();
+      series.fraction.push_back(static_cast<double>(within) / static_cast<double>(errors.size()));
+    }
+    curve.series.push_back(std::move(series));
+  };
+  for (const PairType type : {PairType::partial, PairType::complete}) {
+    const std::string t = to_string(type);
+    add(t + ", D1 search", type, true, false);
+    add(t + ", D1, no flips", type, true, true);
+    add(t + ", D2 search", type, false, false);
+  }
+  return curve;
+}
+
+BenchResults run_bench(const BenchOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  BenchResults results;
+  std::filesystem::create_directories(options.out);
+  const synth::Collection collection = prepare_collection(options, results.preset);
+  results.collection = collection.root;
+  results.manifest = collection.manifest;
+  results.database = options.database.empty() ? options.out / "index.db" : options.database;
+  results.match = options.match;
+  results.refine = options.refine;
+  results.threads = options.threads;
+
+  Store store = Store::open(results.database.string());
+  index_collection(store, collection, options, results.speed, results.failures);
+  results.stored_shapes = store.shape_count();
+  results.indexing = indexing_params(store);
+
+  std::map<std::string, ShapeDescriptor> query_shapes;
+  results.retrieval =
+      run_queries(store, collection, options, query_shapes, results.speed, results.failures);
+  results.correspondence.pairs = run_correspondences(store, collection, options, query_shapes,
+                                                     results.speed, results.failures);
+  results.correspondence.rows = summarize_pairs(results.correspondence.pairs);
+  results.correspondence.error_curve = dense_error_curve(results.correspondence.pairs);
+
+  std::vector<int> probe_sizes = options.speed_probe_vertices;
+  if (probe_sizes.empty() && !results.preset.empty())
+    probe_sizes = bench_preset(results.preset).speed_probe_vertices;
+  if (probe_sizes.empty()) probe_sizes = bench_preset("small").speed_probe_vertices;
+  results.speed.probes = run_speed_probes(probe_sizes, options, results.indexing);
+  results.total_seconds = seconds_since(start);
+  return results;
+}
+
+}  // namespace isopart::bench

@@ -1,0 +1,145 @@
+// `isopart bench`: one run over a labelled collection (made from a preset, or read from a
+// folder) that builds or reuses its index, runs every partial scan as a query, matches
+// the correspondence pairs with both search measures, and times the stages. The figures
+// it returns are what bench_report.hpp writes out.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bench_presets.hpp"
+#include "correspondence_evaluation.hpp"
+#include "query_run.hpp"
+#include "retrieval_metrics.hpp"
+
+namespace isopart::bench {
+
+struct BenchOptions {
+  std::filesystem::path collection;  // empty: generate the preset's into out/collection
+  std::filesystem::path out;         // the report folder
+  std::filesystem::path database;    // empty: out/index.db
+  std::string preset = "small";
+  MatchParams match;  // M, N, K, dense radius; the measure is the retrieval's
+  int refine = 5;     // R: top hits refined per query
+  int threads = 1;    // indexing and correspondence workers
+  bool force_index = false;
+  std::vector<int> speed_probe_vertices;  // empty: the preset's
+  // (stage, done, total): called as work finishes.
+  std::function<void(const std::string&, int, int)> progress;
+};
+
+struct QueryOutcome {
+  std::string name, label;
+  std::vector<std::string> ranked_names, ranked_labels;  // every stored shape, rank order
+  int relevant_total = 0;                                // stored shapes of the label
+  double seconds = 0;                                    // the whole query
+  QueryTimings timings;
+  double kappa = 0, kappa_true = 0;  // of the top hit
+  RankedRelevance relevance() const;
+};
+
+struct RetrievalReport {
+  std::vector<QueryOutcome> queries;
+  RetrievalScores overall;
+  std::map<std::string, RetrievalScores> by_class;
+};
+
+struct PairRecord {
+  std::string source, target, label;  // label of the source
+  PairType type = PairType::partial;
+  MatchEvaluation d1, d2;  // with D_iso^(1) and D_iso^(2) as the search measure
+};
+
+// One row of the Table-1-style summary for one search measure.
+struct MeasureSummary {
+  int pairs = 0, with_truth = 0, flips_known = 0, sparse_flips = 0, dense_flips = 0;
+  int dense_within_0_1 = 0;  // dense D_grd <= 0.1
+  // Means over all pairs (D_grd over those with truth) ...
+  double search_distortion = NAN, dhat_iso = NAN, sparse_d_grd = NAN, dense_d_grd = NAN;
+  // ... and over those whose dense map is not a flip (the paper's Table 1 left flips out).
+  int unflipped = 0;
+  double search_distortion_unflipped = NAN, dhat_iso_unflipped = NAN;
+  double sparse_d_grd_unflipped = NAN, dense_d_grd_unflipped = NAN;
+  double kappa_error_median = NAN;  // |kappa / true - 1|
+};
+
+struct CorrespondenceRow {
+  std::string group;  // a class, or "all"
+  PairType type = PairType::partial;
+  MeasureSummary d1, d2;
+};
+
+struct ErrorCurve {
+  std::vector<double> thresholds;  // e = 0, 0.01, ..., 0.25
+  struct Series {
+    std::string name;
+    int correspondences = 0;
+    std::vector<double> fraction;  // of dense correspondences with geodesic error <= e
+  };
+  std::vector<Series> series;
+};
+
+struct CorrespondenceReport {
+  std::vector<PairRecord> pairs;
+  std::vector<CorrespondenceRow> rows;
+  ErrorCurve error_curve;
+};
+
+struct SpeedProbe {
+  int vertices = 0;
+  double feature_selection = 0;  // describe_shape: geodesics + farthest-point sequence
+  double combinatorial = 0, dense = 0;
+  int dense_size = 0;
+};
+
+struct SpeedReport {
+  // Indexing of this run.
+  int shapes_indexed = 0, shapes_reused = 0;
+  double index_seconds = 0, index_describe_seconds = 0;  // wall; describe summed over files
+  long long index_vertices = 0;
+  // Queries (full ranking of every stored shape, top R refined).
+  double query_mean_vertices = 0;
+  std::vector<double> query_seconds;
+  QueryTimings query_stage_means;
+  // Bounded against exhaustive ranking, summed over the queries, for top 10 and top all.
+  struct RankingComparison {
+    int top = 0;
+    double bounded_seconds = 0, exhaustive_seconds = 0;
+    long long bounded_maps = 0, exhaustive_maps = 0;  // complete maps scored
+    long long bounded_partial_maps = 0;               // search-tree nodes visited
+    bool identical = true;  // same hits in the same order
+  };
+  std::vector<RankingComparison> ranking;
+  // Match stages over the correspondence pairs (D_iso^(1) search).
+  double combinatorial_mean = 0, dense_mean = 0, dense_size_mean = 0, pair_mean_vertices = 0;
+  std::vector<SpeedProbe> probes;
+};
+
+struct BenchResults {
+  std::string preset;  // empty when a collection was given
+  std::filesystem::path collection, database;
+  synth::Manifest manifest;
+  int stored_shapes = 0;
+  MatchParams match;
+  int refine = 5, threads = 1;
+  DescriptorParams indexing;
+  double total_seconds = 0;
+  std::vector<std::string> failures;  // "PATH: reason" for queries and pairs left out
+  RetrievalReport retrieval;
+  CorrespondenceReport correspondence;
+  SpeedReport speed;
+};
+
+// Throws std::runtime_error (collection unreadable, no complete or partial shapes, every
+// file failed to index) with a one-line message naming the path.
+BenchResults run_bench(const BenchOptions& options);
+
+// The summaries of the pair records (exposed for tests): one row per class and pair
+// type, then "all" per pair type.
+std::vector<CorrespondenceRow> summarize_pairs(const std::vector<PairRecord>& pairs);
+ErrorCurve dense_error_curve(const std::vector<PairRecord>& pairs);
+
+}  // namespace isopart::bench

@@ -1,0 +1,109 @@
+// `isopart bench [COLLECTION] --out DIR`: the benchmark reports of a labelled collection
+// (retrieval, correspondence in the form of the paper's Table 1, dense error curve,
+// speed) written to DIR as report.md, report.json and SVG plots. Without a collection,
+// the preset's synthetic collection is generated into DIR/collection.
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "bench_report.hpp"
+#include "bench_run.hpp"
+#include "commands.hpp"
+
+namespace {
+
+struct BenchCommandOptions {
+  std::string collection;
+  std::string out = "bench-report";
+  std::string database;
+  std::string measure = "d1";
+  bool paper = false;
+  bool json = false;
+  bool no_probes = false;
+  isopart::bench::BenchOptions bench;
+};
+
+void print_summary(const isopart::bench::BenchResults& r,
+                   const std::vector<std::filesystem::path>& files) {
+  using isopart::bench::PairType;
+  const auto& s = r.retrieval.overall;
+  fmt::print("retrieval, {} queries over {} stored shapes: P@1 {:.3f}  FT {:.3f}  ST {:.3f}  "
+             "DCG {:.3f}  mAP {:.3f}\n",
+             s.queries, r.stored_shapes, s.nearest_neighbour, s.first_tier, s.second_tier, s.dcg,
+             s.mean_average_precision);
+  for (const auto& row : r.correspondence.rows) {
+    if (row.group != "all" || row.type == PairType::hybrid) continue;
+    fmt::print("{} pairs ({}), D1 search: dense D_grd {:.3f} (without flips {:.3f}, {} pairs), "
+               "dense flips {}/{}\n",
+               to_string(row.type), row.d1.pairs, row.d1.dense_d_grd, row.d1.dense_d_grd_unflipped,
+               row.d1.unflipped, row.d1.dense_flips, row.d1.flips_known);
+  }
+  fmt::print("{:.1f} s in all; report: {}\n", r.total_seconds, files.front().string());
+}
+
+void run_bench(BenchCommandOptions& options) {
+  auto& bench = options.bench;
+  bench.collection = options.collection;
+  bench.out = options.out;
+  bench.database = options.database;
+  bench.match.measure = isopart::parse_distortion_measure(options.measure);
+  bench.match.use_orientation = !options.paper;
+  if (options.no_probes) bench.speed_probe_vertices = {0};
+  const bool show_progress = !options.json && isatty(STDERR_FILENO) == 1;
+  if (show_progress)
+    bench.progress = [](const std::string& stage, int done, int total) {
+      fmt::print(stderr, "\rbench: {} {}/{}\033[K", stage, done, total);
+      if (done == total) fmt::print(stderr, "\n");
+    };
+  const isopart::bench::BenchResults results = isopart::bench::run_bench(bench);
+  const auto files = isopart::bench::write_report(results, bench.out);
+  if (options.json) {
+    fmt::print("{}\n", isopart::bench::report_json(results).dump(2));
+  } else {
+    print_summary(results, files);
+  }
+  // The report is written either way; what was left out is named, one line each.
+  for (const std::string& failure : results.failures) fmt::print(stderr, "{}\n", failure);
+  if (!results.failures.empty()) throw ExitStatus{1};
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  auto options = std::make_shared<BenchCommandOptions>();
+  auto& bench = options->bench;
+  CLI::App* command = app.add_subcommand(
+      "bench",
+      "Benchmark reports of a labelled collection: retrieval (P@1, tiers, DCG, mAP, "
+      "precision-recall), correspondence (the paper's Table 1, flips, error curve) and speed");
+  command
+      ->add_option("COLLECTION", options->collection,
+                   "Folder with manifest.json (isopart synth) or TOSCA/SCAPE-style OFF files; "
+                   "default: generate the preset's synthetic collection")
+      ->check(CLI::ExistingDirectory);
+  command->add_option("-o,--out", options->out, "Report folder")->capture_default_str();
+  command->add_option("--db", options->database, "Index database (default OUT/index.db)");
+  command->add_option("--preset", bench.preset, "small (about a minute), medium or large")
+      ->check(CLI::IsMember(isopart::bench::bench_preset_names()))
+      ->capture_default_str();
+  command->add_option("-M", bench.match.source_samples, "Query samples")->capture_default_str();
+  command->add_option("-N", bench.match.target_extremities, "Stored extremities")
+      ->capture_default_str();
+  command->add_option("-K", bench.match.candidates, "Sparse candidates")->capture_default_str();
+  command->add_option("--measure", options->measure, "Retrieval search measure: d1 or d2")
+      ->check(CLI::IsMember({"d1", "d2"}))
+      ->capture_default_str();
+  command->add_option("--refine", bench.refine, "Top hits refined per query")
+      ->capture_default_str();
+  command->add_option("-j,--threads", bench.threads, "Indexing and matching workers")
+      ->capture_default_str();
+  command->add_flag("--force-index", bench.force_index, "Reindex every shape (measures indexing)");
+  command->add_option("--probe-vertices", bench.speed_probe_vertices,
+                      "Mesh sizes of the speed probes (default: the preset's)");
+  command->add_flag("--no-probes", options->no_probes, "Skip the speed probes");
+  command->add_flag("--paper", options->paper,
+                    "Choose among candidates by least D̂_iso only (no orientation step)");
+  command->add_flag("--json", options->json, "No progress; print report.json to stdout");
+  command->callback([options] { run_bench(*options); });
+}
