@@ -6,8 +6,8 @@ namespace isopart::bench {
 
 namespace {
 
-BenchPreset preset(std::string name, std::string description, int poses, int partials,
-                   int vertices, std::vector<int> probes) {
+BenchPreset preset(std::string name, std::string description, int poses, int partials, int vertices,
+                   std::vector<int> probes) {
   BenchPreset p;
   p.name = std::move(name);
   p.description = std::move(description);
@@ -31,13 +31,13 @@ BenchPreset bench_preset(const std::string& name) {
     return preset("medium", "5 classes x 4 poses stored, 6 partial queries per class, ~4K vertices",
                   4, 6, 4000, {12500});
   if (name == "large")
-    return preset("large",
-                  "5 classes x 6 poses stored, 10 partial queries per class, ~8K vertices", 6, 10,
-                  8000, {12500, 50000});
-  throw std::invalid_argument("unknown benchmark preset \"" + name +
-                              "\" (small, medium or large)");
+    return preset("large", "5 classes x 6 poses stored, 10 partial queries per class, ~8K vertices",
+                  6, 10, 8000, {12500, 50000});
+  throw std::invalid_argument("unknown benchmark preset \"" + name + "\" (small, medium or large)");
 }
 
-std::vector<std::string> bench_preset_names() { return {"small", "medium", "large"}; }
+std::vector<std::string> bench_preset_names() {
+  return {"small", "medium", "large"};
+}
 
 }  // namespace isopart::bench

@@ -40,7 +40,9 @@ std::string seconds_text(double s) {
   return fmt::format("{:.2f} s", s);
 }
 
-std::string pair_text(double a, double b) { return number(a) + ", " + number(b); }
+std::string pair_text(double a, double b) {
+  return number(a) + ", " + number(b);
+}
 
 std::string fraction_text(int part, int whole) {
   return whole ? fmt::format("{}/{}", part, whole) : std::string("n/a");
@@ -211,13 +213,13 @@ nlohmann::json report_json(const BenchResults& r) {
 
   const SpeedReport& s = r.speed;
   nlohmann::json speed;
-  speed["indexing"] = {{"shapes_indexed", s.shapes_indexed},
-                       {"shapes_reused", s.shapes_reused},
-                       {"seconds", s.index_seconds},
-                       {"describe_seconds_summed", s.index_describe_seconds},
-                       {"vertices", s.index_vertices},
-                       {"shapes_per_second",
-                        s.index_seconds > 0 ? s.shapes_indexed / s.index_seconds : NAN}};
+  speed["indexing"] = {
+      {"shapes_indexed", s.shapes_indexed},
+      {"shapes_reused", s.shapes_reused},
+      {"seconds", s.index_seconds},
+      {"describe_seconds_summed", s.index_describe_seconds},
+      {"vertices", s.index_vertices},
+      {"shapes_per_second", s.index_seconds > 0 ? s.shapes_indexed / s.index_seconds : NAN}};
   speed["queries"] = {{"count", s.query_seconds.size()},
                       {"mean_vertices", s.query_mean_vertices},
                       {"latency_mean", mean(s.query_seconds)},
@@ -267,8 +269,7 @@ std::string report_markdown(const BenchResults& r) {
       "{} · collection `{}` · {} stored shapes, {} partial queries, {} classes  \n"
       "Search M={}, N={}, K={}; retrieval measure {}; top R={} refined; geodesics {}; "
       "orientation step {}; {} threads (this machine has {}); {:.1f} s in all; {}.\n\n",
-      r.preset.empty() ? std::string("Given collection")
-                       : fmt::format("Preset `{}`", r.preset),
+      r.preset.empty() ? std::string("Given collection") : fmt::format("Preset `{}`", r.preset),
       r.collection.string(), r.stored_shapes, r.retrieval.queries.size(), classes.size(),
       r.match.source_samples, r.match.target_extremities, r.match.candidates,
       measure_name(r.match.measure), r.refine, to_string(r.indexing.backend),
@@ -277,9 +278,10 @@ std::string report_markdown(const BenchResults& r) {
 
   // 1. Retrieval.
   md += "## 1. Retrieval\n\n";
-  md += "Every partial scan queries the whole store; a stored shape is relevant when it has "
-        "the query's class. Nearest neighbour (P@1), first and second tier, normalised DCG "
-        "and mean average precision, as in the Princeton Shape Benchmark.\n\n";
+  md +=
+      "Every partial scan queries the whole store; a stored shape is relevant when it has "
+      "the query's class. Nearest neighbour (P@1), first and second tier, normalised DCG "
+      "and mean average precision, as in the Princeton Shape Benchmark.\n\n";
   MarkdownTable retrieval({"class", "queries", "P@1", "first tier", "second tier", "DCG", "mAP"});
   auto scores_row = [](const std::string& name, const RetrievalScores& s) {
     return std::vector<std::string>{name,
@@ -290,12 +292,13 @@ std::string report_markdown(const BenchResults& r) {
                                     number(s.dcg),
                                     number(s.mean_average_precision)};
   };
-  for (const auto& [label, s] : r.retrieval.by_class) retrieval.rows.push_back(scores_row(label, s));
+  for (const auto& [label, s] : r.retrieval.by_class)
+    retrieval.rows.push_back(scores_row(label, s));
   retrieval.rows.push_back(scores_row("**all**", r.retrieval.overall));
   md += retrieval.text();
   md += "![Precision-recall](precision_recall.svg)\n\n";
-  MarkdownTable queries({"query", "class", "top hit", "first relevant rank", "AP",
-                         "κ top hit / true", "seconds"});
+  MarkdownTable queries(
+      {"query", "class", "top hit", "first relevant rank", "AP", "κ top hit / true", "seconds"});
   for (const QueryOutcome& q : r.retrieval.queries) {
     const auto first = std::find(q.ranked_labels.begin(), q.ranked_labels.end(), q.label);
     queries.rows.push_back(
@@ -308,11 +311,12 @@ std::string report_markdown(const BenchResults& r) {
 
   // 2. Correspondence.
   md += "## 2. Correspondence (the paper's Table 1)\n\n";
-  md += "Partial pairs: each partial scan to a stored pose of its class other than the one it "
-        "was cut from. Complete pairs: each pose to the next pose of its class. Hybrid pairs: "
-        "classes of one family (no ground truth). Each cell is the search measure's value "
-        "(extremity map) or D̂_iso (dense map, eq. 7), then D_grd (eq. 8, target's maximal "
-        "geodesic = 1). A *flip* is a map the mirrored ground truth fits better.\n\n";
+  md +=
+      "Partial pairs: each partial scan to a stored pose of its class other than the one it "
+      "was cut from. Complete pairs: each pose to the next pose of its class. Hybrid pairs: "
+      "classes of one family (no ground truth). Each cell is the search measure's value "
+      "(extremity map) or D̂_iso (dense map, eq. 7), then D_grd (eq. 8, target's maximal "
+      "geodesic = 1). A *flip* is a map the mirrored ground truth fits better.\n\n";
   auto table1 = [&](bool unflipped) {
     MarkdownTable t({"pairs", "n (D2 / D1)", "extremity, D2 search: D_iso^(2), D_grd",
                      "extremity, D1 search: D_iso^(1), D_grd", "dense, D2 search: D̂_iso, D_grd",
@@ -335,9 +339,10 @@ std::string report_markdown(const BenchResults& r) {
     return t.text();
   };
   md += "### All pairs, flips included\n\n" + table1(false);
-  md += "### Without flips (the paper's convention: pairs whose dense map is a flip are left "
-        "out)\n\n" +
-        table1(true);
+  md +=
+      "### Without flips (the paper's convention: pairs whose dense map is a flip are left "
+      "out)\n\n" +
+      table1(true);
   md += std::string("Paper, Table 1 (extremity / dense D_grd with D_iso^(1)): ") + paper_table1 +
         ".\n\n";
   MarkdownTable flips({"pairs", "sparse flips D2", "dense flips D2", "sparse flips D1",
@@ -359,8 +364,9 @@ std::string report_markdown(const BenchResults& r) {
 
   // 3. Error curve.
   md += "## 3. Dense error curve\n\n";
-  md += "Fraction of dense correspondences whose geodesic error (target's maximal geodesic = 1) "
-        "is at most e, pooled over the pairs of a type.\n\n";
+  md +=
+      "Fraction of dense correspondences whose geodesic error (target's maximal geodesic = 1) "
+      "is at most e, pooled over the pairs of a type.\n\n";
   md += "![Dense error curve](error_curve.svg)\n\n";
   MarkdownTable curve({"series", "correspondences", "e ≤ 0.05", "e ≤ 0.10", "e ≤ 0.25"});
   const ErrorCurve& ec = r.correspondence.error_curve;
@@ -390,15 +396,15 @@ std::string report_markdown(const BenchResults& r) {
                            fmt::format("{} (U={})", seconds_text(p.dense), p.dense_size)});
   const double describe_per_shape =
       s.shapes_indexed ? s.index_describe_seconds / s.shapes_indexed : NAN;
-  stages.rows.push_back({"isopart, this collection (means)",
-                         fmt::format("{:.0f}", s.pair_mean_vertices),
-                         s.shapes_indexed ? seconds_text(describe_per_shape) : "n/a (reused)",
-                         seconds_text(s.combinatorial_mean),
-                         fmt::format("{} (U={:.0f})", seconds_text(s.dense_mean),
-                                     s.dense_size_mean)});
+  stages.rows.push_back(
+      {"isopart, this collection (means)", fmt::format("{:.0f}", s.pair_mean_vertices),
+       s.shapes_indexed ? seconds_text(describe_per_shape) : "n/a (reused)",
+       seconds_text(s.combinatorial_mean),
+       fmt::format("{} (U={:.0f})", seconds_text(s.dense_mean), s.dense_size_mean)});
   md += stages.text();
-  md += "Combinatorial here is the K-best branch-and-bound of one pair; dense includes one "
-        "dense map per candidate and the orientation step.\n\n";
+  md +=
+      "Combinatorial here is the K-best branch-and-bound of one pair; dense includes one "
+      "dense map per candidate and the orientation step.\n\n";
 
   md += "### Indexing\n\n";
   if (s.shapes_indexed == 0) {
@@ -423,7 +429,8 @@ std::string report_markdown(const BenchResults& r) {
   latency.rows.push_back(
       {std::to_string(s.query_seconds.size()), fmt::format("{:.0f}", s.query_mean_vertices),
        seconds_text(mean(s.query_seconds)), seconds_text(percentile(s.query_seconds, 0.5)),
-       seconds_text(percentile(s.query_seconds, 0.95)), seconds_text(s.query_stage_means.preparation),
+       seconds_text(percentile(s.query_seconds, 0.95)),
+       seconds_text(s.query_stage_means.preparation),
        seconds_text(s.query_stage_means.ranking_read),
        seconds_text(s.query_stage_means.ranking_search),
        seconds_text(s.query_stage_means.refinement)});

@@ -205,9 +205,9 @@ RetrievalReport run_queries(Store& store, const synth::Collection& collection,
                              failures.front() + ")");
   speed.query_mean_vertices = mean_of(vertices);
   const double n = static_cast<double>(retrieval.queries.size());
-  for (double* stage : {&speed.query_stage_means.preparation, &speed.query_stage_means.ranking_read,
-                        &speed.query_stage_means.ranking_search,
-                        &speed.query_stage_means.refinement})
+  for (double* stage :
+       {&speed.query_stage_means.preparation, &speed.query_stage_means.ranking_read,
+        &speed.query_stage_means.ranking_search, &speed.query_stage_means.refinement})
     *stage /= n;
   retrieval.overall = scores_of(retrieval.queries, nullptr);
   std::set<std::string> labels;
@@ -222,7 +222,8 @@ RetrievalReport run_queries(Store& store, const synth::Collection& collection,
 std::vector<PairRecord> run_correspondences(Store& store, const synth::Collection& collection,
                                             const BenchOptions& options,
                                             const std::map<std::string, ShapeDescriptor>& queries,
-                                            SpeedReport& speed, std::vector<std::string>& failures) {
+                                            SpeedReport& speed,
+                                            std::vector<std::string>& failures) {
   PairPlanOptions plan;
   plan.hybrids = true;
   // Pairs whose shapes are available: stored (complete) or queried (partial).
@@ -294,9 +295,8 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
       params.target_extremities =
           std::min(params.target_extremities, target.descriptor.samples.size());
       const MatchResult result = match_shapes(source.descriptor, target.descriptor, params);
-      MatchEvaluation e =
-          evaluate_match(result, source.descriptor, target.descriptor, target.mesh,
-                         *target.solver, truth);
+      MatchEvaluation e = evaluate_match(result, source.descriptor, target.descriptor, target.mesh,
+                                         *target.solver, truth);
       e.kappa_true = p.source->scale / p.target->scale;
       (measure == DistortionMeasure::scale_invariant ? record.d1 : record.d2) = std::move(e);
     }
@@ -406,8 +406,8 @@ std::vector<CorrespondenceRow> summarize_pairs(const std::vector<PairRecord>& pa
       }
     if (all.empty()) continue;
     for (const auto& [group, records] : by_group)
-      rows.push_back({group, type, summarize_measure(records, true),
-                      summarize_measure(records, false)});
+      rows.push_back(
+          {group, type, summarize_measure(records, true), summarize_measure(records, false)});
     if (by_group.size() > 1)
       rows.push_back({"all", type, summarize_measure(all, true), summarize_measure(all, false)});
   }
@@ -429,7 +429,8 @@ ErrorCurve dense_error_curve(const std::vector<PairRecord>& pairs) {
     std::sort(errors.begin(), errors.end());
     ErrorCurve::Series series{name, static_cast<int>(errors.size()), {}};
     for (const double e : curve.thresholds) {
-      const auto within = std::upper_bound(errors.begin(), errors.end(), e + 1e-12) - errors.begin();
+      const auto within =
+          std::upper_bound(errors.begin(), errors.end(), e + 1e-12) - errors.begin();
       series.fraction.push_back(static_cast<double>(within) / static_cast<double>(errors.size()));
     }
     curve.series.push_back(std::move(series));

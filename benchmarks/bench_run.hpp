@@ -110,7 +110,7 @@ struct SpeedReport {
     double bounded_seconds = 0, exhaustive_seconds = 0;
     long long bounded_maps = 0, exhaustive_maps = 0;  // complete maps scored
     long long bounded_partial_maps = 0;               // search-tree nodes visited
-    bool identical = true;  // same hits in the same order
+    bool identical = true;                            // same hits in the same order
   };
   std::vector<RankingComparison> ranking;
   // Match stages over the correspondence pairs (D_iso^(1) search).

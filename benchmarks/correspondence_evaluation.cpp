@@ -13,9 +13,12 @@ using synth::ManifestEntry;
 
 std::string to_string(PairType type) {
   switch (type) {
-    case PairType::partial: return "partial";
-    case PairType::complete: return "complete";
-    case PairType::hybrid: return "hybrid";
+    case PairType::partial:
+      return "partial";
+    case PairType::complete:
+      return "complete";
+    case PairType::hybrid:
+      return "hybrid";
   }
   return "?";
 }

@@ -30,7 +30,8 @@ std::vector<double> standard_recall_levels();
 
 struct RetrievalScores {
   int queries = 0;  // queries with at least one relevant stored shape
-  double nearest_neighbour = 0, first_tier = 0, second_tier = 0, dcg = 0, mean_average_precision = 0;
+  double nearest_neighbour = 0, first_tier = 0, second_tier = 0, dcg = 0,
+         mean_average_precision = 0;
   std::vector<double> recall_levels;
   std::vector<double> precision;  // mean interpolated precision at each recall level
 };

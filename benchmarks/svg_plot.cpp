@@ -18,11 +18,20 @@ std::string escaped(const std::string& text) {
   std::string out;
   for (const char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -33,11 +42,13 @@ std::string escaped(const std::string& text) {
 std::string render_svg(const LinePlot& plot) {
   const double frame_width = width - left - right, frame_height = height - top - bottom;
   auto px = [&](double x) {
-    const double t = (std::clamp(x, plot.x_min, plot.x_max) - plot.x_min) / (plot.x_max - plot.x_min);
+    const double t =
+        (std::clamp(x, plot.x_min, plot.x_max) - plot.x_min) / (plot.x_max - plot.x_min);
     return left + t * frame_width;
   };
   auto py = [&](double y) {
-    const double t = (std::clamp(y, plot.y_min, plot.y_max) - plot.y_min) / (plot.y_max - plot.y_min);
+    const double t =
+        (std::clamp(y, plot.y_min, plot.y_max) - plot.y_min) / (plot.y_max - plot.y_min);
     return top + (1 - t) * frame_height;
   };
   std::string svg = fmt::format(
@@ -71,9 +82,9 @@ std::string render_svg(const LinePlot& plot) {
     const char* colour = colours[s % colours.size()];
     std::string points;
     for (const auto& [x, y] : series.points) points += fmt::format("{:.1f},{:.1f} ", px(x), py(y));
-    svg += fmt::format(
-        "<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"2\"{} points=\"{}\"/>\n", colour,
-        series.dashed ? " stroke-dasharray=\"6 4\"" : "", points);
+    svg +=
+        fmt::format("<polyline fill=\"none\" stroke=\"{}\" stroke-width=\"2\"{} points=\"{}\"/>\n",
+                    colour, series.dashed ? " stroke-dasharray=\"6 4\"" : "", points);
     const double legend_y = top + 10 + 18 * static_cast<double>(s);
     svg += fmt::format(
         "<line x1=\"{0}\" y1=\"{1}\" x2=\"{2}\" y2=\"{1}\" stroke=\"{3}\" stroke-width=\"2\"{4}/>\n"

@@ -171,8 +171,8 @@ int main(int argc, char** argv) {
     const MatchResult result = match_shapes(descriptors[s], descriptors[t], match_params);
     const double seconds = seconds_since(start);
     const auto solver = make_geodesic_solver(meshes[t], descriptor_params.backend);
-    const bench::PairTruth truth = bench::pair_truth(collection, job, meshes[s].vertex_count(),
-                                                     meshes[t].vertex_count());
+    const bench::PairTruth truth =
+        bench::pair_truth(collection, job, meshes[s].vertex_count(), meshes[t].vertex_count());
     outcomes[j] =
         bench::evaluate_match(result, descriptors[s], descriptors[t], meshes[t], *solver, truth);
     outcomes[j].kappa_true = job.source->scale / job.target->scale;

@@ -91,11 +91,11 @@ TEST_CASE("the dense error curve is the fraction of correspondences within each 
   const ErrorCurve::Series& unflipped = curve.series[1];
   CHECK(all.correspondences == 6);
   CHECK(unflipped.correspondences == 4);
-  CHECK(all.fraction[0] == Approx(1.0 / 6));    // e = 0
-  CHECK(all.fraction[5] == Approx(2.0 / 6));    // e = 0.05
-  CHECK(all.fraction[10] == Approx(3.0 / 6));   // e = 0.10
-  CHECK(all.fraction[20] == Approx(5.0 / 6));   // e = 0.20
-  CHECK(all.fraction[25] == Approx(5.0 / 6));   // e = 0.25: 0.30 is beyond
+  CHECK(all.fraction[0] == Approx(1.0 / 6));   // e = 0
+  CHECK(all.fraction[5] == Approx(2.0 / 6));   // e = 0.05
+  CHECK(all.fraction[10] == Approx(3.0 / 6));  // e = 0.10
+  CHECK(all.fraction[20] == Approx(5.0 / 6));  // e = 0.20
+  CHECK(all.fraction[25] == Approx(5.0 / 6));  // e = 0.25: 0.30 is beyond
   CHECK(unflipped.fraction[10] == Approx(0.75));
   CHECK(unflipped.fraction[25] == Approx(0.75));
 }
@@ -207,7 +207,8 @@ TEST_CASE("bench names what it left out and exits 1, keeping the rest of the rep
   { std::ofstream(collection + "/complete/cat1.off") << "OFF\nnot a mesh\n"; }
   { std::ofstream(collection + "/partial/human_part1.off"); }  // empty
   const std::string out = scratch / "report";
-  const ProcessResult run = run_isopart({"bench", collection, "--out", out, "--no-probes", "--json"});
+  const ProcessResult run =
+      run_isopart({"bench", collection, "--out", out, "--no-probes", "--json"});
   CHECK(run.exit_code == 1);
   CHECK(run.err.find("cat1.off") != std::string::npos);
   CHECK(run.err.find("human_part1.off: empty file") != std::string::npos);

@@ -9,9 +9,13 @@ using namespace isopart::bench;
 namespace {
 
 // Ranks 1..6: relevant, no, relevant, no, no, relevant; the class has 3 stored shapes.
-RankedRelevance three_found() { return {{true, false, true, false, false, true}, 3}; }
+RankedRelevance three_found() {
+  return {{true, false, true, false, false, true}, 3};
+}
 // Ranks 1..3: no, relevant, no; the class has 2 shapes, one missing from the list.
-RankedRelevance one_missed() { return {{false, true, false}, 2}; }
+RankedRelevance one_missed() {
+  return {{false, true, false}, 2};
+}
 
 }  // namespace
 
@@ -45,7 +49,7 @@ TEST_CASE("retrieval measures count a relevant shape missing from the list as mi
   CHECK(tier(r, 1) == Approx(0.5));
   CHECK(tier(r, 2) == Approx(0.5));
   CHECK(discounted_cumulative_gain(r) == Approx(1.0 / 2.0));  // (1/log2 2) / (1 + 1)
-  CHECK(average_precision(r) == Approx(0.25));                 // (1/2) / 2
+  CHECK(average_precision(r) == Approx(0.25));                // (1/2) / 2
   const std::vector<double> levels = {0.5, 0.51, 1.0};
   const std::vector<double> p = interpolated_precision(r, levels);
   CHECK(p[0] == Approx(0.5));
@@ -54,8 +58,8 @@ TEST_CASE("retrieval measures count a relevant shape missing from the list as mi
 }
 
 TEST_CASE("mean retrieval scores average over queries with a stored class") {
-  const std::vector<RankedRelevance> rankings = {three_found(), one_missed(),
-                                                 {{false, false}, 0}};  // class not stored
+  const std::vector<RankedRelevance> rankings = {
+      three_found(), one_missed(), {{false, false}, 0}};  // class not stored
   const RetrievalScores s = mean_retrieval_scores(rankings);
   CHECK(s.queries == 2);
   CHECK(s.nearest_neighbour == Approx(0.5));
