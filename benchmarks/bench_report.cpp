@@ -11,6 +11,7 @@
 #include <set>
 #include <thread>
 
+#include "summary_statistics.hpp"
 #include "svg_plot.hpp"
 
 namespace isopart::bench {
@@ -66,21 +67,6 @@ struct MarkdownTable {
     return out + "\n";
   }
 };
-
-double percentile(std::vector<double> values, double p) {
-  if (values.empty()) return NAN;
-  std::sort(values.begin(), values.end());
-  const double position = p * static_cast<double>(values.size() - 1);
-  const auto below = static_cast<std::size_t>(std::floor(position));
-  const std::size_t above = std::min(below + 1, values.size() - 1);
-  return values[below] + (position - below) * (values[above] - values[below]);
-}
-
-double mean(const std::vector<double>& values) {
-  return values.empty() ? NAN
-                        : std::accumulate(values.begin(), values.end(), 0.0) /
-                              static_cast<double>(values.size());
-}
 
 std::string utc_now() {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -222,9 +208,9 @@ nlohmann::json report_json(const BenchResults& r) {
       {"shapes_per_second", s.index_seconds > 0 ? s.shapes_indexed / s.index_seconds : NAN}};
   speed["queries"] = {{"count", s.query_seconds.size()},
                       {"mean_vertices", s.query_mean_vertices},
-                      {"latency_mean", mean(s.query_seconds)},
-                      {"latency_median", percentile(s.query_seconds, 0.5)},
-                      {"latency_p95", percentile(s.query_seconds, 0.95)},
+                      {"latency_mean", mean_of(s.query_seconds)},
+                      {"latency_median", percentile_of(s.query_seconds, 0.5)},
+                      {"latency_p95", percentile_of(s.query_seconds, 0.95)},
                       {"stage_means",
                        {{"preparation", s.query_stage_means.preparation},
                         {"ranking_read", s.query_stage_means.ranking_read},
@@ -428,8 +414,8 @@ std::string report_markdown(const BenchResults& r) {
                          "preparation", "ranking read", "ranking search", "refinement"});
   latency.rows.push_back(
       {std::to_string(s.query_seconds.size()), fmt::format("{:.0f}", s.query_mean_vertices),
-       seconds_text(mean(s.query_seconds)), seconds_text(percentile(s.query_seconds, 0.5)),
-       seconds_text(percentile(s.query_seconds, 0.95)),
+       seconds_text(mean_of(s.query_seconds)), seconds_text(percentile_of(s.query_seconds, 0.5)),
+       seconds_text(percentile_of(s.query_seconds, 0.95)),
        seconds_text(s.query_stage_means.preparation),
        seconds_text(s.query_stage_means.ranking_read),
        seconds_text(s.query_stage_means.ranking_search),

@@ -18,6 +18,7 @@
 #include "ranking.hpp"
 #include "stopwatch.hpp"
 #include "store.hpp"
+#include "summary_statistics.hpp"
 
 namespace isopart::bench {
 
@@ -34,25 +35,6 @@ namespace {
 
 void report(const BenchOptions& options, const std::string& stage, int done, int total) {
   if (options.progress) options.progress(stage, done, total);
-}
-
-double mean_of(const std::vector<double>& values) {
-  double sum = 0;
-  int count = 0;
-  for (const double v : values)
-    if (!std::isnan(v)) {
-      sum += v;
-      ++count;
-    }
-  return count ? sum / count : NAN;
-}
-
-double median_of(std::vector<double> values) {
-  std::erase_if(values, [](double v) { return std::isnan(v); });
-  if (values.empty()) return NAN;
-  std::sort(values.begin(), values.end());
-  const std::size_t h = values.size() / 2;
-  return values.size() % 2 ? values[h] : 0.5 * (values[h - 1] + values[h]);
 }
 
 synth::Collection prepare_collection(const BenchOptions& options, std::string& preset_name) {

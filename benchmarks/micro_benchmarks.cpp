@@ -51,6 +51,7 @@
 #include "primitive_meshes.hpp"
 #include "shape_descriptor.hpp"
 #include "stopwatch.hpp"
+#include "summary_statistics.hpp"
 
 namespace {
 
@@ -67,18 +68,12 @@ struct RunSettings {
 // ---------------------------------------------------------------------------------------
 // Timing and printing helpers
 
-double median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  const std::size_t middle = values.size() / 2;
-  return values.size() % 2 ? values[middle] : 0.5 * (values[middle - 1] + values[middle]);
+// Of timings, all measured: empty sets do not occur.
+double median(const std::vector<double>& values) {
+  return bench::median_of(values);
 }
-
 double mean(const std::vector<double>& values) {
-  if (values.empty()) return 0;
-  double sum = 0;
-  for (double value : values) sum += value;
-  return sum / static_cast<double>(values.size());
+  return bench::mean_of(values);
 }
 
 // Median seconds per call of `work` over `repeats` timings. A first call calibrates: when

@@ -20,6 +20,7 @@
 #include "match.hpp"
 #include "mesh_io.hpp"
 #include "stopwatch.hpp"
+#include "summary_statistics.hpp"
 
 namespace {
 
@@ -40,25 +41,8 @@ struct Options {
 using bench::CorrespondencePair;
 using bench::MatchEvaluation;
 
-double median(std::vector<double> values) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double v) { return std::isnan(v); }),
-               values.end());
-  if (values.empty()) return NAN;
-  std::sort(values.begin(), values.end());
-  const std::size_t h = values.size() / 2;
-  return values.size() % 2 ? values[h] : 0.5 * (values[h - 1] + values[h]);
-}
-
-double mean(const std::vector<double>& values) {
-  double sum = 0;
-  int count = 0;
-  for (const double v : values)
-    if (!std::isnan(v)) {
-      sum += v;
-      ++count;
-    }
-  return count ? sum / count : NAN;
-}
+using bench::mean_of;
+using bench::median_of;
 
 // Flips as "flipped/measured" (measured: the target has a mirror map).
 std::string flips_text(int flipped, int measured) {
@@ -91,21 +75,21 @@ void summarize(const std::string& group, const std::vector<CorrespondencePair>& 
       "{:<18} {:>3} | {:>6.3f} {:>6.3f} {:>6} | {:>6.3f} {:>6.3f} {:>6} {:>6} | {:>6.3f} | "
       "{:>6.3f} "
       "| {:>6.3f}\n",
-      group, count, mean(sparse), median(sparse), flips_text(sparse_flips, flips_measured),
-      mean(dense), median(dense), flips_text(dense_flips, flips_measured), dense_good,
-      mean(dense_unflipped), mean(best), median(kappa_error));
+      group, count, mean_of(sparse), median_of(sparse), flips_text(sparse_flips, flips_measured),
+      mean_of(dense), median_of(dense), flips_text(dense_flips, flips_measured), dense_good,
+      mean_of(dense_unflipped), mean_of(best), median_of(kappa_error));
   summary[group] = {{"count", count},
-                    {"sparse_mean", mean(sparse)},
-                    {"sparse_median", median(sparse)},
+                    {"sparse_mean", mean_of(sparse)},
+                    {"sparse_median", median_of(sparse)},
                     {"sparse_flips", sparse_flips},
-                    {"dense_mean", mean(dense)},
-                    {"dense_median", median(dense)},
+                    {"dense_mean", mean_of(dense)},
+                    {"dense_median", median_of(dense)},
                     {"dense_flips", dense_flips},
                     {"flips_measured", flips_measured},
                     {"dense_at_most_0.1", dense_good},
-                    {"dense_mean_up_to_mirror", mean(dense_unflipped)},
-                    {"best_candidate_sparse_mean", mean(best)},
-                    {"kappa_relative_error_median", median(kappa_error)}};
+                    {"dense_mean_up_to_mirror", mean_of(dense_unflipped)},
+                    {"best_candidate_sparse_mean", mean_of(best)},
+                    {"kappa_relative_error_median", median_of(kappa_error)}};
 }
 
 }  // namespace
