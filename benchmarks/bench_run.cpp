@@ -230,6 +230,7 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
     int vertex_count = 0;
     Mesh mesh;  // targets only
     std::unique_ptr<GeodesicSolver> solver;
+    std::mutex solver_mutex;  // a solver serves one thread at a time (geodesics.hpp)
   };
   std::map<std::string, Involved> involved;
   std::set<std::string> targets;
@@ -263,7 +264,7 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
   auto evaluate = [&](std::size_t i) {
     const CorrespondencePair& p = pairs[i];
     const Involved& source = involved.at(p.source->name);
-    const Involved& target = involved.at(p.target->name);
+    Involved& target = involved.at(p.target->name);
     const PairTruth truth = pair_truth(collection, p, source.vertex_count, target.vertex_count);
     PairRecord& record = records[i];
     record.source = p.source->name;
@@ -277,6 +278,7 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
       params.target_extremities =
           std::min(params.target_extremities, target.descriptor.samples.size());
       const MatchResult result = match_shapes(source.descriptor, target.descriptor, params);
+      const std::lock_guard solver_lock(target.solver_mutex);
       MatchEvaluation e = evaluate_match(result, source.descriptor, target.descriptor, target.mesh,
                                          *target.solver, truth);
       e.kappa_true = p.source->scale / p.target->scale;
