@@ -268,32 +268,38 @@ std::string report_markdown(const BenchResults& r) {
       "Every partial scan queries the whole store; a stored shape is relevant when it has "
       "the query's class. Nearest neighbour (P@1), first and second tier, normalised DCG "
       "and mean average precision, as in the Princeton Shape Benchmark.\n\n";
-  MarkdownTable retrieval({"class", "queries", "P@1", "first tier", "second tier", "DCG", "mAP"});
-  auto scores_row = [](const std::string& name, const RetrievalScores& s) {
-    return std::vector<std::string>{name,
-                                    std::to_string(s.queries),
-                                    number(s.nearest_neighbour),
-                                    number(s.first_tier),
-                                    number(s.second_tier),
-                                    number(s.dcg),
-                                    number(s.mean_average_precision)};
-  };
-  for (const auto& [label, s] : r.retrieval.by_class)
-    retrieval.rows.push_back(scores_row(label, s));
-  retrieval.rows.push_back(scores_row("**all**", r.retrieval.overall));
-  md += retrieval.text();
-  md += "![Precision-recall](precision_recall.svg)\n\n";
-  MarkdownTable queries(
-      {"query", "class", "top hit", "first relevant rank", "AP", "κ top hit / true", "seconds"});
-  for (const QueryOutcome& q : r.retrieval.queries) {
-    const auto first = std::find(q.ranked_labels.begin(), q.ranked_labels.end(), q.label);
-    queries.rows.push_back(
-        {q.name, q.label, q.ranked_names.empty() ? "-" : q.ranked_names.front(),
-         first == q.ranked_labels.end() ? "-" : std::to_string(first - q.ranked_labels.begin() + 1),
-         number(average_precision(q.relevance())),
-         fmt::format("{:.3f} / {:.3f}", q.kappa, q.kappa_true), fmt::format("{:.2f}", q.seconds)});
+  if (r.retrieval.queries.empty()) {
+    md += "Not measured: the collection has no partial scan that ran as a query.\n\n";
+  } else {
+    MarkdownTable retrieval({"class", "queries", "P@1", "first tier", "second tier", "DCG", "mAP"});
+    auto scores_row = [](const std::string& name, const RetrievalScores& s) {
+      return std::vector<std::string>{name,
+                                      std::to_string(s.queries),
+                                      number(s.nearest_neighbour),
+                                      number(s.first_tier),
+                                      number(s.second_tier),
+                                      number(s.dcg),
+                                      number(s.mean_average_precision)};
+    };
+    for (const auto& [label, s] : r.retrieval.by_class)
+      retrieval.rows.push_back(scores_row(label, s));
+    retrieval.rows.push_back(scores_row("**all**", r.retrieval.overall));
+    md += retrieval.text();
+    md += "![Precision-recall](precision_recall.svg)\n\n";
+    MarkdownTable queries(
+        {"query", "class", "top hit", "first relevant rank", "AP", "κ top hit / true", "seconds"});
+    for (const QueryOutcome& q : r.retrieval.queries) {
+      const auto first = std::find(q.ranked_labels.begin(), q.ranked_labels.end(), q.label);
+      queries.rows.push_back(
+          {q.name, q.label, q.ranked_names.empty() ? "-" : q.ranked_names.front(),
+           first == q.ranked_labels.end() ? "-"
+                                          : std::to_string(first - q.ranked_labels.begin() + 1),
+           number(average_precision(q.relevance())),
+           fmt::format("{:.3f} / {:.3f}", q.kappa, q.kappa_true),
+           fmt::format("{:.2f}", q.seconds)});
+    }
+    md += "<details><summary>Per query</summary>\n\n" + queries.text() + "</details>\n\n";
   }
-  md += "<details><summary>Per query</summary>\n\n" + queries.text() + "</details>\n\n";
 
   // 2. Correspondence.
   md += "## 2. Correspondence (the paper's Table 1)\n\n";

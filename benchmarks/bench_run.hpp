@@ -133,8 +133,9 @@ struct BenchResults {
   SpeedReport speed;
 };
 
-// Throws std::runtime_error (collection unreadable, no complete or partial shapes, every
-// file failed to index) with a one-line message naming the path.
+// Throws std::runtime_error (collection unreadable, no complete shapes, every one failed
+// to index) with a one-line message naming the path. A collection without partial scans
+// gets no retrieval figures; bad files are listed in `failures` and the run goes on.
 BenchResults run_bench(const BenchOptions& options);
 
 // The summaries of the pair records (exposed for tests): one row per class and pair

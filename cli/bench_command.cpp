@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "bench_report.hpp"
@@ -24,22 +25,30 @@ struct BenchCommandOptions {
   isopart::bench::BenchOptions bench;
 };
 
+std::string figure(double value) {
+  return std::isnan(value) ? std::string("n/a") : fmt::format("{:.3f}", value);
+}
+
 void print_summary(const isopart::bench::BenchResults& r,
                    const std::vector<std::filesystem::path>& files) {
   using isopart::bench::PairType;
   const auto& s = r.retrieval.overall;
-  fmt::print(
-      "retrieval, {} queries over {} stored shapes: P@1 {:.3f}  FT {:.3f}  ST {:.3f}  "
-      "DCG {:.3f}  mAP {:.3f}\n",
-      s.queries, r.stored_shapes, s.nearest_neighbour, s.first_tier, s.second_tier, s.dcg,
-      s.mean_average_precision);
+  if (s.queries == 0)
+    fmt::print("retrieval: not measured (no partial scan ran as a query)\n");
+  else
+    fmt::print(
+        "retrieval, {} queries over {} stored shapes: P@1 {:.3f}  FT {:.3f}  ST {:.3f}  "
+        "DCG {:.3f}  mAP {:.3f}\n",
+        s.queries, r.stored_shapes, s.nearest_neighbour, s.first_tier, s.second_tier, s.dcg,
+        s.mean_average_precision);
   for (const auto& row : r.correspondence.rows) {
     if (row.group != "all" || row.type == PairType::hybrid) continue;
     fmt::print(
-        "{} pairs ({}), D1 search: dense D_grd {:.3f} (without flips {:.3f}, {} pairs), "
-        "dense flips {}/{}\n",
-        to_string(row.type), row.d1.pairs, row.d1.dense_d_grd, row.d1.dense_d_grd_unflipped,
-        row.d1.unflipped, row.d1.dense_flips, row.d1.flips_known);
+        "{} pairs ({}), D1 search: dense D_grd {} (without flips {}, {} pairs), "
+        "dense flips {}/{} (of pairs with a mirror map)\n",
+        to_string(row.type), row.d1.pairs, figure(row.d1.dense_d_grd),
+        figure(row.d1.dense_d_grd_unflipped), row.d1.unflipped, row.d1.dense_flips,
+        row.d1.flips_known);
   }
   fmt::print("{:.1f} s in all; report: {}\n", r.total_seconds, files.front().string());
 }
