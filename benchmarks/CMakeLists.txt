@@ -16,7 +16,6 @@ add_library(isopart_benchmarks STATIC
   partial_remesh.cpp
   partial_recipe.cpp
   integer_map_file.cpp
-  manifest.cpp
   collection_reader.cpp
   synth_collection.cpp
   correspondence_evaluation.cpp

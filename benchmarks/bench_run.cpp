@@ -22,8 +22,6 @@
 
 namespace isopart::bench {
 
-using synth::ManifestEntry;
-
 RankedRelevance QueryOutcome::relevance() const {
   RankedRelevance r;
   r.relevant_total = relevant_total;

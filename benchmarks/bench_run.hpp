@@ -121,7 +121,7 @@ struct SpeedReport {
 struct BenchResults {
   std::string preset;  // empty when a collection was given
   std::filesystem::path collection, database;
-  synth::Manifest manifest;
+  Manifest manifest;
   int stored_shapes = 0;
   MatchParams match;
   int refine = 5, threads = 1;

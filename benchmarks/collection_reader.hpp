@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "manifest.hpp"
+#include "collection_manifest.hpp"
 
 namespace isopart::synth {
 

@@ -9,8 +9,6 @@
 
 namespace isopart::bench {
 
-using synth::ManifestEntry;
-
 std::string to_string(PairType type) {
   switch (type) {
     case PairType::partial:
@@ -23,7 +21,7 @@ std::string to_string(PairType type) {
   return "?";
 }
 
-std::vector<CorrespondencePair> plan_correspondence_pairs(const synth::Manifest& manifest,
+std::vector<CorrespondencePair> plan_correspondence_pairs(const Manifest& manifest,
                                                           const PairPlanOptions& options) {
   std::map<std::string, std::vector<const ManifestEntry*>> completes;  // label -> by pose
   for (const auto& e : manifest.shapes)

@@ -18,8 +18,8 @@ enum class PairType { partial, complete, hybrid };
 std::string to_string(PairType type);  // "partial", "complete", "hybrid"
 
 struct CorrespondencePair {
-  const synth::ManifestEntry* source = nullptr;
-  const synth::ManifestEntry* target = nullptr;
+  const ManifestEntry* source = nullptr;
+  const ManifestEntry* target = nullptr;
   PairType type = PairType::partial;
 };
 
@@ -31,7 +31,7 @@ struct PairPlanOptions {
 
 // Partial -> a complete of its class in another pose than its source; each complete
 // pose -> the next pose of its class; optional hybrid pairs. Deterministic order.
-std::vector<CorrespondencePair> plan_correspondence_pairs(const synth::Manifest& manifest,
+std::vector<CorrespondencePair> plan_correspondence_pairs(const Manifest& manifest,
                                                           const PairPlanOptions& options);
 
 struct PairTruth {

@@ -7,7 +7,7 @@
 //   mirror/<class>.mirror.txt       line v = mirror vertex of v (x -> -x), exact
 //   partial/<class>_part<q>.off     partial scan q of a class, scaled, vertex order shuffled
 //   partial/<class>_part<q>.gt.txt  line i = vertex id (class connectivity) of vertex i
-//   manifest.json                   see manifest.hpp
+//   manifest.json                   see engine/collection_manifest.hpp
 // Partials are cut from stored poses (partial q from pose q mod poses) or, with
 // partials_from_unstored_poses, from poses numbered poses + q that are never written:
 // then no stored shape is the partial's source, yet its ground truth holds for every
@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "class_model.hpp"
-#include "manifest.hpp"
+#include "collection_manifest.hpp"
 #include "partial_recipe.hpp"
 #include "symmetric_surface.hpp"
 

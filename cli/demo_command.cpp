@@ -46,7 +46,7 @@ void run(const DemoOptions& options) {
   synth_options.vertices = 3000;
   synth_options.partials_from_unstored_poses = true;
   if (progress) fmt::print("1/3 generating a synthetic collection in {}\n", out.string());
-  const synth::Manifest manifest = synth::generate_collection(synth_options, out);
+  const Manifest manifest = synth::generate_collection(synth_options, out);
 
   const fs::path database = out / "demo.db";
   fs::remove(database);

@@ -24,7 +24,7 @@ struct SynthCommandOptions {
   isopart::synth::SynthOptions synth;
 };
 
-void print_table(const isopart::synth::Manifest& manifest) {
+void print_table(const isopart::Manifest& manifest) {
   isopart_cli::Table table({"name", "label", "kind", "vertices", "scale", "area", "source", "cut"});
   for (const auto& e : manifest.shapes) {
     const bool partial = e.kind == "partial";
@@ -42,7 +42,7 @@ void print_table(const isopart::synth::Manifest& manifest) {
 void run_synth(SynthCommandOptions& options) {
   using namespace isopart::synth;
   const std::filesystem::path outdir(options.outdir);
-  Manifest manifest;
+  isopart::Manifest manifest;
   if (!options.from_folder.empty()) {
     std::filesystem::create_directories(outdir);
     const Collection collection = read_collection(options.from_folder);

@@ -2,7 +2,6 @@
 # the parallel, incremental indexing run.
 add_library(isopart_indexer STATIC
   content_hash.cpp
-  manifest.cpp
   mesh_discovery.cpp
   shape_naming.cpp
   index_run.cpp
@@ -11,5 +10,5 @@ add_library(isopart_indexer STATIC
 target_include_directories(isopart_indexer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_indexer
   PUBLIC isopart_engine isopart_schema
-  PRIVATE Threads::Threads nlohmann_json::nlohmann_json fmt::fmt isopart_warnings)
+  PRIVATE Threads::Threads fmt::fmt isopart_warnings)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_indexer)

@@ -8,7 +8,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "manifest.hpp"
+#include "collection_manifest.hpp"
 #include "shape_naming.hpp"
 
 namespace isopart {
@@ -34,15 +34,15 @@ void add_file(Scan& scan, const fs::path& path, std::optional<std::string> name,
 }
 
 void add_manifest(Scan& scan, const fs::path& folder) {
-  std::vector<ManifestEntry> listed;
+  std::vector<ListedShape> listed;
   try {
-    listed = read_manifest(folder / manifest_file_name);
+    listed = read_listed_shapes(folder / manifest_file_name);
   } catch (const std::exception& e) {
     scan.discovery.errors.push_back(e.what());
     return;
   }
   int partial_scans = 0;
-  for (ManifestEntry& shape : listed) {
+  for (ListedShape& shape : listed) {
     if (shape.kind == "partial" && !scan.include_partial_scans) {
       ++partial_scans;
       continue;

@@ -5,8 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "collection_manifest.hpp"
 #include "index_run.hpp"
-#include "manifest.hpp"
 #include "mesh_discovery.hpp"
 #include "progress_line.hpp"
 #include "shape_naming.hpp"
@@ -250,13 +250,33 @@ TEST_CASE("indexer: list, info and remove on an indexed collection", "[indexer]"
 TEST_CASE("indexer: a malformed manifest is reported", "[indexer]") {
   TempDir dir;
   isopart_test::write_text(dir / "manifest.json", R"({"shapes": [{"name": "no file"}]})");
-  CHECK_THROWS_WITH(read_manifest(dir / "manifest.json"), Catch::Contains("no \"file\""));
+  CHECK_THROWS_WITH(read_listed_shapes(dir / "manifest.json"), Catch::Contains("no \"file\""));
   isopart_test::write_text(dir / "manifest.json", "{not json");
   const std::vector<std::string> paths = {dir.path().string()};
   const Discovery found = discover_mesh_files(paths, std::nullopt);
   CHECK(found.entries.empty());
   REQUIRE(found.errors.size() == 1);
   CHECK_THAT(found.errors[0], Catch::Contains("manifest.json"));
+}
+
+TEST_CASE("indexer: a hand-written manifest is listed, though no complete collection",
+          "[indexer]") {
+  TempDir dir;
+  const fs::path file = dir.path() / "manifest.json";
+  isopart_test::write_text(file, R"({"shapes": [{"file": "a.off", "label": null}]})");
+  const std::vector<ListedShape> listed = read_listed_shapes(file);
+  REQUIRE(listed.size() == 1);
+  CHECK(listed[0].file == "a.off");
+  CHECK_FALSE(listed[0].name);
+  CHECK_FALSE(listed[0].label);
+  CHECK(listed[0].kind.empty());
+  CHECK_THROWS_WITH(read_manifest(file),
+                    Catch::StartsWith(file.string() + ": ") && Catch::Contains("no \"name\""));
+  isopart_test::write_text(
+      file, R"({"shapes": [{"file": "a.off", "name": "a", "label": "x", "kind": "odd"}]})");
+  CHECK(read_listed_shapes(file)[0].kind == "odd");
+  CHECK_THROWS_WITH(read_manifest(file), Catch::StartsWith(file.string() + ": ") &&
+                                             Catch::Contains("unknown kind 'odd'"));
 }
 
 TEST_CASE("indexer: the progress line shows done/total, rate and ETA", "[indexer]") {

@@ -70,7 +70,7 @@ Collection make_collection(const fs::path& dir) {
   options.vertices = 2000;
   options.partials_from_unstored_poses = true;
   options.seed = 3;
-  const synth::Manifest manifest = synth::generate_collection(options, dir);
+  const Manifest manifest = synth::generate_collection(options, dir);
   Collection collection;
   std::map<std::string, std::vector<int>> mirror_of_class;
   for (const auto& entry : manifest.shapes)

@@ -67,7 +67,7 @@ TEST_CASE("isopart query ranks a synthetic collection like --exhaustive, in full
   options.partials = 1;
   options.vertices = 1500;
   options.partials_from_unstored_poses = true;
-  const synth::Manifest manifest = synth::generate_collection(options, dir.path());
+  const Manifest manifest = synth::generate_collection(options, dir.path());
   std::vector<std::string> index_args = {"index", dir / "db.sqlite", "-j", "2", "--json"};
   std::vector<std::string> partials;
   for (const auto& shape : manifest.shapes)

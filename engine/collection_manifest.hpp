@@ -1,6 +1,12 @@
-// The manifest of a shape collection (OUTDIR/manifest.json), shared by `isopart synth`,
-// the TOSCA/SCAPE-style folder reader and the benchmarks. Paths in it are relative to
-// the folder holding the manifest.
+// The manifest.json of a shape collection folder, read and written here for the indexer
+// and the benchmarks (`isopart synth`, the TOSCA/SCAPE-style folder reader). Paths in it
+// are relative to the folder holding the manifest.
+//   {"generator": "...", "seed": 5, "parameters": {...},
+//    "shapes": [{"file": "relative/path.off", "name": "...", "label": "...",
+//                "kind": "complete" or "partial" (a query scan), ...}, ...]}
+// Every manifest gives each shape a non-empty "file"; hand-written ones may leave out the
+// rest (a null label is no label) and other keys are ignored. Manifests of complete
+// collections (as synth writes) give every field of ManifestEntry.
 #pragma once
 
 #include <cstdint>
@@ -10,8 +16,17 @@
 #include <string>
 #include <vector>
 
-namespace isopart::synth {
+namespace isopart {
 
+// What any manifest says of a shape: all the indexer needs.
+struct ListedShape {
+  std::string file;  // relative to the manifest's folder
+  std::optional<std::string> name;
+  std::optional<std::string> label;
+  std::string kind;  // empty when absent
+};
+
+// A shape of a complete collection.
 struct ManifestEntry {
   std::string file;   // relative path of the mesh
   std::string name;   // file stem
@@ -44,11 +59,15 @@ struct Manifest {
 };
 
 nlohmann::json to_json(const Manifest& manifest);
-// Throws nlohmann::json::exception on a missing required field.
+// Throws std::invalid_argument or nlohmann::json::exception on a missing or mistyped field.
 Manifest manifest_from_json(const nlohmann::json& json);
 
 // Writes folder/manifest.json (2-space indented, keys sorted, trailing newline).
 void write_manifest(const Manifest& manifest, const std::filesystem::path& folder);
-Manifest read_manifest(const std::filesystem::path& manifest_file);
 
-}  // namespace isopart::synth
+// Both throw std::runtime_error "PATH: reason" for unreadable or malformed manifests;
+// read_manifest also for ones that lack a field of a complete collection.
+Manifest read_manifest(const std::filesystem::path& manifest_file);
+std::vector<ListedShape> read_listed_shapes(const std::filesystem::path& manifest_file);
+
+}  // namespace isopart
