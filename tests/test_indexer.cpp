@@ -109,7 +109,8 @@ TEST_CASE("indexer: unchanged files are skipped, changed ones re-indexed, --forc
   CHECK(run.indexed == 0);
   CHECK(run.skipped == 4);
 
-  isopart::write_off(isopart_test::icosphere(1, {3, 1, 1}), (folder / "shape_002.off").string());
+  isopart::write_off(isopart_test::stretched(isopart::icosphere(1), {3, 1, 1}),
+                     (folder / "shape_002.off").string());
   run = index_folder(store, folder.string());
   CHECK(run.indexed == 1);
   CHECK(run.skipped == 3);
@@ -291,7 +292,7 @@ TEST_CASE("indexer: the progress line shows done/total, rate and ETA", "[indexer
 TEST_CASE("indexer: the stored record is the descriptor of the file", "[indexer]") {
   TempDir dir;
   const fs::path file = dir.path() / "ellipsoid.off";
-  isopart::write_off(isopart_test::icosphere(2, {1.5, 1, 0.6}), file.string());
+  isopart::write_off(isopart_test::stretched(isopart::icosphere(2), {1.5, 1, 0.6}), file.string());
   Store store = Store::open(dir / "shapes.db");
   const std::vector<std::string> paths = {file.string()};
   REQUIRE(index_paths(store, paths, std::string("egg"), {}).indexed == 1);

@@ -8,23 +8,20 @@
 #include <unistd.h>
 
 #include <Eigen/Core>
-#include <array>
 #include <bit>
-#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "mesh.hpp"
 #include "mesh_io.hpp"
+#include "primitive_meshes.hpp"
 
 extern char** environ;
 
@@ -51,37 +48,9 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-// Unit icosphere (12 vertices subdivided: 42, 162, 642, ...), each axis scaled by
-// `stretch`, so that different stretches give different shapes.
-inline isopart::Mesh icosphere(int subdivisions, const Eigen::Vector3d& stretch = {1, 1, 1}) {
-  const double t = (1 + std::sqrt(5.0)) / 2;
-  isopart::Mesh mesh;
-  mesh.positions = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
-                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  mesh.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  for (auto& p : mesh.positions) p.normalize();
-  for (int level = 0; level < subdivisions; ++level) {
-    std::map<std::pair<int, int>, int> midpoint;
-    auto middle = [&](int a, int b) {
-      const auto key = std::minmax(a, b);
-      const auto found = midpoint.find(key);
-      if (found != midpoint.end()) return found->second;
-      mesh.positions.push_back((mesh.positions[a] + mesh.positions[b]).normalized());
-      return midpoint[key] = mesh.vertex_count() - 1;
-    };
-    std::vector<std::array<int, 3>> finer;
-    for (const auto& [a, b, c] : mesh.triangles) {
-      const int ab = middle(a, b), bc = middle(b, c), ca = middle(c, a);
-      finer.push_back({a, ab, ca});
-      finer.push_back({b, bc, ab});
-      finer.push_back({c, ca, bc});
-      finer.push_back({ab, bc, ca});
-    }
-    mesh.triangles = std::move(finer);
-  }
+// The mesh with each axis scaled by `stretch`, so that different stretches of one mesh
+// give different shapes.
+inline isopart::Mesh stretched(isopart::Mesh mesh, const Eigen::Vector3d& stretch) {
   for (auto& p : mesh.positions) p = p.cwiseProduct(stretch);
   return mesh;
 }
@@ -94,7 +63,8 @@ inline void write_test_collection(const std::filesystem::path& folder, int count
     const Eigen::Vector3d stretch(1.0 + 0.05 * (k % 10), 1.0 + 0.07 * (k / 10), 0.8);
     char name[32];
     std::snprintf(name, sizeof name, "shape_%03d.off", k);
-    isopart::write_off(icosphere(subdivisions, stretch), (folder / name).string());
+    isopart::write_off(stretched(isopart::icosphere(subdivisions), stretch),
+                       (folder / name).string());
   }
 }
 

@@ -106,7 +106,7 @@ TEST_CASE("isopart query ranks a synthetic collection like --exhaustive, in full
 
 TEST_CASE("isopart query says clearly what is wrong", "[query]") {
   TempDir dir;
-  isopart::write_off(isopart_test::icosphere(2), dir / "ball.off");
+  isopart::write_off(isopart::icosphere(2), dir / "ball.off");
   isopart_test::write_text(dir.path() / "broken.off", "OFF\n3 1 0\nnot numbers\n");
   isopart_test::write_text(dir.path() / "tri.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
 

@@ -23,7 +23,8 @@ StoredShape real_shape(const std::string& name, const Eigen::Vector3d& stretch =
   shape.source_path = "/data/balls/" + name + ".off";
   shape.content_hash = "fnv1a64:0123456789abcdef";
   shape.file_size = 123456;
-  shape.descriptor = describe_shape(isopart_test::icosphere(2, stretch), DescriptorParams{});
+  shape.descriptor =
+      describe_shape(isopart_test::stretched(isopart::icosphere(2), stretch), DescriptorParams{});
   return shape;
 }
 

@@ -28,7 +28,7 @@ StoredShape small_shape(const std::string& name) {
   shape.label = "ball";
   shape.source_path = "/data/" + name + ".off";
   shape.content_hash = "fnv1a64:00000000000000aa";
-  shape.descriptor = describe_shape(isopart_test::icosphere(1), DescriptorParams{});
+  shape.descriptor = describe_shape(isopart::icosphere(1), DescriptorParams{});
   return shape;
 }
 
