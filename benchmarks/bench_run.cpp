@@ -449,10 +449,10 @@ BenchResults run_bench(const BenchOptions& options) {
   results.correspondence.rows = summarize_pairs(results.correspondence.pairs);
   results.correspondence.error_curve = dense_error_curve(results.correspondence.pairs);
 
-  std::vector<int> probe_sizes = options.speed_probe_vertices;
-  if (probe_sizes.empty() && !results.preset.empty())
-    probe_sizes = bench_preset(results.preset).speed_probe_vertices;
-  if (probe_sizes.empty()) probe_sizes = bench_preset("small").speed_probe_vertices;
+  // The preset names the probe sizes also when a collection is given.
+  const std::vector<int> probe_sizes = options.speed_probe_vertices.empty()
+                                           ? bench_preset(options.preset).speed_probe_vertices
+                                           : options.speed_probe_vertices;
   results.speed.probes = run_speed_probes(probe_sizes, options, results.indexing);
   results.total_seconds = seconds_since(start);
   return results;
