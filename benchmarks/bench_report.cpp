@@ -219,6 +219,7 @@ nlohmann::json report_json(const BenchResults& r) {
   speed["ranking"] = nlohmann::json::array();
   for (const auto& c : s.ranking)
     speed["ranking"].push_back({{"top", c.top},
+                                {"queries", c.queries},
                                 {"bounded_seconds", c.bounded_seconds},
                                 {"exhaustive_seconds", c.exhaustive_seconds},
                                 {"bounded_maps", c.bounded_maps},
@@ -448,8 +449,14 @@ std::string report_markdown(const BenchResults& r) {
                                : "n/a",
          c.identical ? "yes" : "**no**"});
   md += ranking.text();
-  md += fmt::format("Summed over the {} queries, on the same stored extremity blocks.\n\n",
-                    s.query_seconds.size());
+  const SpeedReport::RankingComparison* first = s.ranking.empty() ? nullptr : &s.ranking.front();
+  md += fmt::format(
+      "Summed over the first {} queries, on the same stored extremity blocks (N = {}: the "
+      "exhaustive scan scores {} maps per stored shape).\n\n",
+      first ? first->queries : 0, r.match.target_extremities,
+      first && first->queries > 0 && r.stored_shapes > 0
+          ? first->exhaustive_maps / first->queries / r.stored_shapes
+          : 0);
 
   md += "## Left out\n\n";
   if (r.failures.empty()) md += "Nothing: every shape indexed, every query and pair ran.\n";

@@ -31,6 +31,9 @@ RankedRelevance QueryOutcome::relevance() const {
 
 namespace {
 
+// Queries whose ranking is also run exhaustively, for the bounded-vs-exhaustive ratio.
+constexpr int ranking_comparison_queries = 3;
+
 void report(const BenchOptions& options, const std::string& stage, int done, int total) {
   if (options.progress) options.progress(stage, done, total);
 }
@@ -147,6 +150,8 @@ RetrievalReport run_queries(Store& store, const synth::Collection& collection,
     const int m = options.match.source_samples;
     const Eigen::MatrixXd query_geodesics = result.scan_shape.samples.geodesics.topLeftCorner(m, m);
     for (SpeedReport::RankingComparison& c : speed.ranking) {
+      if (static_cast<int>(q) >= ranking_comparison_queries) break;
+      ++c.queries;
       RankingParams ranking;
       ranking.extremities = options.match.target_extremities;
       ranking.measure = options.match.measure;

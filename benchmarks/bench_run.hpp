@@ -104,9 +104,11 @@ struct SpeedReport {
   double query_mean_vertices = 0;
   std::vector<double> query_seconds;
   QueryTimings query_stage_means;
-  // Bounded against exhaustive ranking, summed over the queries, for top 10 and top all.
+  // Bounded against exhaustive ranking for top 10 and top all, summed over the first few
+  // queries (exhaustive costs M!·C(N,M) maps per shape: 524,160 at N = 16).
   struct RankingComparison {
     int top = 0;
+    int queries = 0;
     double bounded_seconds = 0, exhaustive_seconds = 0;
     long long bounded_maps = 0, exhaustive_maps = 0;  // complete maps scored
     long long bounded_partial_maps = 0;               // search-tree nodes visited

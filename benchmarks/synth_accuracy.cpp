@@ -31,7 +31,7 @@ struct Options {
   std::string collection;
   std::string backend = "heat";
   std::string measure = "d1";
-  int m = 5, n = 10, k = 5;
+  int m = 5, n = 0, k = 5;      // n = 0: the default N
   int max_partials = -1;        // -1: all
   int max_complete_pairs = -1;  // -1: all
   bool paper_rule = false;      // choose by least D^_iso only (no orientation step)
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
   app.add_option("--geodesics", options.backend, "heat or dijkstra")->capture_default_str();
   app.add_option("--measure", options.measure, "d1 or d2")->capture_default_str();
   app.add_option("-M", options.m, "Source samples")->capture_default_str();
-  app.add_option("-N", options.n, "Target extremities")->capture_default_str();
+  app.add_option("-N", options.n, "Target extremities (default 16, 10 with --paper-rule)");
   app.add_option("-K", options.k, "Sparse candidates")->capture_default_str();
   app.add_option("--partials", options.max_partials, "At most this many partial matches (-1: all)")
       ->capture_default_str();
@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
   descriptor_params.backend = parse_geodesic_backend(options.backend);
   MatchParams match_params;
   match_params.source_samples = options.m;
-  match_params.target_extremities = options.n;
+  match_params.target_extremities = target_extremities_for(options.n, options.paper_rule);
   match_params.candidates = options.k;
   match_params.measure = parse_distortion_measure(options.measure);
   match_params.use_orientation = !options.paper_rule;

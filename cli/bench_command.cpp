@@ -22,6 +22,7 @@ struct BenchCommandOptions {
   bool paper = false;
   bool json = false;
   bool no_probes = false;
+  int n = 0;  // 0: the default N (the paper's 10 with --paper)
   isopart::bench::BenchOptions bench;
 };
 
@@ -60,6 +61,7 @@ void run_bench(BenchCommandOptions& options) {
   bench.database = options.database;
   bench.match.measure = isopart::parse_distortion_measure(options.measure);
   bench.match.use_orientation = !options.paper;
+  bench.match.target_extremities = isopart::target_extremities_for(options.n, options.paper);
   if (options.no_probes) bench.speed_probe_vertices = {0};
   const bool show_progress = !options.json && isatty(STDERR_FILENO) == 1;
   if (show_progress)
@@ -101,8 +103,8 @@ void add_bench_command(CLI::App& app) {
       ->check(CLI::IsMember(isopart::bench::bench_preset_names()))
       ->capture_default_str();
   command->add_option("-M", bench.match.source_samples, "Query samples")->capture_default_str();
-  command->add_option("-N", bench.match.target_extremities, "Stored extremities")
-      ->capture_default_str();
+  command->add_option("-N", options->n,
+                      "Stored extremities (default 16, the paper's 10 with --paper)");
   command->add_option("-K", bench.match.candidates, "Sparse candidates")->capture_default_str();
   command->add_option("--measure", options->measure, "Retrieval search measure: d1 or d2")
       ->check(CLI::IsMember({"d1", "d2"}))

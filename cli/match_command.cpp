@@ -15,7 +15,7 @@ namespace {
 
 struct MatchOptions {
   std::string source_path, target_path, ground_truth_path;
-  int m = 5, n = 10, k = 5;
+  int m = 5, n = 0, k = 5;  // n = 0: the default N
   std::string measure = "d1", backend = "heat";
   double radius_factor = 0.17;
   bool json = false;
@@ -40,7 +40,9 @@ void run_match(const MatchOptions& options) {
 
   MatchParams params;
   params.source_samples = options.m;
-  params.target_extremities = options.n;
+  params.target_extremities = target_extremities_for(options.n, options.paper);
+  if (options.n == 0)  // the default N, at most what a small target has
+    params.target_extremities = std::min(params.target_extremities, target_shape.samples.size());
   params.candidates = options.k;
   params.measure = parse_distortion_measure(options.measure);
   params.dense_radius_factor = options.radius_factor;
@@ -52,7 +54,8 @@ void run_match(const MatchOptions& options) {
   const auto& gs = source_shape.samples.geodesics;
   const auto& gt = target_shape.samples.geodesics;
   const Eigen::MatrixXd gs_m = gs.topLeftCorner(options.m, options.m);
-  const Eigen::MatrixXd gt_n = gt.topLeftCorner(options.n, options.n);
+  const int n = params.target_extremities;
+  const Eigen::MatrixXd gt_n = gt.topLeftCorner(n, n);
 
   nlohmann::json out;
   out["source"] = {{"file", options.source_path},
@@ -64,7 +67,7 @@ void run_match(const MatchOptions& options) {
                    {"components", target.report.components},
                    {"samples", target_shape.samples.size()}};
   out["parameters"] = {{"M", options.m},
-                       {"N", options.n},
+                       {"N", n},
                        {"K", options.k},
                        {"measure", options.measure},
                        {"geodesics", options.backend},
@@ -147,7 +150,8 @@ void add_match_command(CLI::App& app) {
   cmd->add_option("TARGET", options->target_path, "target (complete) mesh")->required();
   cmd->add_option("-M,--source-samples", options->m, "source samples matched (M)")
       ->check(CLI::Range(3, 8));
-  cmd->add_option("-N,--extremities", options->n, "target extremities (N)")
+  cmd->add_option("-N,--extremities", options->n,
+                  "target extremities (N; default 16, the paper's 10 with --paper)")
       ->check(CLI::Range(3, 20));
   cmd->add_option("-K,--candidates", options->k, "sparse candidates densified (K)")
       ->check(CLI::Range(1, 1000));

@@ -13,7 +13,7 @@ namespace {
 
 struct QueryOptions {
   std::string database, scan, label, export_dir;
-  int m = 5, n = 10, k = 5, top = 10, refine = 5, threads = 1;
+  int m = 5, n = 0, k = 5, top = 10, refine = 5, threads = 1;
   std::string measure = "d1";
   double max_score = std::numeric_limits<double>::infinity();
   bool exhaustive = false, json = false, paper = false;
@@ -58,7 +58,7 @@ void run(const QueryOptions& options) {
   Store store = Store::open(options.database, {.create_if_missing = false});
   QueryParams params;
   params.match.source_samples = options.m;
-  params.match.target_extremities = options.n;
+  params.match.target_extremities = target_extremities_for(options.n, options.paper);
   params.match.candidates = options.k;
   params.match.measure = parse_distortion_measure(options.measure);
   params.match.use_orientation = !options.paper;
@@ -131,7 +131,8 @@ void add_query_command(CLI::App& app) {
   cmd->add_option("--max-score", options->max_score, "only hits with D_iso at most this");
   cmd->add_option("-M,--source-samples", options->m, "query samples matched (M)")
       ->check(CLI::Range(3, 8));
-  cmd->add_option("-N,--extremities", options->n, "stored extremities (N)")
+  cmd->add_option("-N,--extremities", options->n,
+                  "stored extremities (N; default 16, the paper's 10 with --paper)")
       ->check(CLI::Range(3, 16));
   cmd->add_option("-K,--candidates", options->k, "sparse candidates densified per hit (K)")
       ->check(CLI::Range(1, 1000));

@@ -11,6 +11,11 @@
 #include "stopwatch.hpp"
 
 namespace isopart {
+
+int target_extremities_for(int requested, bool paper_rule) {
+  if (requested > 0) return requested;
+  return paper_rule ? paper_target_extremities : MatchParams{}.target_extremities;
+}
 namespace {
 
 int max_target_sample(const SampleCorrespondence& pairs) {

@@ -11,9 +11,12 @@
 namespace isopart {
 
 struct MatchParams {
-  int source_samples = 5;       // M: first M samples of the source (query) sequence
-  int target_extremities = 10;  // N: first N samples of the target sequence
-  int candidates = 5;           // K best sparse maps kept and densified
+  int source_samples = 5;  // M: first M samples of the source (query) sequence
+  // N: first N samples of the target sequence. The paper uses 10 and suggests more for
+  // partial queries (§8); 16, the stored extremity block, was better on every synthetic
+  // benchmark preset (partial flips and D_grd, P@1 and mAP; complete pairs unchanged).
+  int target_extremities = 16;
+  int candidates = 5;  // K best sparse maps kept and densified
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
   double dense_radius_factor = 0.17;  // r = factor * sqrt(A_target / pi)
   // Choose among candidates by surface orientation first (orientation.hpp), and add the
@@ -46,6 +49,11 @@ struct MatchResult {
   const DenseMap& dense() const { return dense_maps[chosen]; }
   double kappa() const { return kappas[chosen]; }
 };
+
+constexpr int paper_target_extremities = 10;
+
+// N for a run: `requested` when > 0, else the paper's 10 with its rule, else the default.
+int target_extremities_for(int requested, bool paper_rule);
 
 // Throws std::invalid_argument when a sequence is shorter than M or N.
 MatchResult match_shapes(const ShapeDescriptor& source, const ShapeDescriptor& target,

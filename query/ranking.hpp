@@ -10,12 +10,13 @@
 #include <vector>
 
 #include "combinatorial_search.hpp"
+#include "match.hpp"
 #include "stored_shape.hpp"
 
 namespace isopart {
 
 struct RankingParams {
-  int extremities = 10;  // N (at most what each shape stores)
+  int extremities = MatchParams{}.target_extremities;  // N (at most what each shape stores)
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
   int top = 10;  // hits wanted
   double max_score = std::numeric_limits<double>::infinity();
