@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -205,7 +206,7 @@ RetrievalReport run_queries(Store& store, const synth::Collection& collection,
 std::vector<PairRecord> run_correspondences(Store& store, const synth::Collection& collection,
                                             const BenchOptions& options,
                                             const std::map<std::string, ShapeDescriptor>& queries,
-                                            SpeedReport& speed,
+                                            const DescriptorParams& indexing, SpeedReport& speed,
                                             std::vector<std::string>& failures) {
   PairPlanOptions plan;
   plan.hybrids = true;
@@ -240,7 +241,6 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
     involved[p.target->name].entry = p.target;
     targets.insert(p.target->name);
   }
-  const DescriptorParams indexing = indexing_params(store);
   for (auto& [name, shape] : involved) {
     if (const auto q = queries.find(name); q != queries.end()) {
       shape.descriptor = q->second;
@@ -253,10 +253,13 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
   }
   std::vector<Involved*> target_list;
   for (const std::string& t : targets) target_list.push_back(&involved[t]);
-  tbb::parallel_for(std::size_t{0}, target_list.size(), [&](std::size_t i) {
-    Involved& t = *target_list[i];
-    t.mesh = load_mesh(collection.path_of(t.entry->file).string()).mesh;
-    t.solver = make_geodesic_solver(t.mesh, indexing.backend);
+  tbb::task_arena workers(std::max(1, options.threads));  // -j: at most this many threads
+  workers.execute([&] {
+    tbb::parallel_for(std::size_t{0}, target_list.size(), [&](std::size_t i) {
+      Involved& t = *target_list[i];
+      t.mesh = load_mesh(collection.path_of(t.entry->file).string()).mesh;
+      t.solver = make_geodesic_solver(t.mesh, indexing.backend);
+    });
   });
 
   std::vector<PairRecord> records(pairs.size());
@@ -288,11 +291,7 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
     const std::lock_guard lock(progress_mutex);
     report(options, "correspondences", ++done, static_cast<int>(pairs.size()));
   };
-  if (options.threads > 1) {
-    tbb::parallel_for(std::size_t{0}, pairs.size(), evaluate);
-  } else {
-    for (std::size_t i = 0; i < pairs.size(); ++i) evaluate(i);
-  }
+  workers.execute([&] { tbb::parallel_for(std::size_t{0}, pairs.size(), evaluate); });
 
   std::vector<double> combinatorial, dense, dense_size, vertices;
   for (const PairRecord& r : records) {
@@ -372,7 +371,8 @@ MeasureSummary summarize_measure(const std::vector<const PairRecord*>& records, 
   s.dhat_iso_unflipped = mean_of(dhat_u);
   s.sparse_d_grd_unflipped = mean_of(sparse_u);
   s.dense_d_grd_unflipped = mean_of(dense_u);
-  // kappa is only known for pairs of one class (hybrids have no true relative scale).
+  // Hybrid pairs have no true relative scale (1 is assumed): the report shows the kappa
+  // error of partial and complete rows only.
   s.kappa_error_median = median_of(kappa);
   return s;
 }
@@ -449,8 +449,8 @@ BenchResults run_bench(const BenchOptions& options) {
   std::map<std::string, ShapeDescriptor> query_shapes;
   results.retrieval =
       run_queries(store, collection, options, query_shapes, results.speed, results.failures);
-  results.correspondence.pairs = run_correspondences(store, collection, options, query_shapes,
-                                                     results.speed, results.failures);
+  results.correspondence.pairs = run_correspondences(
+      store, collection, options, query_shapes, results.indexing, results.speed, results.failures);
   results.correspondence.rows = summarize_pairs(results.correspondence.pairs);
   results.correspondence.error_curve = dense_error_curve(results.correspondence.pairs);
 
