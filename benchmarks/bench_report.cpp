@@ -30,10 +30,6 @@ constexpr const char* paper_table1 =
     "SCAPE complete .026/.058, Dog complete .032/.037, Horse partial .028/.048, Dancing Man "
     "partial .037/.055 (flipped pairs excluded)";
 
-std::string number(double value, int digits = 3) {
-  return std::isnan(value) ? std::string("n/a") : fmt::format("{:.{}f}", value, digits);
-}
-
 std::string seconds_text(double s) {
   if (std::isnan(s)) return "n/a";
   if (s < 1e-3) return fmt::format("{:.1f} µs", s * 1e6);
@@ -42,7 +38,7 @@ std::string seconds_text(double s) {
 }
 
 std::string pair_text(double a, double b) {
-  return number(a) + ", " + number(b);
+  return figure_text(a) + ", " + figure_text(b);
 }
 
 std::string fraction_text(int part, int whole) {
@@ -132,6 +128,10 @@ std::string measure_name(DistortionMeasure m) {
 }
 
 }  // namespace
+
+std::string figure_text(double value, int digits) {
+  return std::isnan(value) ? std::string("n/a") : fmt::format("{:.{}f}", value, digits);
+}
 
 nlohmann::json report_json(const BenchResults& r) {
   nlohmann::json j;
@@ -276,11 +276,11 @@ std::string report_markdown(const BenchResults& r) {
     auto scores_row = [](const std::string& name, const RetrievalScores& s) {
       return std::vector<std::string>{name,
                                       std::to_string(s.queries),
-                                      number(s.nearest_neighbour),
-                                      number(s.first_tier),
-                                      number(s.second_tier),
-                                      number(s.dcg),
-                                      number(s.mean_average_precision)};
+                                      figure_text(s.nearest_neighbour),
+                                      figure_text(s.first_tier),
+                                      figure_text(s.second_tier),
+                                      figure_text(s.dcg),
+                                      figure_text(s.mean_average_precision)};
     };
     for (const auto& [label, s] : r.retrieval.by_class)
       retrieval.rows.push_back(scores_row(label, s));
@@ -295,7 +295,7 @@ std::string report_markdown(const BenchResults& r) {
           {q.name, q.label, q.ranked_names.empty() ? "-" : q.ranked_names.front(),
            first == q.ranked_labels.end() ? "-"
                                           : std::to_string(first - q.ranked_labels.begin() + 1),
-           number(average_precision(q.relevance())),
+           figure_text(average_precision(q.relevance())),
            fmt::format("{:.3f} / {:.3f}", q.kappa, q.kappa_true),
            fmt::format("{:.2f}", q.seconds)});
     }
@@ -350,8 +350,8 @@ std::string report_markdown(const BenchResults& r) {
          fraction_text(row.d1.dense_flips, row.d1.flips_known),
          fmt::format("{} / {}", fraction_text(row.d2.dense_within_0_1, row.d2.with_truth),
                      fraction_text(row.d1.dense_within_0_1, row.d1.with_truth)),
-         fmt::format("{} / {}", number(row.d2.kappa_error_median, 4),
-                     number(row.d1.kappa_error_median, 4))});
+         fmt::format("{} / {}", figure_text(row.d2.kappa_error_median, 4),
+                     figure_text(row.d1.kappa_error_median, 4))});
   }
   md += "### Flips and scale\n\n" + flips.text();
 
@@ -365,7 +365,7 @@ std::string report_markdown(const BenchResults& r) {
   const ErrorCurve& ec = r.correspondence.error_curve;
   auto at = [&](const ErrorCurve::Series& s, double e) {
     for (std::size_t i = 0; i < ec.thresholds.size(); ++i)
-      if (std::abs(ec.thresholds[i] - e) < 1e-9) return number(s.fraction[i]);
+      if (std::abs(ec.thresholds[i] - e) < 1e-9) return figure_text(s.fraction[i]);
     return std::string("n/a");
   };
   for (const auto& s : ec.series)

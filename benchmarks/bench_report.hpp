@@ -13,6 +13,9 @@
 
 namespace isopart::bench {
 
+// A figure with `digits` decimals, "n/a" for NaN (not measured).
+std::string figure_text(double value, int digits = 3);
+
 nlohmann::json report_json(const BenchResults& results);
 std::string report_markdown(const BenchResults& results);
 std::string precision_recall_svg(const BenchResults& results);

@@ -5,7 +5,6 @@
 #include <fmt/core.h>
 #include <unistd.h>
 
-#include <cmath>
 #include <filesystem>
 
 #include "bench_report.hpp"
@@ -26,10 +25,6 @@ struct BenchCommandOptions {
   isopart::bench::BenchOptions bench;
 };
 
-std::string figure(double value) {
-  return std::isnan(value) ? std::string("n/a") : fmt::format("{:.3f}", value);
-}
-
 void print_summary(const isopart::bench::BenchResults& r,
                    const std::vector<std::filesystem::path>& files) {
   using isopart::bench::PairType;
@@ -47,9 +42,9 @@ void print_summary(const isopart::bench::BenchResults& r,
     fmt::print(
         "{} pairs ({}), D1 search: dense D_grd {} (without flips {}, {} pairs), "
         "dense flips {}/{} (of pairs with a mirror map)\n",
-        to_string(row.type), row.d1.pairs, figure(row.d1.dense_d_grd),
-        figure(row.d1.dense_d_grd_unflipped), row.d1.unflipped, row.d1.dense_flips,
-        row.d1.flips_known);
+        to_string(row.type), row.d1.pairs, isopart::bench::figure_text(row.d1.dense_d_grd),
+        isopart::bench::figure_text(row.d1.dense_d_grd_unflipped), row.d1.unflipped,
+        row.d1.dense_flips, row.d1.flips_known);
   }
   fmt::print("{:.1f} s in all; report: {}\n", r.total_seconds, files.front().string());
 }
