@@ -26,9 +26,11 @@ target_compile_options(isopart_warnings INTERFACE -Wall -Wextra)
 add_library(isopart_cli_libs INTERFACE)
 
 add_subdirectory(engine)
+add_subdirectory(collection)
 add_subdirectory(schema)
 add_subdirectory(indexer)
 add_subdirectory(query)
+add_subdirectory(synth)
 add_subdirectory(benchmarks)
 add_subdirectory(cli)
 

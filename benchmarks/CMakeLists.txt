@@ -1,48 +1,25 @@
-# Synthetic shape collections with ground truth (isopart synth), the TOSCA/SCAPE-style
-# collection reader, and the programs that measure the engine on such collections.
-add_library(isopart_benchmarks STATIC
-  deterministic_random.cpp
-  creature_catalog.cpp
-  creature_field.cpp
-  marching_tetrahedra.cpp
-  surface_mesh_conversion.cpp
-  symmetric_surface.cpp
-  mesh_adjacency.cpp
-  skinning.cpp
-  pose_sampler.cpp
-  class_model.cpp
-  face_selection.cpp
-  partial_cut.cpp
-  partial_remesh.cpp
-  partial_recipe.cpp
-  integer_map_file.cpp
-  collection_reader.cpp
-  synth_collection.cpp
+# Benchmark code: correspondence evaluation, retrieval measures and SVG plots shared by
+# the reports and the measurement programs.
+add_library(isopart_bench_measures STATIC
   correspondence_evaluation.cpp
   retrieval_metrics.cpp
   svg_plot.cpp
 )
-target_include_directories(isopart_benchmarks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(isopart_benchmarks
-  PUBLIC isopart_engine CGAL::CGAL nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt TBB::tbb isopart_warnings)
+target_include_directories(isopart_bench_measures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(isopart_bench_measures
+  PUBLIC isopart_engine isopart_collection
+  PRIVATE fmt::fmt isopart_warnings)
 
-# Measurement programs, not tests: geodesic preservation between poses, and D_grd of the
-# matcher (sparse, dense, flips) on a synthetic or TOSCA-style collection.
-add_executable(synth_pose_isometry pose_isometry.cpp)
-target_link_libraries(synth_pose_isometry PRIVATE isopart_benchmarks isopart_warnings fmt::fmt
-  CLI11::CLI11)
+# D_grd of the matcher (sparse, dense, flips) on a synthetic or TOSCA-style collection.
 add_executable(synth_accuracy synth_accuracy.cpp)
-target_link_libraries(synth_accuracy PRIVATE isopart_benchmarks isopart_warnings fmt::fmt
+target_link_libraries(synth_accuracy PRIVATE isopart_bench_measures isopart_warnings fmt::fmt
   CLI11::CLI11 TBB::tbb)
-
-target_link_libraries(isopart_cli_libs INTERFACE isopart_benchmarks)
 
 # isopart bench: index, query and match a labelled collection, write the report folder.
 add_library(isopart_bench STATIC bench_presets.cpp bench_run.cpp bench_report.cpp)
 target_include_directories(isopart_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_bench
-  PUBLIC isopart_benchmarks isopart_indexer isopart_query nlohmann_json::nlohmann_json
+  PUBLIC isopart_synth isopart_bench_measures isopart_indexer isopart_query nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt TBB::tbb isopart_warnings)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_bench)
 
@@ -53,5 +30,5 @@ target_link_libraries(search_benchmark PRIVATE isopart_engine isopart_query isop
 # Micro-benchmarks of the hot paths (search, assignment, geodesics), fast against brute
 # force in one run: scripts/microbench.
 add_executable(micro_benchmarks micro_benchmarks.cpp)
-target_link_libraries(micro_benchmarks PRIVATE isopart_benchmarks isopart_engine isopart_warnings
+target_link_libraries(micro_benchmarks PRIVATE isopart_synth isopart_engine isopart_warnings
   fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)

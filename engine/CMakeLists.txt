@@ -13,11 +13,9 @@ add_library(isopart_engine STATIC
   primitive_meshes.cpp
   orientation.cpp
   mirror_symmetry.cpp
-  collection_manifest.cpp
 )
 target_include_directories(isopart_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# nlohmann_json (header-only): the collection manifest.
 target_link_libraries(isopart_engine
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC Eigen3::Eigen
   PRIVATE CGAL::CGAL isopart_warnings)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_engine)

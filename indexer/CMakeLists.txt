@@ -9,6 +9,6 @@ add_library(isopart_indexer STATIC
 )
 target_include_directories(isopart_indexer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_indexer
-  PUBLIC isopart_engine isopart_schema
+  PUBLIC isopart_engine isopart_collection isopart_schema
   PRIVATE Threads::Threads fmt::fmt isopart_warnings)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_indexer)

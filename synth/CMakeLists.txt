@@ -1,0 +1,29 @@
+# The synthetic creature generator (isopart synth): posed classes with ground truth,
+# mirror maps and partial scans, written as a collection.
+add_library(isopart_synth STATIC
+  deterministic_random.cpp
+  creature_catalog.cpp
+  creature_field.cpp
+  marching_tetrahedra.cpp
+  surface_mesh_conversion.cpp
+  symmetric_surface.cpp
+  mesh_adjacency.cpp
+  skinning.cpp
+  pose_sampler.cpp
+  class_model.cpp
+  face_selection.cpp
+  partial_cut.cpp
+  partial_remesh.cpp
+  partial_recipe.cpp
+  synth_collection.cpp
+)
+target_include_directories(isopart_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(isopart_synth
+  PUBLIC isopart_engine isopart_collection CGAL::CGAL
+  PRIVATE fmt::fmt TBB::tbb isopart_warnings)
+target_link_libraries(isopart_cli_libs INTERFACE isopart_synth)
+
+# Measurement program, not a test: geodesic preservation between generated poses.
+add_executable(synth_pose_isometry pose_isometry.cpp)
+target_link_libraries(synth_pose_isometry PRIVATE isopart_synth isopart_warnings fmt::fmt
+  CLI11::CLI11)
