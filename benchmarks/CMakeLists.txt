@@ -32,3 +32,9 @@ target_link_libraries(search_benchmark PRIVATE isopart_engine isopart_query isop
 add_executable(micro_benchmarks micro_benchmarks.cpp)
 target_link_libraries(micro_benchmarks PRIVATE isopart_synth isopart_engine isopart_warnings
   fmt::fmt CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# Does the verification score tell right maps from wrong ones? Per candidate, against
+# ground truth (a measurement program).
+add_executable(verification_study verification_study.cpp)
+target_link_libraries(verification_study PRIVATE isopart_bench_measures isopart_query
+  isopart_warnings fmt::fmt CLI11::CLI11 TBB::tbb)

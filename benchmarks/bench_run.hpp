@@ -23,7 +23,7 @@ struct BenchOptions {
   std::filesystem::path database;    // empty: out/index.db
   std::string preset = "small";
   MatchParams match;  // M, N, K, dense radius; the measure is the retrieval's
-  int refine = 5;     // R: top hits refined per query
+  int refine = QueryParams{}.refine;  // R: stage-1 survivors verified per query
   int threads = 1;    // indexing and correspondence workers
   bool force_index = false;
   std::vector<int> speed_probe_vertices;  // empty: the preset's

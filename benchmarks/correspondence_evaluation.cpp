@@ -86,6 +86,7 @@ MatchEvaluation evaluate_match(const MatchResult& result, const ShapeDescriptor&
   MatchEvaluation e;
   e.search_distortion = result.sparse().distortion;
   e.dhat_iso = result.dense().dhat_iso;
+  e.verification = result.score();
   e.kappa = result.kappa();
   e.dense_size = static_cast<int>(result.dense().pairs.size());
   e.seconds_combinatorial = result.seconds_combinatorial;
@@ -103,9 +104,15 @@ MatchEvaluation evaluate_match(const MatchResult& result, const ShapeDescriptor&
     e.d_grd_dense = std::accumulate(e.dense_errors.begin(), e.dense_errors.end(), 0.0) /
                     static_cast<double>(e.dense_errors.size());
   e.best_candidate_d_grd_sparse = e.d_grd_sparse;
-  for (const SparseMap& candidate : result.candidates)
-    e.best_candidate_d_grd_sparse =
-        std::min(e.best_candidate_d_grd_sparse, d_grd(sample_pairs(candidate), truth.truth));
+  for (const MatchCandidate& candidate : result.candidates) {
+    const SampleCorrespondence pairs = sample_pairs(candidate.sparse);
+    const double error = d_grd(pairs, truth.truth);
+    e.best_candidate_d_grd_sparse = std::min(e.best_candidate_d_grd_sparse, error);
+    // Right: close to the truth and closer to it than to its mirror image.
+    const bool right = error <= right_map_d_grd &&
+                       (truth.mirrored.empty() || error <= d_grd(pairs, truth.mirrored));
+    e.right_candidate_exists = e.right_candidate_exists || right;
+  }
   if (!truth.mirrored.empty()) {
     e.d_grd_sparse_mirrored = d_grd(sample_pairs(result.sparse()), truth.mirrored);
     e.d_grd_dense_mirrored = d_grd(result.dense().pairs, truth.mirrored);

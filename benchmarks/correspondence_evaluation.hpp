@@ -44,6 +44,9 @@ struct PairTruth {
 PairTruth pair_truth(const synth::Collection& collection, const CorrespondencePair& pair,
                      int source_vertex_count, int target_vertex_count);
 
+// A map is right when its D_grd is at most this and it is not a flip.
+inline constexpr double right_map_d_grd = 0.1;
+
 struct MatchEvaluation {
   double search_distortion = 0;  // of the chosen sparse map, in the search measure
   double dhat_iso = 0;           // of the chosen dense map (eq. 7)
@@ -54,12 +57,15 @@ struct MatchEvaluation {
   double d_grd_sparse = NAN, d_grd_sparse_mirrored = NAN;
   double d_grd_dense = NAN, d_grd_dense_mirrored = NAN;
   double best_candidate_d_grd_sparse = NAN;  // least sparse D_grd among the K candidates
+  bool right_candidate_exists = false;       // a sparse candidate is right (not a flip)
+  double verification = 0;                   // score of the chosen map
   std::vector<double> dense_errors;          // eq. 8 terms of the dense map
 
   bool has_truth() const { return !std::isnan(d_grd_dense); }
   bool flip_known() const { return !std::isnan(d_grd_dense_mirrored); }
   bool sparse_flip() const { return d_grd_sparse_mirrored < d_grd_sparse; }
   bool dense_flip() const { return d_grd_dense_mirrored < d_grd_dense; }
+  bool dense_right() const { return d_grd_dense <= right_map_d_grd && !dense_flip(); }
 };
 
 MatchEvaluation evaluate_match(const MatchResult& result, const ShapeDescriptor& source,

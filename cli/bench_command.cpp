@@ -10,6 +10,7 @@
 #include "bench_report.hpp"
 #include "bench_run.hpp"
 #include "commands.hpp"
+#include "match_options.hpp"
 
 namespace {
 
@@ -17,11 +18,9 @@ struct BenchCommandOptions {
   std::string collection;
   std::string out = "bench-report";
   std::string database;
-  std::string measure = "d1";
-  bool paper = false;
+  isopart_cli::MatchOptions match;
   bool json = false;
   bool no_probes = false;
-  int n = 0;  // 0: the default N (the paper's 10 with --paper)
   isopart::bench::BenchOptions bench;
 };
 
@@ -54,9 +53,7 @@ void run_bench(BenchCommandOptions& options) {
   bench.collection = options.collection;
   bench.out = options.out;
   bench.database = options.database;
-  bench.match.measure = isopart::parse_distortion_measure(options.measure);
-  bench.match.use_orientation = !options.paper;
-  bench.match.target_extremities = isopart::target_extremities_for(options.n, options.paper);
+  bench.match = isopart_cli::match_params(options.match);
   if (options.no_probes) bench.speed_probe_vertices = {0};
   const bool show_progress = !options.json && isatty(STDERR_FILENO) == 1;
   if (show_progress)
@@ -97,14 +94,8 @@ void add_bench_command(CLI::App& app) {
                    "small (about 15 s on 2 cores), medium (about 30 s) or large (about 2 min)")
       ->check(CLI::IsMember(isopart::bench::bench_preset_names()))
       ->capture_default_str();
-  command->add_option("-M", bench.match.source_samples, "Query samples")->capture_default_str();
-  command->add_option("-N", options->n,
-                      "Stored extremities (default 16, the paper's 10 with --paper)");
-  command->add_option("-K", bench.match.candidates, "Sparse candidates")->capture_default_str();
-  command->add_option("--measure", options->measure, "Retrieval search measure: d1 or d2")
-      ->check(CLI::IsMember({"d1", "d2"}))
-      ->capture_default_str();
-  command->add_option("--refine", bench.refine, "Top hits refined per query")
+  isopart_cli::add_match_options(*command, options->match);
+  command->add_option("--refine", bench.refine, "Stage-1 survivors verified per query (R)")
       ->capture_default_str();
   command->add_option("-j,--threads", bench.threads, "Indexing and matching workers")
       ->capture_default_str();
@@ -112,8 +103,6 @@ void add_bench_command(CLI::App& app) {
   command->add_option("--probe-vertices", bench.speed_probe_vertices,
                       "Mesh sizes of the speed probes (default: the preset's)");
   command->add_flag("--no-probes", options->no_probes, "Skip the speed probes");
-  command->add_flag("--paper", options->paper,
-                    "Choose among candidates by least D̂_iso only (no orientation step)");
   command->add_flag("--json", options->json, "No progress; print report.json to stdout");
   command->callback([options] { run_bench(*options); });
 }

@@ -66,10 +66,9 @@ void run(const DemoOptions& options) {
   if (progress) fmt::print("3/3 querying every partial scan\n\n");
   QueryParams params;
   params.top = 3;
-  params.refine = 1;
   params.threads = options.threads;
   isopart_cli::Table table(
-      {"query", "class", "top hit", "D_iso(1)", "D^_iso", "kappa", "true", "D_grd dense"});
+      {"query", "class", "top hit", "D_iso(1)", "verified", "kappa", "true", "D_grd dense"});
   nlohmann::json rows = nlohmann::json::array();
   int correct = 0, queries = 0;
   for (const auto& shape : manifest.shapes) {
@@ -85,13 +84,14 @@ void run(const DemoOptions& options) {
                     {"label", shape.label},
                     {"top_hit", top.name},
                     {"top_label", top.label},
-                    {"d_iso1", top.d_iso1},
+                    {"search_distortion", top.search_distortion},
+                    {"verification", top.match.score()},
                     {"dhat_iso", top.match.dense().dhat_iso},
                     {"kappa", top.kappa},
                     {"true_scale", shape.scale},
                     {"d_grd_dense", error}});
-    table.add({shape.name, shape.label, top.name, fmt::format("{:.4f}", top.d_iso1),
-               fmt::format("{:.4f}", top.match.dense().dhat_iso), fmt::format("{:.3f}", top.kappa),
+    table.add({shape.name, shape.label, top.name, fmt::format("{:.4f}", top.search_distortion),
+               fmt::format("{:.3f}", top.match.score()), fmt::format("{:.3f}", top.kappa),
                fmt::format("{:.3f}", shape.scale),
                same_class ? fmt::format("{:.3f}", error) : "wrong class"});
   }

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "evaluation.hpp"
 #include "match.hpp"
+#include "match_options.hpp"
 #include "mesh_io.hpp"
 #include "report_format.hpp"
 #include "stopwatch.hpp"
@@ -15,11 +16,10 @@ namespace {
 
 struct MatchOptions {
   std::string source_path, target_path, ground_truth_path;
-  int m = 5, n = 0, k = 5;  // n = 0: the default N
-  std::string measure = "d1", backend = "heat";
-  double radius_factor = 0.17;
+  isopart_cli::MatchOptions match;
+  std::string backend = "heat";
+  double radius_factor = isopart::DescriptorParams{}.dense_radius_factor;
   bool json = false;
-  bool paper = false;
 };
 
 void run_match(const MatchOptions& options) {
@@ -38,22 +38,15 @@ void run_match(const MatchOptions& options) {
   const ShapeDescriptor target_shape = describe_shape(target.mesh, descriptor_params);
   timings["feature_selection"] = seconds_since(start);
 
-  MatchParams params;
-  params.source_samples = options.m;
-  params.target_extremities = target_extremities_for(options.n, options.paper);
-  if (options.n == 0)  // the default N, at most what a small target has
-    params.target_extremities = std::min(params.target_extremities, target_shape.samples.size());
-  params.candidates = options.k;
-  params.measure = parse_distortion_measure(options.measure);
-  params.dense_radius_factor = options.radius_factor;
-  params.use_orientation = !options.paper;
+  const MatchParams params = isopart_cli::match_params(options.match, target_shape.samples.size());
   const MatchResult result = match_shapes(source_shape, target_shape, params);
   timings["combinatorial"] = result.seconds_combinatorial;
   timings["dense"] = result.seconds_dense;
 
   const auto& gs = source_shape.samples.geodesics;
   const auto& gt = target_shape.samples.geodesics;
-  const Eigen::MatrixXd gs_m = gs.topLeftCorner(options.m, options.m);
+  const int m = params.source_samples;
+  const Eigen::MatrixXd gs_m = gs.topLeftCorner(m, m);
   const int n = params.target_extremities;
   const Eigen::MatrixXd gt_n = gt.topLeftCorner(n, n);
 
@@ -66,23 +59,31 @@ void run_match(const MatchOptions& options) {
                    {"vertices", target.mesh.vertex_count()},
                    {"components", target.report.components},
                    {"samples", target_shape.samples.size()}};
-  out["parameters"] = {{"M", options.m},
+  out["parameters"] = {{"M", m},
                        {"N", n},
-                       {"K", options.k},
-                       {"measure", options.measure},
+                       {"K", params.candidates},
+                       {"measure", options.match.measure},
+                       {"verify", params.verify},
+                       {"orientation_step", params.use_orientation},
                        {"geodesics", options.backend},
                        {"radius_factor", options.radius_factor}};
   nlohmann::json candidates = nlohmann::json::array();
-  for (std::size_t c = 0; c < result.candidates.size(); ++c) {
-    const SampleCorrespondence pairs = sample_pairs(result.candidates[c]);
-    candidates.push_back({{"d_iso1", scale_invariant_distortion(gs_m, gt_n, pairs)},
-                          {"d_iso2", normalized_geodesic_distortion(gs_m, gt_n, pairs)},
-                          {"kappa", result.kappas[c]},
-                          {"orientation", result.orientations[c]},
-                          {"mirror_composed", int(c) == int(result.candidates.size()) - 1 &&
-                                                  result.mirrored_from >= 0},
-                          {"dhat_iso", result.dense_maps[c].dhat_iso},
-                          {"dense_size", result.dense_maps[c].pairs.size()},
+  for (const MatchCandidate& c : result.candidates) {
+    const SampleCorrespondence pairs = sample_pairs(c.sparse);
+    // A mirror-composed map may reach beyond the first N target samples.
+    int extent = n;
+    for (const auto& [s, t] : pairs) extent = std::max(extent, t + 1);
+    const Eigen::MatrixXd gt_extent = gt.topLeftCorner(extent, extent);
+    candidates.push_back({{"d_iso1", scale_invariant_distortion(gs_m, gt_extent, pairs)},
+                          {"d_iso2", normalized_geodesic_distortion(gs_m, gt_extent, pairs)},
+                          {"kappa", c.kappa},
+                          {"orientation", c.orientation},
+                          {"mirror_composed", c.mirror_composed},
+                          {"refined", c.refined},
+                          {"verification", c.verification.score},
+                          {"pair_consistency", c.verification.pair_consistency},
+                          {"dhat_iso", c.dense.dhat_iso},
+                          {"dense_size", c.dense.pairs.size()},
                           {"sparse", to_file_vertices(pairs, source_shape, target_shape)}});
   }
   const SampleCorrespondence chosen_sparse = sample_pairs(result.sparse());
@@ -92,7 +93,8 @@ void run_match(const MatchOptions& options) {
   out["d_iso1"] = candidates[result.chosen]["d_iso1"];
   out["d_iso2"] = candidates[result.chosen]["d_iso2"];
   out["dhat_iso"] = result.dense().dhat_iso;
-  out["orientation"] = result.orientations[result.chosen];
+  out["verification"] = result.score();
+  out["orientation"] = result.best().orientation;
   out["sparse"] = to_file_vertices(chosen_sparse, source_shape, target_shape);
   out["dense"] = to_file_vertices(result.dense().pairs, source_shape, target_shape);
 
@@ -118,17 +120,23 @@ void run_match(const MatchOptions& options) {
   fmt::print("target {}: {} vertices, {} samples\n\n", options.target_path,
              target.mesh.vertex_count(), target_shape.samples.size());
   isopart_cli::Table table(
-      {"candidate", "D_iso(1)", "D_iso(2)", "kappa", "D^_iso", "orient.", "dense", ""});
-  for (std::size_t c = 0; c < candidates.size(); ++c)
+      {"candidate", "D_iso(1)", "D_iso(2)", "kappa", "verified", "D^_iso", "orient.", "dense", ""});
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const MatchCandidate& candidate = result.candidates[c];
     table.add({fmt::format("{}", c + 1), fmt::format("{:.4f}", double(candidates[c]["d_iso1"])),
                fmt::format("{:.4f}", double(candidates[c]["d_iso2"])),
-               fmt::format("{:.4f}", double(candidates[c]["kappa"])),
-               fmt::format("{:.4f}", double(candidates[c]["dhat_iso"])),
-               fmt::format("{:+.2f}", double(candidates[c]["orientation"])),
-               fmt::format("{}", size_t(candidates[c]["dense_size"])),
-               std::string(candidates[c]["mirror_composed"] ? "mirror-composed " : "") +
+               fmt::format("{:.4f}", candidate.kappa),
+               fmt::format("{:.3f}{}", candidate.verification.score, candidate.refined ? "" : "*"),
+               fmt::format("{:.4f}", candidate.dense.dhat_iso),
+               fmt::format("{:+.2f}", candidate.orientation),
+               fmt::format("{}", candidate.dense.pairs.size()),
+               std::string(candidate.mirror_composed ? "mirror-composed " : "") +
                    (int(c) == result.chosen ? "<- chosen" : "")});
+  }
   table.print();
+  fmt::print(
+      "(verified: fraction of the source's dense samples in a geodesically consistent map; "
+      "* screened only, not fully refined)\n");
   fmt::print("\nsparse map (source vertex -> target vertex):");
   for (const auto& pair : out["sparse"]) fmt::print(" {}->{}", int(pair[0]), int(pair[1]));
   fmt::print("\nkappa (source scale / target scale) = {:.4f}\n", double(out["kappa"]));
@@ -148,22 +156,13 @@ void add_match_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("match", "Match a (partial) source mesh into a target mesh");
   cmd->add_option("SOURCE", options->source_path, "source (query) mesh")->required();
   cmd->add_option("TARGET", options->target_path, "target (complete) mesh")->required();
-  cmd->add_option("-M,--source-samples", options->m, "source samples matched (M)")
-      ->check(CLI::Range(3, 8));
-  cmd->add_option("-N,--extremities", options->n,
-                  "target extremities (N; default 16, the paper's 10 with --paper)")
-      ->check(CLI::Range(3, 20));
-  cmd->add_option("-K,--candidates", options->k, "sparse candidates densified (K)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--measure", options->measure, "search measure: d1 (eq. 1) or d2 (eq. 4)")
-      ->check(CLI::IsMember({"d1", "d2"}));
+  isopart_cli::add_match_options(*cmd, options->match);
   cmd->add_option("--geodesics", options->backend, "geodesic backend: heat or dijkstra")
       ->check(CLI::IsMember({"heat", "dijkstra"}));
-  cmd->add_option("--radius-factor", options->radius_factor, "dense radius r = f sqrt(A/pi)");
+  cmd->add_option("--radius-factor", options->radius_factor,
+                  "dense radius r = f sqrt(A/pi) of both descriptors");
   cmd->add_option("--gt", options->ground_truth_path,
                   "ground truth: line i = target vertex of source vertex i");
-  cmd->add_flag("--paper", options->paper,
-                "choose by D^_iso alone, as the paper (no orientation step)");
   cmd->add_flag("--json", options->json, "print one JSON object");
   cmd->callback([options] { run_match(*options); });
 }

@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "correspondence_export.hpp"
+#include "match_options.hpp"
 #include "query_run.hpp"
 #include "report_format.hpp"
 
@@ -13,22 +14,26 @@ namespace {
 
 struct QueryOptions {
   std::string database, scan, label, export_dir;
-  int m = 5, n = 0, k = 5, top = 10, refine = 5, threads = 1;
-  std::string measure = "d1";
+  isopart_cli::MatchOptions match;
+  int top = isopart::QueryParams{}.top, refine = isopart::QueryParams{}.refine, threads = 1;
   double max_score = std::numeric_limits<double>::infinity();
-  bool exhaustive = false, json = false, paper = false;
+  bool exhaustive = false, json = false;
 };
 
 nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult& result,
                         int rank) {
   using namespace isopart;
-  nlohmann::json j = {{"rank", rank},         {"name", hit.name},   {"label", hit.label},
-                      {"d_iso1", hit.d_iso1}, {"kappa", hit.kappa}, {"refined", hit.refined}};
+  nlohmann::json j = {{"rank", rank},       {"name", hit.name},
+                      {"label", hit.label}, {"search_distortion", hit.search_distortion},
+                      {"kappa", hit.kappa}, {"refined", hit.refined}};
   if (hit.refined) {
     const MatchResult& match = hit.match;
     const ShapeDescriptor& stored = hit.shape.descriptor;
     j["dhat_iso"] = match.dense().dhat_iso;
-    j["orientation"] = match.orientations[match.chosen];
+    j["verification"] = match.score();
+    j["pair_consistency"] = match.best().verification.pair_consistency;
+    j["orientation"] = match.best().orientation;
+    j["mirror_composed"] = match.best().mirror_composed;
     j["sparse"] = to_file_vertices(sample_pairs(match.sparse()), result.scan_shape, stored);
     j["dense"] = to_file_vertices(match.dense().pairs, result.scan_shape, stored);
     j["chosen_candidate"] = match.chosen;
@@ -57,11 +62,7 @@ void run(const QueryOptions& options) {
   using namespace isopart;
   Store store = Store::open(options.database, {.create_if_missing = false});
   QueryParams params;
-  params.match.source_samples = options.m;
-  params.match.target_extremities = target_extremities_for(options.n, options.paper);
-  params.match.candidates = options.k;
-  params.match.measure = parse_distortion_measure(options.measure);
-  params.match.use_orientation = !options.paper;
+  params.match = isopart_cli::match_params(options.match);
   params.top = options.top;
   params.refine = options.refine;
   if (!options.label.empty()) params.label = options.label;
@@ -82,7 +83,7 @@ void run(const QueryOptions& options) {
     out["database"] = options.database;
     out["stored_shapes"] = result.stored_shapes;
     out["query_vertices"] = result.scan.mesh.vertex_count();
-    out["measure"] = options.measure;
+    out["measure"] = options.match.measure;
     out["exhaustive"] = options.exhaustive;
     out["hits"] = nlohmann::json::array();
     for (std::size_t r = 0; r < result.hits.size(); ++r)
@@ -101,17 +102,22 @@ void run(const QueryOptions& options) {
     fmt::print("no stored shape scores within the limits given\n");
     return;
   }
-  isopart_cli::Table table({"rank", "name", "label", "D_iso(1)", "D^_iso", "kappa", "time (s)"});
+  isopart_cli::Table table(
+      {"rank", "name", "label", "D_iso", "verified", "D^_iso", "kappa", "time (s)"});
   for (std::size_t r = 0; r < result.hits.size(); ++r) {
     const QueryHit& hit = result.hits[r];
-    table.add({fmt::format("{}", r + 1), hit.name, hit.label, fmt::format("{:.4f}", hit.d_iso1),
+    table.add({fmt::format("{}", r + 1), hit.name, hit.label,
+               fmt::format("{:.4f}", hit.search_distortion),
+               hit.refined ? fmt::format("{:.3f}", hit.match.score()) : "-",
                hit.refined ? fmt::format("{:.4f}", hit.match.dense().dhat_iso) : "-",
                fmt::format("{:.4f}", hit.kappa),
                hit.refined ? fmt::format("{:.3f}", hit.refine_seconds) : "-"});
   }
   table.print();
   fmt::print(
-      "\nkappa = the query's scale relative to the hit. Timings (s): preparation {:.3f}, "
+      "\nverified = fraction of the scan's dense samples in a geodesically consistent map "
+      "(higher is better); kappa = the query's scale relative to the hit. Timings (s): preparation "
+      "{:.3f}, "
       "ranking {:.3f} (read {:.3f}), refinement {:.3f}; {} of {} shapes abandoned early\n",
       t.preparation, t.ranking_read + t.ranking_search, t.ranking_read, t.refinement,
       result.ranking_stats.shapes_abandoned, result.ranking_stats.shapes_scanned);
@@ -129,19 +135,9 @@ void add_query_command(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--label", options->label, "only stored shapes with this label");
   cmd->add_option("--max-score", options->max_score, "only hits with D_iso at most this");
-  cmd->add_option("-M,--source-samples", options->m, "query samples matched (M)")
-      ->check(CLI::Range(3, 8));
-  cmd->add_option("-N,--extremities", options->n,
-                  "stored extremities (N; default 16, the paper's 10 with --paper)")
-      ->check(CLI::Range(3, 16));
-  cmd->add_option("-K,--candidates", options->k, "sparse candidates densified per hit (K)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--measure", options->measure, "ranking measure: d1 (eq. 1) or d2 (eq. 4)")
-      ->check(CLI::IsMember({"d1", "d2"}));
+  isopart_cli::add_match_options(*cmd, options->match);
   cmd->add_option("-j,--threads", options->threads, "threads for the ranking scan")
       ->check(CLI::PositiveNumber);
-  cmd->add_flag("--paper", options->paper,
-                "choose dense maps by D^_iso alone, as the paper (no orientation step)");
   cmd->add_flag("--exhaustive", options->exhaustive, "brute-force every map (for checking)");
   cmd->add_option("--export", options->export_dir, "write colored PLY pairs of refined hits here");
   cmd->add_flag("--json", options->json, "print one JSON object");

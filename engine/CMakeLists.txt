@@ -8,6 +8,9 @@ add_library(isopart_engine STATIC
   combinatorial_search.cpp
   assignment.cpp
   dense_matching.cpp
+  verification.cpp
+  scan_boundary.cpp
+  map_refinement.cpp
   match.cpp
   evaluation.cpp
   primitive_meshes.cpp

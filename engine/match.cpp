@@ -1,30 +1,38 @@
 #include "match.hpp"
 
+#include <algorithm>
 #include <chrono>
-#include <cmath>
-#include <numbers>
+#include <numeric>
+#include <optional>
 #include <stdexcept>
 
 #include "dense_matching.hpp"
+#include "distortion.hpp"
 #include "mirror_symmetry.hpp"
 #include "orientation.hpp"
 #include "stopwatch.hpp"
 
 namespace isopart {
 
+double MatchResult::fit() const {
+  double least = 1;
+  for (const MatchCandidate& c : candidates) least = std::min(least, c.verification.fit);
+  return least;
+}
+
+MatchParams paper_match_params() {
+  MatchParams params;
+  params.target_extremities = paper_target_extremities;
+  params.candidates = paper_candidates;
+  params.use_orientation = false;
+  params.verify = false;
+  return params;
+}
+
 int target_extremities_for(int requested, bool paper_rule) {
   if (requested > 0) return requested;
   return paper_rule ? paper_target_extremities : MatchParams{}.target_extremities;
 }
-namespace {
-
-int max_target_sample(const SampleCorrespondence& pairs) {
-  int largest = -1;
-  for (const auto& pair : pairs) largest = std::max(largest, pair.second);
-  return largest;
-}
-
-}  // namespace
 
 SampleCorrespondence sample_pairs(const SparseMap& map) {
   SampleCorrespondence pairs;
@@ -33,14 +41,227 @@ SampleCorrespondence sample_pairs(const SparseMap& map) {
   return pairs;
 }
 
-std::vector<std::pair<int, int>> to_file_vertices(const SampleCorrespondence& pairs,
-                                                  const ShapeDescriptor& source,
-                                                  const ShapeDescriptor& target) {
-  std::vector<std::pair<int, int>> file_pairs;
+FileVertexCorrespondence to_file_vertices(const SampleCorrespondence& pairs,
+                                          const ShapeDescriptor& source,
+                                          const ShapeDescriptor& target) {
+  FileVertexCorrespondence file_pairs;
   for (const auto& [s, t] : pairs)
     file_pairs.emplace_back(source.sample_file_vertex_ids[s], target.sample_file_vertex_ids[t]);
   return file_pairs;
 }
+
+namespace {
+
+struct PairContext {
+  const ShapeDescriptor& source;
+  const ShapeDescriptor& target;
+  const MatchParams& params;
+  double radius;  // the target's dense radius; kappa times it on the source
+};
+
+// The target's mirror self-map, found the first time it is needed; null when the target
+// shows none.
+class LazyMirror {
+ public:
+  explicit LazyMirror(const ShapeDescriptor& target) : target_(target) {}
+  const MirrorSelfMap* get() {
+    if (!mirror_) mirror_ = mirror_self_map(target_);
+    return mirror_->mirror_of.empty() ? nullptr : &*mirror_;
+  }
+
+ private:
+  const ShapeDescriptor& target_;
+  std::optional<MirrorSelfMap> mirror_;
+};
+
+void set_dense(MatchCandidate& c, const PairContext& pair, SampleCorrespondence pairs,
+               const DenseSets& sets) {
+  const Eigen::MatrixXd& gs = pair.source.samples.geodesics;
+  const Eigen::MatrixXd& gt = pair.target.samples.geodesics;
+  c.dense.dhat_iso = dense_distortion(gs, gt, pairs, c.kappa, pair.target.samples.max_geodesic);
+  c.verification = verify_correspondence(pair.source, pair.target, pairs, c.kappa, sets,
+                                         pair.params.refinement.verification);
+  // Orientation from the verified correspondences only: a wrong pair among the nearest
+  // neighbours turns its frames at random.
+  SampleCorrespondence inliers;
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    if (c.verification.inlier[i]) inliers.push_back(pairs[i]);
+  c.orientation =
+      orientation_consistency(pair.source, pair.target, inliers.size() >= 3 ? inliers : pairs);
+  c.dense.pairs = std::move(pairs);
+}
+
+// The paper's dense map (§5) from the candidate's sparse map.
+void densify_once(MatchCandidate& c, const PairContext& pair) {
+  DenseMatch dense =
+      dense_match(pair.source, pair.target, sample_pairs(c.sparse), c.kappa, pair.radius);
+  set_dense(c, pair, std::move(dense.pairs),
+            {dense.source_dense_samples, dense.target_dense_samples, pair.radius});
+}
+
+// The refined dense map from `seed` (the sparse map, or a composed dense map).
+void densify_refined(MatchCandidate& c, const PairContext& pair, const SampleCorrespondence& seed,
+                     int rounds) {
+  RefinementParams refinement = pair.params.refinement;
+  refinement.rounds = rounds;
+  RefinedMap map =
+      refine_dense_map(pair.source, pair.target, seed, c.kappa, pair.radius, refinement);
+  c.kappa = map.kappa;
+  set_dense(c, pair, std::move(map.pairs),
+            {map.source_dense_samples, map.target_dense_samples, pair.radius});
+}
+
+// Index of the best candidate among those accepted by `allowed`; -1 when none.
+template <typename Better, typename Allowed>
+int best_candidate(const std::vector<MatchCandidate>& candidates, Better better, Allowed allowed) {
+  int best = -1;
+  for (int c = 0; c < static_cast<int>(candidates.size()); ++c)
+    if (allowed(candidates[c]) && (best < 0 || better(candidates[c], candidates[best]))) best = c;
+  return best;
+}
+
+bool less_dhat(const MatchCandidate& a, const MatchCandidate& b) {
+  return a.dense.dhat_iso < b.dense.dhat_iso;
+}
+bool better_verified(const MatchCandidate& a, const MatchCandidate& b) {
+  if (a.verification.score != b.verification.score)
+    return a.verification.score > b.verification.score;
+  return a.verification.pair_consistency > b.verification.pair_consistency;
+}
+
+// `c` with every target sample replaced by its mirror image; nullopt when the mirror of
+// a sparse target is unknown. Dense pairs without a known mirror are dropped.
+std::optional<MatchCandidate> mirror_composed(const MatchCandidate& c,
+                                              const MirrorSelfMap& mirror) {
+  const auto mirror_of = [&](int t) {
+    return t < static_cast<int>(mirror.mirror_of.size()) ? mirror.mirror_of[t] : -1;
+  };
+  MatchCandidate composed = c;
+  for (int& t : composed.sparse.target_of)
+    if ((t = mirror_of(t)) < 0) return std::nullopt;
+  composed.dense.pairs.clear();
+  for (const auto& [s, t] : c.dense.pairs)
+    if (mirror_of(t) >= 0) composed.dense.pairs.emplace_back(s, mirror_of(t));
+  composed.mirror_composed = true;
+  return composed;
+}
+
+// The paper's rule (eq. 7), with isopart's orientation step when asked for.
+int choose_by_dhat(std::vector<MatchCandidate>& candidates, const PairContext& pair,
+                   const Eigen::MatrixXd& search_source, LazyMirror& lazy_mirror) {
+  const auto any = [](const MatchCandidate&) { return true; };
+  const auto preserving = [](const MatchCandidate& c) { return c.orientation > 0; };
+  int chosen = best_candidate(candidates, less_dhat, any);  // eq. 7
+  if (!pair.params.use_orientation) return chosen;
+  const MirrorSelfMap* mirror = candidates[chosen].orientation <= 0 ? lazy_mirror.get() : nullptr;
+  if (mirror) {
+    if (auto composed = mirror_composed(candidates[chosen], *mirror)) {
+      const SampleCorrespondence sparse = sample_pairs(composed->sparse);
+      int extent = pair.params.target_extremities;
+      for (const auto& [s, t] : sparse) extent = std::max(extent, t + 1);
+      composed->sparse.distortion =
+          distortion(pair.params.measure, search_source,
+                     pair.target.samples.geodesics.topLeftCorner(extent, extent), sparse);
+      composed->kappa =
+          scale_factor(pair.source.samples.geodesics, pair.target.samples.geodesics, sparse);
+      densify_once(*composed, pair);
+      candidates.push_back(std::move(*composed));
+    }
+  }
+  if (const int p = best_candidate(candidates, less_dhat, preserving); p >= 0) chosen = p;
+  return chosen;
+}
+
+// `c` with the target samples of its locally mirrored regions replaced by their mirror
+// images: each verified correspondence whose neighbourhood votes orientation-reversing
+// (orientation.hpp, summed over its `smoothing` nearest verified correspondences) is sent
+// to the mirror of its image. A wholly mirrored map becomes the mirror-composed map; a map
+// with one mirrored limb or half loses only that flip. nullopt when nothing is reversed.
+std::optional<SampleCorrespondence> orientation_repaired(const MatchCandidate& c,
+                                                         const PairContext& pair,
+                                                         const MirrorSelfMap& mirror,
+                                                         int smoothing = 6) {
+  SampleCorrespondence inliers;
+  for (std::size_t i = 0; i < c.dense.pairs.size(); ++i)
+    if (c.verification.inlier[i]) inliers.push_back(c.dense.pairs[i]);
+  const int n = static_cast<int>(inliers.size());
+  if (n < 3) return std::nullopt;
+  const std::vector<OrientationVote> votes = orientation_votes(pair.source, pair.target, inliers);
+  const Eigen::MatrixXd& g = pair.source.samples.geodesics;
+  const int k = std::min(smoothing, n);
+  std::vector<int> order(n);
+  SampleCorrespondence repaired;
+  bool changed = false;
+  for (int i = 0; i < n; ++i) {
+    std::iota(order.begin(), order.end(), 0);
+    std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) {
+      return g(inliers[i].first, inliers[a].first) < g(inliers[i].first, inliers[b].first);
+    });
+    double sum = 0;
+    for (int a = 0; a < k; ++a) sum += votes[order[a]].sum;
+    const int t = inliers[i].second;
+    const int image = t < static_cast<int>(mirror.mirror_of.size()) ? mirror.mirror_of[t] : -1;
+    if (sum < 0 && image >= 0) {
+      repaired.emplace_back(inliers[i].first, image);
+      changed = true;
+    } else {
+      repaired.push_back(inliers[i]);
+    }
+  }
+  if (!changed) return std::nullopt;
+  return repaired;
+}
+
+// isopart's rule: screen every candidate with a short refinement, refine a shortlist
+// fully, repair the mirrored regions of each, and choose the best verified among the
+// orientation-preserving maps.
+int choose_by_verification(std::vector<MatchCandidate>& candidates, const PairContext& pair,
+                           LazyMirror& lazy_mirror) {
+  const MatchParams& params = pair.params;
+  for (MatchCandidate& c : candidates)
+    densify_refined(c, pair, sample_pairs(c.sparse), params.screening_rounds);
+  std::vector<int> order(candidates.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return better_verified(candidates[a], candidates[b]); });
+  std::vector<SampleCorrespondence> shortlisted;
+  std::vector<int> refined_ids;
+  for (int c : order) {
+    if (static_cast<int>(shortlisted.size()) >= params.shortlist) break;
+    MatchCandidate& candidate = candidates[c];
+    // Candidates that screened to the same dense map converge to the same result.
+    if (std::find(shortlisted.begin(), shortlisted.end(), candidate.dense.pairs) !=
+        shortlisted.end())
+      continue;
+    shortlisted.push_back(candidate.dense.pairs);
+    densify_refined(candidate, pair, candidate.dense.pairs, params.refinement.rounds);
+    candidate.refined = true;
+    refined_ids.push_back(c);
+  }
+  if (params.use_orientation)
+    for (const int c : refined_ids) {
+      const MirrorSelfMap* mirror = candidates[c].orientation < 1 ? lazy_mirror.get() : nullptr;
+      if (!mirror) continue;
+      const std::optional<SampleCorrespondence> seed =
+          orientation_repaired(candidates[c], pair, *mirror);
+      if (!seed) continue;
+      MatchCandidate repaired = candidates[c];
+      densify_refined(repaired, pair, *seed, params.refinement.rounds);
+      repaired.mirror_composed = true;
+      candidates.push_back(std::move(repaired));
+    }
+  const auto refined = [](const MatchCandidate& c) { return c.refined; };
+  int chosen = best_candidate(candidates, better_verified, refined);
+  if (!params.use_orientation) return chosen;
+  const auto refined_preserving = [](const MatchCandidate& c) {
+    return c.refined && c.orientation > 0;
+  };
+  if (const int p = best_candidate(candidates, better_verified, refined_preserving); p >= 0)
+    chosen = p;
+  return chosen;
+}
+
+}  // namespace
 
 MatchResult match_shapes(const ShapeDescriptor& source, const ShapeDescriptor& target,
                          const MatchParams& params) {
@@ -59,54 +280,22 @@ MatchResult match_shapes(const ShapeDescriptor& source, const ShapeDescriptor& t
   problem.target_geodesics = target.samples.geodesics.topLeftCorner(n, n);
   problem.measure = params.measure;
   problem.k = params.candidates;
-  result.candidates = k_best_maps_branch_and_bound(problem);
+  for (SparseMap& map : k_best_maps_branch_and_bound(problem)) {
+    MatchCandidate c;
+    c.kappa = scale_factor(source.samples.geodesics, target.samples.geodesics, sample_pairs(map));
+    c.sparse = std::move(map);
+    result.candidates.push_back(std::move(c));
+  }
   result.seconds_combinatorial = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
-  const double radius = params.dense_radius_factor * std::sqrt(target.area / std::numbers::pi);
-  const auto densify = [&](const SampleCorrespondence& trusted) {
-    const int extent = std::max(n, max_target_sample(trusted) + 1);
-    const double kappa = scale_factor(source.samples.geodesics, target.samples.geodesics, trusted);
-    DenseMatch dense = dense_match(source, target, trusted, kappa, radius);
-    result.kappas.push_back(kappa);
-    result.orientations.push_back(orientation_consistency(source, target, dense.pairs));
-    result.dense_maps.push_back({std::move(dense.pairs), dense.dhat_iso});
-    return extent;
-  };
-  for (const SparseMap& candidate : result.candidates) densify(sample_pairs(candidate));
-
-  const auto least_dhat = [&](bool preserving_only) {
-    int best = -1;
-    for (int c = 0; c < static_cast<int>(result.dense_maps.size()); ++c) {
-      if (preserving_only && result.orientations[c] <= 0) continue;
-      if (best < 0 || result.dense_maps[c].dhat_iso < result.dense_maps[best].dhat_iso) best = c;
-    }
-    return best;
-  };
-  result.chosen = least_dhat(false);  // eq. 7
-  if (params.use_orientation) {
-    if (result.orientations[result.chosen] <= 0) {
-      // The least distorted result is mirrored: compose it with the target's mirror.
-      const MirrorSelfMap mirror = mirror_self_map(target, params.dense_radius_factor);
-      SampleCorrespondence composed = sample_pairs(result.candidates[result.chosen]);
-      bool defined = !mirror.mirror_of.empty();
-      for (auto& [s, t] : composed) {
-        defined =
-            defined && t < static_cast<int>(mirror.mirror_of.size()) && mirror.mirror_of[t] >= 0;
-        if (defined) t = mirror.mirror_of[t];
-      }
-      if (defined) {
-        result.mirrored_from = result.chosen;
-        const int extent = densify(composed);
-        SparseMap map;
-        for (const auto& pair : composed) map.target_of.push_back(pair.second);
-        map.distortion =
-            distortion(params.measure, problem.source_geodesics,
-                       target.samples.geodesics.topLeftCorner(extent, extent), composed);
-        result.candidates.push_back(std::move(map));
-      }
-    }
-    if (const int preserving = least_dhat(true); preserving >= 0) result.chosen = preserving;
+  const PairContext pair{source, target, params, target.dense_radius()};
+  LazyMirror mirror(target);
+  if (params.verify) {
+    result.chosen = choose_by_verification(result.candidates, pair, mirror);
+  } else {
+    for (MatchCandidate& c : result.candidates) densify_once(c, pair);
+    result.chosen = choose_by_dhat(result.candidates, pair, problem.source_geodesics, mirror);
   }
   result.seconds_dense = seconds_since(start);
   return result;

@@ -1,14 +1,28 @@
-// The paper's pipeline on one pair of shape descriptors (§4, §5): K best sparse maps
-// between extremities, scale kappa, one dense map per candidate, choice by D̂_iso.
+// The matching pipeline on one pair of shape descriptors: the paper's K best sparse maps
+// between extremities (§4) and scale kappa (eq. 6), then one dense map per candidate.
+// isopart's default refines each candidate's dense map (map_refinement.hpp) and chooses
+// the candidate whose refined map verifies best (verification.hpp), orientation-preserving
+// first (orientation.hpp), composing a reversing one with the target's mirror self-map.
+// The paper's rule (verify = false, use_orientation = false): least D̂_iso (eq. 7).
 #pragma once
 
 #include <utility>
 #include <vector>
 
 #include "combinatorial_search.hpp"
+#include "map_refinement.hpp"
 #include "shape_descriptor.hpp"
+#include "verification.hpp"
 
 namespace isopart {
+
+// Pairs of sample indices (source sample i, target sample j) into the two sequences.
+using SampleCorrespondence = std::vector<std::pair<int, int>>;
+// Pairs of vertex numbers of the two input files.
+using FileVertexCorrespondence = std::vector<std::pair<int, int>>;
+
+inline constexpr int paper_target_extremities = 10;
+inline constexpr int paper_candidates = 5;
 
 struct MatchParams {
   int source_samples = 5;  // M: first M samples of the source (query) sequence
@@ -16,41 +30,54 @@ struct MatchParams {
   // partial queries (§8); 16, the stored extremity block, was better on every synthetic
   // benchmark preset (partial flips and D_grd, P@1 and mAP; complete pairs unchanged).
   int target_extremities = 16;
-  int candidates = 5;  // K best sparse maps kept and densified
+  // K best sparse maps kept. The paper keeps 5; a right map is far more often among the
+  // best few dozen, and the verification finds it there.
+  int candidates = 40;
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
-  double dense_radius_factor = 0.17;  // r = factor * sqrt(A_target / pi)
-  // Choose among candidates by surface orientation first (orientation.hpp), and add the
-  // best candidate composed with the target's mirror self-map when it is reversing.
-  // false: the paper's rule, least D̂_iso only (eq. 7).
+  // Choose among candidates by surface orientation first, and add the best candidate
+  // composed with the target's mirror self-map when it is reversing.
   bool use_orientation = true;
+  // Refine every candidate's dense map and choose by its verification score; false: the
+  // paper's one-shot dense map and least D̂_iso (eq. 7).
+  bool verify = true;
+  int screening_rounds = 1;  // refinement rounds of every candidate before the shortlist
+  int shortlist = 3;         // candidates refined fully
+  RefinementParams refinement;
 };
 
-// Pairs of sample indices (source sample i, target sample j) into the two sequences.
-using SampleCorrespondence = std::vector<std::pair<int, int>>;
+// The paper's pipeline: N = 10, K = 5, least D̂_iso, no orientation step, no verification.
+MatchParams paper_match_params();
 
 struct DenseMap {
   SampleCorrespondence pairs;
   double dhat_iso = 0;  // eq. 7
 };
 
+struct MatchCandidate {
+  SparseMap sparse;  // its target samples may lie beyond N when mirror-composed
+  double kappa = 0;  // eq. 6 on the sparse map, or re-estimated by the refinement
+  DenseMap dense;
+  double orientation = 0;        // orientation consistency of the dense map (+1 preserving)
+  Verification verification;     // of the dense map
+  bool mirror_composed = false;  // a reversing candidate composed with the target's mirror
+  bool refined = false;          // went through the full refinement (the shortlist)
+};
+
 struct MatchResult {
-  std::vector<SparseMap> candidates;  // the K best sparse maps, best first (eq. 1 or 4)
-  std::vector<double> kappas;         // eq. 6 for each candidate
-  std::vector<DenseMap> dense_maps;   // one per candidate
-  std::vector<double> orientations;   // orientation consistency of each dense map
-  // With use_orientation, a last candidate may be added: candidate `mirrored_from`
-  // composed with the target's mirror self-map (its target samples may lie beyond N).
-  int mirrored_from = -1;
-  int chosen = 0;  // least D̂_iso (eq. 7), among orientation-preserving ones if any
+  std::vector<MatchCandidate> candidates;  // the K best sparse maps first, best first
+  int chosen = 0;
   double seconds_combinatorial = 0;
   double seconds_dense = 0;
 
-  const SparseMap& sparse() const { return candidates[chosen]; }
-  const DenseMap& dense() const { return dense_maps[chosen]; }
-  double kappa() const { return kappas[chosen]; }
+  const MatchCandidate& best() const { return candidates[chosen]; }
+  const SparseMap& sparse() const { return best().sparse; }
+  const DenseMap& dense() const { return best().dense; }
+  double kappa() const { return best().kappa; }
+  double score() const { return best().verification.score; }
+  // How well the scan lies on the target at best, whichever candidate (orientation aside):
+  // the least verification fit of all candidates. What ranks stored shapes.
+  double fit() const;
 };
-
-constexpr int paper_target_extremities = 10;
 
 // N for a run: `requested` when > 0, else the paper's 10 with its rule, else the default.
 int target_extremities_for(int requested, bool paper_rule);
@@ -60,9 +87,9 @@ MatchResult match_shapes(const ShapeDescriptor& source, const ShapeDescriptor& t
                          const MatchParams& params);
 
 // Sample-index pairs -> pairs of vertex numbers in the two input files.
-std::vector<std::pair<int, int>> to_file_vertices(const SampleCorrespondence& pairs,
-                                                  const ShapeDescriptor& source,
-                                                  const ShapeDescriptor& target);
+FileVertexCorrespondence to_file_vertices(const SampleCorrespondence& pairs,
+                                          const ShapeDescriptor& source,
+                                          const ShapeDescriptor& target);
 // The sparse map as sample-index pairs (i, target_of[i]).
 SampleCorrespondence sample_pairs(const SparseMap& map);
 

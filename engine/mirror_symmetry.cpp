@@ -1,15 +1,12 @@
 #include "mirror_symmetry.hpp"
 
-#include <cmath>
-#include <numbers>
-
 #include "combinatorial_search.hpp"
 #include "dense_matching.hpp"
 #include "orientation.hpp"
 
 namespace isopart {
 
-MirrorSelfMap mirror_self_map(const ShapeDescriptor& shape, double dense_radius_factor) {
+MirrorSelfMap mirror_self_map(const ShapeDescriptor& shape) {
   // Self-maps of the first 5 samples into the first 16 (a mirror image of an early
   // sample may come late in the sequence), densified; the least distorted reversing one.
   constexpr int sources = 5, candidates = 24;
@@ -20,7 +17,7 @@ MirrorSelfMap mirror_self_map(const ShapeDescriptor& shape, double dense_radius_
   problem.source_geodesics = shape.samples.geodesics.topLeftCorner(sources, sources);
   problem.target_geodesics = shape.samples.geodesics.topLeftCorner(targets, targets);
   problem.k = candidates;
-  const double radius = dense_radius_factor * std::sqrt(shape.area / std::numbers::pi);
+  const double radius = shape.dense_radius();
   for (const SparseMap& map : k_best_maps_branch_and_bound(problem)) {
     std::vector<std::pair<int, int>> trusted;
     for (int i = 0; i < sources; ++i) trusted.emplace_back(i, map.target_of[i]);

@@ -18,6 +18,7 @@ struct MirrorSelfMap {
   double orientation = 0;  // orientation consistency (negative: reversing)
 };
 
-MirrorSelfMap mirror_self_map(const ShapeDescriptor& shape, double dense_radius_factor = 0.17);
+// Dense samples at the shape's own dense radius (ShapeDescriptor::dense_radius).
+MirrorSelfMap mirror_self_map(const ShapeDescriptor& shape);
 
 }  // namespace isopart

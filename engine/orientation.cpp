@@ -6,26 +6,34 @@
 namespace isopart {
 namespace {
 
+// A frame whose two chords are within asin(0.4) ~ 24 degrees of collinear decides nothing:
+// on a limb the nearest neighbours lie along its axis, and such frames turn either way
+// with the pose. Measured on the small preset's partial pairs: right maps scored +0.05 to
+// +0.97 (mostly about +0.8) and mirrored ones -0.1 to -0.93, against +0.0 to +0.5 and
+// -0.1 to -0.6 when only exactly collinear frames were left out.
+constexpr double degenerate_sine = 0.4;
+
 // Sign of det[a - o, b - o, n]: which way the frame turns, seen from the normal.
 int frame_sign(const Eigen::Vector3d& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                const Eigen::Vector3d& normal) {
   const Eigen::Vector3d u = a - o, v = b - o;
   const double det = u.cross(v).dot(normal);
   // Nearly collinear neighbours decide nothing.
-  if (std::abs(det) <= 1e-3 * u.norm() * v.norm()) return 0;
+  if (std::abs(det) <= degenerate_sine * u.norm() * v.norm()) return 0;
   return det > 0 ? 1 : -1;
 }
 
 }  // namespace
 
-double orientation_consistency(const ShapeDescriptor& source, const ShapeDescriptor& target,
-                               const std::vector<std::pair<int, int>>& pairs, int neighbours) {
+std::vector<OrientationVote> orientation_votes(const ShapeDescriptor& source,
+                                               const ShapeDescriptor& target,
+                                               const std::vector<std::pair<int, int>>& pairs,
+                                               int neighbours) {
   const int n = static_cast<int>(pairs.size());
-  if (n < 3) return 0;
+  std::vector<OrientationVote> votes(n);
+  if (n < 3) return votes;
   const Eigen::MatrixXd& g = source.samples.geodesics;
   const int k = std::min(neighbours, n - 1);
-  double sum = 0;
-  int votes = 0;
   std::vector<int> order(n);
   for (int i = 0; i < n; ++i) {
     const auto [si, ti] = pairs[i];
@@ -42,11 +50,22 @@ double orientation_consistency(const ShapeDescriptor& source, const ShapeDescrip
         const int t = frame_sign(target.sample_positions[ti], target.sample_positions[ta],
                                  target.sample_positions[tb], target.sample_normals[ti]);
         if (s == 0 || t == 0) continue;
-        sum += s * t;
-        ++votes;
+        votes[i].sum += s * t;
+        ++votes[i].count;
       }
   }
-  return votes ? sum / votes : 0;
+  return votes;
+}
+
+double orientation_consistency(const ShapeDescriptor& source, const ShapeDescriptor& target,
+                               const std::vector<std::pair<int, int>>& pairs, int neighbours) {
+  double sum = 0;
+  int count = 0;
+  for (const OrientationVote& v : orientation_votes(source, target, pairs, neighbours)) {
+    sum += v.sum;
+    count += v.count;
+  }
+  return count ? sum / count : 0;
 }
 
 }  // namespace isopart

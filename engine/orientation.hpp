@@ -16,6 +16,17 @@ namespace isopart {
 // Mean of sign(source frame) * sign(target frame) over correspondences and neighbour
 // pairs: near +1 for an orientation-preserving map, near -1 for a mirrored one, 0 when
 // undecided (fewer than three correspondences). Pairs are (source sample, target sample).
+// The frame signs of each correspondence with pairs of its nearest mapped neighbours:
+// their sum (+1 each agreeing frame, -1 each mirrored one) and how many decided.
+struct OrientationVote {
+  double sum = 0;
+  int count = 0;
+};
+std::vector<OrientationVote> orientation_votes(const ShapeDescriptor& source,
+                                               const ShapeDescriptor& target,
+                                               const std::vector<std::pair<int, int>>& pairs,
+                                               int neighbours = 4);
+
 double orientation_consistency(const ShapeDescriptor& source, const ShapeDescriptor& target,
                                const std::vector<std::pair<int, int>>& pairs, int neighbours = 4);
 

@@ -1,12 +1,21 @@
 #include "shape_descriptor.hpp"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+
+#include "scan_boundary.hpp"
 
 namespace isopart {
 
 double ShapeDescriptor::dense_radius() const {
   return params.dense_radius_factor * std::sqrt(area / std::numbers::pi);
+}
+
+double ShapeDescriptor::boundary_distance(int sample) const {
+  return sample < static_cast<int>(sample_boundary_distances.size())
+             ? sample_boundary_distances[sample]
+             : std::numeric_limits<double>::infinity();
 }
 
 ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params) {
@@ -31,6 +40,7 @@ ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params)
     shape.sample_positions.push_back(mesh.positions[v]);
     shape.sample_normals.push_back(normals[v]);
   }
+  shape.sample_boundary_distances = boundary_distances(mesh, shape.samples.vertices);
   return shape;
 }
 

@@ -32,10 +32,15 @@ struct ShapeDescriptor {
   std::vector<int> sample_file_vertex_ids;
   std::vector<Eigen::Vector3d> sample_positions;
   std::vector<Eigen::Vector3d> sample_normals;
+  // Distance of each sample to the mesh boundary (scan_boundary.hpp), computed for a scan
+  // and not stored: empty for a stored shape, which is complete.
+  std::vector<double> sample_boundary_distances;
   DescriptorParams params;
   int algorithm_version = descriptor_algorithm_version;
 
   double dense_radius() const;  // 0.17 sqrt(A / pi) with the stored factor
+  // The sample's boundary distance, +infinity when unknown (a complete shape).
+  double boundary_distance(int sample) const;
 };
 
 ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params);

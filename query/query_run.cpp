@@ -55,7 +55,7 @@ QueryResult run_query(Store& store, const std::string& scan_path, const QueryPar
     QueryHit hit;
     hit.name = block.name;
     hit.label = block.label;
-    hit.d_iso1 = ranked[r].best.distortion;
+    hit.search_distortion = ranked[r].best.distortion;
     hit.best = ranked[r].best;
     const int n = static_cast<int>(block.geodesics.rows());
     hit.kappa = scale_factor(query_geodesics, block.geodesics.topLeftCorner(n, n),
@@ -76,10 +76,12 @@ QueryResult run_query(Store& store, const std::string& scan_path, const QueryPar
     }
     result.hits.push_back(std::move(hit));
   }
-  // Refined hits re-ranked by D̂_iso (eq. 7); stable, so ties keep the ranking order.
+  // Stage 2: refined hits re-ranked by their verification fit, or by D̂_iso (eq. 7) under the
+  // paper's rule; stable, so ties keep the ranking order.
   const auto refined_end = std::partition_point(result.hits.begin(), result.hits.end(),
                                                 [](const QueryHit& h) { return h.refined; });
-  std::stable_sort(result.hits.begin(), refined_end, [](const QueryHit& a, const QueryHit& b) {
+  std::stable_sort(result.hits.begin(), refined_end, [&](const QueryHit& a, const QueryHit& b) {
+    if (params.match.verify) return a.match.fit() < b.match.fit();
     return a.match.dense().dhat_iso < b.match.dense().dhat_iso;
   });
   result.timings.refinement = seconds_since(start);

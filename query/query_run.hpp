@@ -17,7 +17,8 @@ namespace isopart {
 struct QueryParams {
   MatchParams match;  // M, N, K, measure, dense radius factor
   int top = 10;
-  int refine = 5;                    // R
+  // R: stage-1 survivors verified by stage 2 (refined and re-ranked by verification).
+  int refine = 20;
   std::optional<std::string> label;  // only shapes with this label
   double max_score = std::numeric_limits<double>::infinity();
   int threads = 1;
@@ -28,9 +29,9 @@ struct QueryHit {
   std::string name;
   std::string label;
   std::string source_path;
-  double d_iso1 = 0;  // ranking score (the search measure's value)
-  SparseMap best;     // the ranking's best map (query sample -> stored sample)
-  double kappa = 0;   // eq. 6 on `best`, or on the refined choice
+  double search_distortion = 0;  // stage-1 score: D_iso^(1) or D_iso^(2), the search measure
+  SparseMap best;                // the ranking's best map (query sample -> stored sample)
+  double kappa = 0;              // eq. 6 on `best`, or on the refined choice
   // Filled for refined hits.
   bool refined = false;
   MatchResult match;
@@ -48,7 +49,9 @@ struct QueryTimings {
 struct QueryResult {
   LoadedMesh scan;
   ShapeDescriptor scan_shape;
-  std::vector<QueryHit> hits;  // refined first (by D̂_iso), then the others (by score)
+  // Refined first (by verification score; by D̂_iso under the paper's rule), then the
+  // others (by the stage-1 score).
+  std::vector<QueryHit> hits;
   RankingStats ranking_stats;
   int stored_shapes = 0;
   QueryTimings timings;

@@ -85,22 +85,25 @@ TEST_CASE("isopart query ranks a synthetic collection like --exhaustive, in full
     REQUIRE(a["hits"].size() == b["hits"].size());
     for (std::size_t r = 0; r < a["hits"].size(); ++r) {
       CHECK(a["hits"][r]["name"] == b["hits"][r]["name"]);
-      CHECK(a["hits"][r]["d_iso1"] == b["hits"][r]["d_iso1"]);
+      CHECK(a["hits"][r]["search_distortion"] == b["hits"][r]["search_distortion"]);
     }
     for (const auto& key : {"preparation", "ranking_read", "ranking_search", "refinement"})
       CHECK(a["timings"][key].is_number());
     int refined = 0;
     for (const auto& hit : a["hits"]) {
-      for (const auto& key : {"name", "label", "d_iso1", "kappa"}) CHECK(hit.contains(key));
+      for (const auto& key : {"name", "label", "search_distortion", "kappa"})
+        CHECK(hit.contains(key));
       CHECK(hit["kappa"].get<double>() > 0);
       if (!hit["refined"].get<bool>()) continue;
       ++refined;
       CHECK(hit["dhat_iso"].is_number());
+      CHECK(hit["verification"].get<double>() >= 0);
+      CHECK(hit["verification"].get<double>() <= 1);
       CHECK(hit["sparse"].size() == 5);
       CHECK(hit["dense"].size() >= 5);
       for (const auto& pair : hit["dense"]) CHECK(pair.size() == 2);
     }
-    CHECK(refined == 4);  // --refine defaults to 5, more than the hits
+    CHECK(refined == 4);  // --refine defaults to 20, more than the hits
   }
 }
 

@@ -1,0 +1,44 @@
+#include "match_options.hpp"
+
+#include <algorithm>
+
+namespace isopart_cli {
+
+void add_match_options(CLI::App& command, MatchOptions& options) {
+  command.add_option("-M,--source-samples", options.m, "query samples matched (M)")
+      ->check(CLI::Range(3, 8))
+      ->capture_default_str();
+  command
+      .add_option("-N,--extremities", options.n,
+                  "stored extremities matched into (N; default 16, the paper's 10 with --paper)")
+      ->check(CLI::Range(3, 16));
+  command
+      .add_option("-K,--candidates", options.k,
+                  "sparse candidates densified (K; default 40, the paper's 5 with --paper)")
+      ->check(CLI::Range(1, 1000));
+  command.add_option("--measure", options.measure, "search measure: d1 (eq. 1) or d2 (eq. 4)")
+      ->check(CLI::IsMember({"d1", "d2"}))
+      ->capture_default_str();
+  command.add_flag("--paper", options.paper,
+                   "the paper's pipeline: N = 10, K = 5, dense maps chosen by least D^_iso "
+                   "(eq. 7), no refinement, verification or orientation step");
+  command.add_flag("--no-verify", options.no_verify,
+                   "isopart's N, K and orientation step, but one dense map per candidate "
+                   "chosen by least D^_iso (no refinement or verification)");
+}
+
+isopart::MatchParams match_params(const MatchOptions& options, int target_samples) {
+  isopart::MatchParams params =
+      options.paper ? isopart::paper_match_params() : isopart::MatchParams{};
+  if (options.no_verify) params.verify = false;
+  params.source_samples = options.m;
+  if (options.n > 0)
+    params.target_extremities = options.n;
+  else if (target_samples > 0)
+    params.target_extremities = std::min(params.target_extremities, target_samples);
+  if (options.k > 0) params.candidates = options.k;
+  params.measure = isopart::parse_distortion_measure(options.measure);
+  return params;
+}
+
+}  // namespace isopart_cli

@@ -1,0 +1,27 @@
+// The matcher's options, registered once for `match`, `query` and `bench`: -M, -N, -K,
+// --measure, --paper, --no-verify, with their ranges checked in one place.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "match.hpp"
+
+namespace isopart_cli {
+
+struct MatchOptions {
+  int m = isopart::MatchParams{}.source_samples;
+  int n = 0;  // 0: the default N (the paper's 10 with --paper)
+  int k = 0;  // 0: the default K (the paper's 5 with --paper)
+  std::string measure = "d1";
+  bool paper = false;      // the paper's pipeline: N = 10, K = 5, least D̂_iso
+  bool no_verify = false;  // keep isopart's N, K and orientation step, choose by D̂_iso
+};
+
+void add_match_options(CLI::App& command, MatchOptions& options);
+
+// The engine's parameters for these options. `target_samples` > 0 caps the default N at
+// what a small target has.
+isopart::MatchParams match_params(const MatchOptions& options, int target_samples = 0);
+
+}  // namespace isopart_cli
