@@ -50,6 +50,9 @@ void run_synth(SynthCommandOptions& options) {
     write_manifest(manifest, outdir);
   } else {
     options.synth.partials_from_unstored_poses = options.partial_source == "unstored";
+    // Range scans are scaled like the plane cuts.
+    options.synth.range_scan.min_scale = options.synth.partial.min_scale;
+    options.synth.range_scan.max_scale = options.synth.partial.max_scale;
     const bool show_progress = isatty(fileno(stderr)) != 0;
     manifest = generate_collection(options.synth, outdir, [&](const std::string& message) {
       if (show_progress) fmt::print(stderr, "synth: {}\n", message);
@@ -74,7 +77,8 @@ void add_synth_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand(
       "synth",
       "Write a synthetic collection with ground truth: posed articulated classes (shared "
-      "vertex ids within a class, exact mirror maps) and realistic partial scans");
+      "vertex ids within a class, exact mirror maps), plane-cut partial scans and "
+      "single-view range scans");
   command->add_option("OUTDIR", options->outdir, "Output folder")->required();
   std::string class_help = "Classes to generate, comma separated (";
   for (const auto& name : isopart::synth::creature_class_names()) class_help += name + " ";
@@ -84,8 +88,18 @@ void add_synth_command(CLI::App& app) {
                       ->check(CLI::IsMember(isopart::synth::creature_class_names()));
   auto* poses = command->add_option("--poses", synth.poses, "Complete shapes (poses) per class")
                     ->capture_default_str();
-  auto* partials = command->add_option("--partials", synth.partials, "Partial scans per class")
-                       ->capture_default_str();
+  auto* partials =
+      command->add_option("--partials", synth.partials, "Plane-cut partial scans per class")
+          ->capture_default_str();
+  auto* range_scans =
+      command
+          ->add_option("--range-scans", synth.range_scans,
+                       "Single-view range scans per class (a depth camera's view from a random "
+                       "viewpoint: front-facing surface, self-occlusion holes)")
+          ->capture_default_str();
+  auto* amplitude =
+      command->add_option("--pose-amplitude", synth.pose_amplitude, "Scale of every joint range")
+          ->capture_default_str();
   auto* seed = command->add_option("--seed", synth.seed, "Seed; same seed, same bytes")
                    ->capture_default_str();
   auto* vertices =
@@ -114,12 +128,37 @@ void add_synth_command(CLI::App& app) {
           ->capture_default_str(),
       command->add_option("--max-scale", p.max_scale, "Largest scale factor of a partial")
           ->capture_default_str()};
+  auto& r = synth.range_scan;
+  for (CLI::Option* option :
+       {command
+            ->add_option("--scan-noise", r.depth_noise,
+                         "Range scans: depth noise sigma along the view ray, as a fraction of "
+                         "the bounding-box diagonal")
+            ->capture_default_str(),
+        command
+            ->add_option("--scan-remesh-probability", r.remesh_probability,
+                         "Chance a range scan is remeshed")
+            ->capture_default_str(),
+        command
+            ->add_option("--scan-min-area", r.min_area_fraction,
+                         "Range scans: viewpoints showing less of the area are redrawn")
+            ->capture_default_str(),
+        command
+            ->add_option("--scan-min-distance", r.min_distance,
+                         "Range scans: least camera distance, in bounding radii")
+            ->capture_default_str(),
+        command
+            ->add_option("--scan-max-distance", r.max_distance,
+                         "Range scans: largest camera distance, in bounding radii")
+            ->capture_default_str()})
+    partial_options.push_back(option);
   auto* from_folder = command->add_option(
       "--from-folder", options->from_folder,
       "Instead of generating: write OUTDIR/manifest.json for a TOSCA/SCAPE-style folder "
       "of OFF files (class = name without trailing digits)");
   from_folder->check(CLI::ExistingDirectory);
-  for (CLI::Option* generation : {classes, poses, partials, seed, vertices, source})
+  for (CLI::Option* generation :
+       {classes, poses, partials, range_scans, amplitude, seed, vertices, source})
     from_folder->excludes(generation);
   for (CLI::Option* generation : partial_options) from_folder->excludes(generation);
   command->add_flag("--json", options->json, "Print the manifest as JSON instead of a table");

@@ -56,6 +56,7 @@ nlohmann::json entry_to_json(const ManifestEntry& e) {
     j["remeshed"] = e.remeshed;
     j["holes"] = e.holes;
     j["cut"] = e.cut;
+    j["scan"] = e.scan;
   }
   return j;
 }
@@ -82,6 +83,7 @@ ManifestEntry entry_from_json(const nlohmann::json& j) {
     e.remeshed = j.value("remeshed", false);
     e.holes = j.value("holes", 0);
     e.cut = j.value("cut", std::string());
+    e.scan = j.value("scan", std::string("plane_cut"));
   } else {
     throw std::invalid_argument("manifest entry '" + e.name + "': unknown kind '" + e.kind + "'");
   }

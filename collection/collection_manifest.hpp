@@ -49,6 +49,10 @@ struct ManifestEntry {
   bool remeshed = false;
   int holes = 0;
   std::string cut;  // how it was cut
+  // What kind of partial: "plane_cut" (cut by planes or balls from the whole surface;
+  // also what a manifest without the field means) or "range_scan" (the surface seen
+  // from one viewpoint, with self-occlusion holes).
+  std::string scan = "plane_cut";
 };
 
 struct Manifest {

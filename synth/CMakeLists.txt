@@ -15,6 +15,7 @@ add_library(isopart_synth STATIC
   partial_cut.cpp
   partial_remesh.cpp
   partial_recipe.cpp
+  range_scan.cpp
   synth_collection.cpp
 )
 target_include_directories(isopart_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -199,7 +199,8 @@ int punch_holes(Submesh& piece, DeterministicRandom& random, int holes, double r
   return holes;
 }
 
-// Vertex i of the result is vertex order[i] of the input.
+}  // namespace
+
 Submesh shuffled(const Submesh& piece, DeterministicRandom& random) {
   const int n = piece.mesh.vertex_count();
   std::vector<int> order(n);
@@ -217,7 +218,18 @@ Submesh shuffled(const Submesh& piece, DeterministicRandom& random) {
   return result;
 }
 
-}  // namespace
+Submesh remeshed(const Submesh& piece, DeterministicRandom& random) {
+  const double edge = mean_edge_length(piece.mesh) * random.uniform(0.8, 1.25);
+  RemeshedPiece remeshed = remesh_piece(piece.mesh, edge, 3);
+  Submesh result{std::move(remeshed.mesh), {}};
+  for (const int v : remeshed.nearest_input_vertex)
+    result.original_vertex.push_back(piece.original_vertex[v]);
+  return result;
+}
+
+double random_scale(DeterministicRandom& random, double min_scale, double max_scale) {
+  return std::exp(random.uniform(std::log(min_scale), std::log(max_scale)));
+}
 
 int extremity_tip_vertex(const ClassModel& model, int extremity) {
   const Bone& tip = model.creature.bones[model.creature.extremities[extremity].tip_bone];
@@ -264,17 +276,12 @@ PartialScan make_partial_scan(const ClassModel& model, const PosedShape& source,
     scan.holes = punch_holes(piece, random, holes, radius);
   }
   if (random.chance(options.remesh_probability)) {
-    const double edge = mean_edge_length(piece.mesh) * random.uniform(0.8, 1.25);
-    RemeshedPiece remeshed = remesh_piece(piece.mesh, edge, 3);
-    Submesh result{std::move(remeshed.mesh), {}};
-    for (const int v : remeshed.nearest_input_vertex)
-      result.original_vertex.push_back(piece.original_vertex[v]);
-    piece = std::move(result);
+    piece = remeshed(piece, random);
     scan.remeshed = true;
   }
   piece = shuffled(piece, random);
   scan.area_fraction = surface_area(piece.mesh) / complete_area;
-  scan.scale = std::exp(random.uniform(std::log(options.min_scale), std::log(options.max_scale)));
+  scan.scale = random_scale(random, options.min_scale, options.max_scale);
   scan.mesh = scaled(piece.mesh, scan.scale);
   scan.ground_truth = std::move(piece.original_vertex);
   return scan;

@@ -9,6 +9,7 @@
 
 #include "class_model.hpp"
 #include "deterministic_random.hpp"
+#include "face_selection.hpp"
 #include "mesh.hpp"
 
 namespace isopart::synth {
@@ -34,6 +35,15 @@ struct PartialScan {
 
 // Rest-mesh vertex at the end of an extremity (the surface point past its tip bone).
 int extremity_tip_vertex(const ClassModel& model, int extremity);
+
+// Finishing steps shared by every kind of partial, each drawing from `random`:
+// a random vertex order (vertex i of the result is vertex order[i] of the input) ...
+Submesh shuffled(const Submesh& piece, DeterministicRandom& random);
+// ... isotropic remeshing at 0.8-1.25 times the mean edge length (ground truth follows
+// each new vertex to the nearest old one) ...
+Submesh remeshed(const Submesh& piece, DeterministicRandom& random);
+// ... and a log-uniform scale factor in [min_scale, max_scale].
+double random_scale(DeterministicRandom& random, double min_scale, double max_scale);
 
 PartialScan make_partial_scan(const ClassModel& model, const PosedShape& source,
                               DeterministicRandom& random, const PartialOptions& options);

@@ -21,6 +21,33 @@ struct ClassOutput {
   nlohmann::json summary;
 };
 
+// Writes the mesh and ground truth of a partial; returns its manifest entry.
+ManifestEntry write_partial(const PartialScan& scan, const std::string& name,
+                            const std::string& scan_kind, const ClassModel& model,
+                            const SynthOptions& options, int pose,
+                            const std::filesystem::path& outdir) {
+  ManifestEntry entry;
+  entry.name = name;
+  entry.file = "partial/" + entry.name + ".off";
+  entry.ground_truth = "partial/" + entry.name + ".gt.txt";
+  entry.label = model.creature.name;
+  entry.family = model.creature.family;
+  entry.kind = "partial";
+  entry.scale = scan.scale;
+  entry.vertex_count = scan.mesh.vertex_count();
+  entry.source = complete_name(model.creature.name, pose);
+  entry.source_pose = pose;
+  entry.source_stored = pose < options.poses;
+  entry.area_fraction = scan.area_fraction;
+  entry.remeshed = scan.remeshed;
+  entry.holes = scan.holes;
+  entry.cut = scan.cut;
+  entry.scan = scan_kind;
+  write_off(scan.mesh, (outdir / entry.file).string());
+  write_integer_lines(scan.ground_truth, (outdir / entry.ground_truth).string());
+  return entry;
+}
+
 ClassOutput generate_class(const SynthOptions& options, const std::string& class_name,
                            const std::filesystem::path& outdir, const Progress& progress) {
   const ClassModel model = build_class_model(creature_class(class_name), meshing_params(options));
@@ -39,7 +66,7 @@ ClassOutput generate_class(const SynthOptions& options, const std::string& class
                     {"extremities", model.creature.extremities.size()}};
 
   for (int k = 0; k < options.poses; ++k) {
-    const PosedShape posed = class_pose(model, options.seed, k);
+    const PosedShape posed = class_pose(model, options.seed, k, options.pose_amplitude);
     ManifestEntry entry;
     entry.name = complete_name(class_name, k);
     entry.file = "complete/" + entry.name + ".off";
@@ -57,54 +84,72 @@ ClassOutput generate_class(const SynthOptions& options, const std::string& class
 
   for (int q = 0; q < options.partials; ++q) {
     const int pose = source_pose_of_partial(options, q);
-    const PosedShape posed = class_pose(model, options.seed, pose);
+    const PosedShape posed = class_pose(model, options.seed, pose, options.pose_amplitude);
     DeterministicRandom random(derive_seed(options.seed, class_name + "/partial", q));
     const PartialScan scan = make_partial_scan(model, posed, random, options.partial);
-    ManifestEntry entry;
-    entry.name = partial_name(class_name, q);
-    entry.file = "partial/" + entry.name + ".off";
-    entry.ground_truth = "partial/" + entry.name + ".gt.txt";
-    entry.label = class_name;
-    entry.family = model.creature.family;
-    entry.kind = "partial";
-    entry.scale = scan.scale;
-    entry.vertex_count = scan.mesh.vertex_count();
-    entry.source = complete_name(class_name, pose);
-    entry.source_pose = pose;
-    entry.source_stored = pose < options.poses;
-    entry.area_fraction = scan.area_fraction;
-    entry.remeshed = scan.remeshed;
-    entry.holes = scan.holes;
-    entry.cut = scan.cut;
-    write_off(scan.mesh, (outdir / entry.file).string());
-    write_integer_lines(scan.ground_truth, (outdir / entry.ground_truth).string());
-    output.entries.push_back(std::move(entry));
+    output.entries.push_back(write_partial(scan, partial_name(class_name, q), "plane_cut", model,
+                                           options, pose, outdir));
   }
   if (progress && options.partials > 0)
     progress(fmt::format("{}: {} partial scans written", class_name, options.partials));
+
+  for (int q = 0; q < options.range_scans; ++q) {
+    const int pose = source_pose_of_range_scan(options, q);
+    const PosedShape posed = class_pose(model, options.seed, pose, options.pose_amplitude);
+    DeterministicRandom random(derive_seed(options.seed, class_name + "/range_scan", q));
+    const RangeScan scan = make_range_scan(posed.mesh, random, options.range_scan);
+    output.entries.push_back(write_partial(scan.scan, range_scan_name(class_name, q), "range_scan",
+                                           model, options, pose, outdir));
+  }
+  if (progress && options.range_scans > 0)
+    progress(fmt::format("{}: {} range scans written", class_name, options.range_scans));
   return output;
 }
 
 nlohmann::json parameters_json(const SynthOptions& options,
                                const std::vector<std::string>& classes) {
   const PartialOptions& p = options.partial;
-  return {{"classes", classes},
-          {"poses", options.poses},
-          {"partials", options.partials},
-          {"vertices", options.vertices},
-          {"partial_source", options.partials_from_unstored_poses ? "unstored" : "stored"},
-          {"area_fraction", {p.min_fraction, p.max_fraction}},
-          {"hole_probability", p.hole_probability},
-          {"remesh_probability", p.remesh_probability},
-          {"scale", {p.min_scale, p.max_scale}}};
+  nlohmann::json json = {
+      {"classes", classes},
+      {"poses", options.poses},
+      {"partials", options.partials},
+      {"vertices", options.vertices},
+      {"partial_source", options.partials_from_unstored_poses ? "unstored" : "stored"},
+      {"area_fraction", {p.min_fraction, p.max_fraction}},
+      {"hole_probability", p.hole_probability},
+      {"remesh_probability", p.remesh_probability},
+      {"scale", {p.min_scale, p.max_scale}}};
+  if (options.range_scans > 0) {
+    const RangeScanOptions& r = options.range_scan;
+    json["range_scans"] = options.range_scans;
+    json["range_scan"] = {{"distance", {r.min_distance, r.max_distance}},
+                          {"min_area_fraction", r.min_area_fraction},
+                          {"min_incidence_cosine", r.min_incidence_cosine},
+                          {"depth_noise", r.depth_noise},
+                          {"remesh_probability", r.remesh_probability},
+                          {"scale", {r.min_scale, r.max_scale}}};
+  }
+  if (options.pose_amplitude != 1) json["pose_amplitude"] = options.pose_amplitude;
+  return json;
 }
 
 void check(const SynthOptions& options) {
   const PartialOptions& p = options.partial;
-  if (options.poses < 0 || options.partials < 0)
-    throw std::invalid_argument("poses and partials must be >= 0");
-  if (options.partials > 0 && options.poses == 0 && !options.partials_from_unstored_poses)
+  const RangeScanOptions& r = options.range_scan;
+  if (options.poses < 0 || options.partials < 0 || options.range_scans < 0)
+    throw std::invalid_argument("poses, partials and range scans must be >= 0");
+  if (options.partials + options.range_scans > 0 && options.poses == 0 &&
+      !options.partials_from_unstored_poses)
     throw std::invalid_argument("partials cut from stored poses need --poses >= 1");
+  if (!(0 < r.min_distance && r.min_distance <= r.max_distance))
+    throw std::invalid_argument("range-scan distances must satisfy 0 < min <= max");
+  if (!(0 < r.min_area_fraction && r.min_area_fraction < 0.5))
+    throw std::invalid_argument("the least range-scan area fraction must be in (0, 0.5)");
+  if (!(0 <= r.depth_noise && 0 <= r.min_incidence_cosine && r.min_incidence_cosine < 1))
+    throw std::invalid_argument("depth noise must be >= 0, incidence cosine in [0, 1)");
+  if (!(0 < r.min_scale && r.min_scale <= r.max_scale))
+    throw std::invalid_argument("range-scan scales must satisfy 0 < min <= max");
+  if (!(0 < options.pose_amplitude)) throw std::invalid_argument("pose amplitude must be > 0");
   if (options.vertices < 500) throw std::invalid_argument("vertices must be >= 500");
   if (!(0 < p.min_fraction && p.min_fraction <= p.max_fraction && p.max_fraction < 1))
     throw std::invalid_argument("area fractions must satisfy 0 < min <= max < 1");
@@ -124,12 +169,21 @@ int source_pose_of_partial(const SynthOptions& options, int partial) {
   return options.partials_from_unstored_poses ? options.poses + partial : partial % options.poses;
 }
 
+int source_pose_of_range_scan(const SynthOptions& options, int scan) {
+  return options.partials_from_unstored_poses ? options.poses + options.partials + scan
+                                              : scan % options.poses;
+}
+
 std::string complete_name(const std::string& class_name, int pose) {
   return class_name + std::to_string(pose);
 }
 
 std::string partial_name(const std::string& class_name, int partial) {
   return class_name + "_part" + std::to_string(partial);
+}
+
+std::string range_scan_name(const std::string& class_name, int scan) {
+  return class_name + "_scan" + std::to_string(scan);
 }
 
 Manifest generate_collection(const SynthOptions& options, const std::filesystem::path& outdir,

@@ -322,16 +322,30 @@ TEST_CASE("synth: partials can come from poses that are not stored", "[synth]") 
   SynthOptions options = small_collection_options();
   options.poses = 1;
   options.partials = 1;
+  options.range_scans = 1;
   options.partials_from_unstored_poses = true;
   isopart_test::TempDir dir;
   const Manifest manifest = generate_collection(options, dir.path());
-  REQUIRE(manifest.shapes.size() == 2);
+  REQUIRE(manifest.shapes.size() == 3);
   const ManifestEntry& partial = manifest.shapes[1];
   CHECK(partial.kind == "partial");
+  CHECK(partial.scan == "plane_cut");
   CHECK_FALSE(partial.source_stored);
   CHECK(partial.source_pose == 1);
   CHECK(partial.source == "cat1");
   CHECK_FALSE(fs::exists(dir.path() / "complete" / "cat1.off"));
+  // Range scans come after the plane cuts' poses, from a pose of their own.
+  const ManifestEntry& range = manifest.shapes[2];
+  CHECK(range.kind == "partial");
+  CHECK(range.scan == "range_scan");
+  CHECK(range.name == "cat_scan0");
+  CHECK(range.source_pose == 2);
+  CHECK_FALSE(range.source_stored);
+  CHECK(range.cut.rfind("range scan from (", 0) == 0);
+  CHECK(fs::exists(dir.path() / range.file));
+  CHECK(read_ground_truth((dir.path() / range.ground_truth).string()).size() ==
+        static_cast<std::size_t>(range.vertex_count));
+  CHECK(read_manifest(dir.path() / "manifest.json").shapes[2].scan == "range_scan");
 }
 
 TEST_CASE("collection reader: a TOSCA-style folder becomes a manifest", "[synth]") {
