@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "creature_catalog.hpp"
+
 namespace isopart::bench {
 
 namespace {
@@ -14,6 +16,7 @@ BenchPreset preset(std::string name, std::string description, int poses, int par
   p.collection.poses = poses;
   p.collection.partials = partials;
   p.collection.vertices = vertices;
+  p.collection.classes = synth::original_creature_class_names();
   p.collection.seed = 1;
   // Queries are cut from poses that are not stored: no stored shape is their source.
   p.collection.partials_from_unstored_poses = true;
@@ -33,11 +36,24 @@ BenchPreset bench_preset(const std::string& name) {
   if (name == "large")
     return preset("large", "5 classes x 6 poses stored, 10 partial queries per class, ~8K vertices",
                   6, 10, 8000, {12500, 50000});
-  throw std::invalid_argument("unknown benchmark preset \"" + name + "\" (small, medium or large)");
+  if (name == "real-like") {
+    // As hard as the held-out real data: ten classes in two families of near duplicates
+    // (four humans and the gorilla; four quadrupeds) and the centaur, queries from unstored
+    // poses, half again as many single-view range scans as plane cuts.
+    BenchPreset p = preset("real-like",
+                           "10 classes x 4 poses stored, 3 plane-cut partials and 2 range scans "
+                           "per class, ~3.5K vertices",
+                           4, 3, 3500, {12500});
+    p.collection.classes = synth::creature_class_names();
+    p.collection.range_scans = 2;
+    return p;
+  }
+  throw std::invalid_argument("unknown benchmark preset \"" + name +
+                              "\" (small, medium, large or real-like)");
 }
 
 std::vector<std::string> bench_preset_names() {
-  return {"small", "medium", "large"};
+  return {"small", "medium", "large", "real-like"};
 }
 
 }  // namespace isopart::bench

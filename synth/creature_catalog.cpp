@@ -250,6 +250,91 @@ CreatureClass human() {
   return biped("human", shape, 0.012, 0.05);
 }
 
+// Near duplicates of the human (family "biped", same bones and joint ranges): only the
+// lengths and radii differ. Tall and slender: longer limbs, thinner everywhere.
+CreatureClass slim_human() {
+  BipedShape shape{};
+  shape.hip_height = 1.0;
+  shape.pelvis_half_width = 0.06;
+  shape.pelvis_radius = 0.1;
+  shape.spine_length = 0.38;
+  shape.spine_bottom_radius = 0.1;
+  shape.spine_top_radius = 0.115;
+  shape.chest_half_width = 0.1;
+  shape.chest_radius = 0.105;
+  shape.neck_length = 0.11;
+  shape.neck_radius = 0.048;
+  shape.head_radius = 0.09;
+  shape.shoulder = {0.18, 0.03, 0};
+  shape.arm = {50, 0.32, 0.29, 0.12, 0.043, 0.036, 0.029, 0.024};
+  shape.hip_x = 0.09;
+  shape.thigh = 0.46;
+  shape.shin = 0.45;
+  shape.thigh_radius = 0.068;
+  shape.knee_radius = 0.05;
+  shape.ankle_radius = 0.038;
+  shape.foot_length = 0.19;
+  shape.hip_swing_degrees = 35;
+  shape.hip_abduction_degrees = 18;
+  return biped("slim_human", shape, 0.011, 0.05);
+}
+
+// Short limbs, a thick trunk and thick limbs.
+CreatureClass stocky_human() {
+  BipedShape shape{};
+  shape.hip_height = 0.8;
+  shape.pelvis_half_width = 0.08;
+  shape.pelvis_radius = 0.135;
+  shape.spine_length = 0.32;
+  shape.spine_bottom_radius = 0.145;
+  shape.spine_top_radius = 0.16;
+  shape.chest_half_width = 0.12;
+  shape.chest_radius = 0.14;
+  shape.neck_length = 0.07;
+  shape.neck_radius = 0.065;
+  shape.head_radius = 0.1;
+  shape.shoulder = {0.22, 0.03, 0};
+  shape.arm = {50, 0.25, 0.22, 0.1, 0.06, 0.05, 0.04, 0.033};
+  shape.hip_x = 0.11;
+  shape.thigh = 0.35;
+  shape.shin = 0.34;
+  shape.thigh_radius = 0.095;
+  shape.knee_radius = 0.068;
+  shape.ankle_radius = 0.052;
+  shape.foot_length = 0.18;
+  shape.hip_swing_degrees = 35;
+  shape.hip_abduction_degrees = 18;
+  return biped("stocky_human", shape, 0.013, 0.05);
+}
+
+// Narrow shoulders and chest, a wider pelvis, slightly shorter limbs.
+CreatureClass woman() {
+  BipedShape shape{};
+  shape.hip_height = 0.88;
+  shape.pelvis_half_width = 0.085;
+  shape.pelvis_radius = 0.125;
+  shape.spine_length = 0.31;
+  shape.spine_bottom_radius = 0.11;
+  shape.spine_top_radius = 0.125;
+  shape.chest_half_width = 0.09;
+  shape.chest_radius = 0.115;
+  shape.neck_length = 0.1;
+  shape.neck_radius = 0.048;
+  shape.head_radius = 0.09;
+  shape.shoulder = {0.175, 0.03, 0};
+  shape.arm = {50, 0.27, 0.24, 0.1, 0.044, 0.036, 0.03, 0.025};
+  shape.hip_x = 0.105;
+  shape.thigh = 0.4;
+  shape.shin = 0.38;
+  shape.thigh_radius = 0.082;
+  shape.knee_radius = 0.054;
+  shape.ankle_radius = 0.04;
+  shape.foot_length = 0.16;
+  shape.hip_swing_degrees = 35;
+  shape.hip_abduction_degrees = 18;
+  return biped("woman", shape, 0.011, 0.05);
+}
+
 // Same topology as the human: long arms, short legs, a heavier trunk.
 CreatureClass gorilla() {
   BipedShape shape{};
@@ -400,6 +485,58 @@ CreatureClass wolf() {
   return builder.build();
 }
 
+// Between the cat and the wolf: a long thin raised tail, a medium snout.
+CreatureClass dog() {
+  ClassBuilder builder("dog", "quadruped", 0.008, 0.028);
+  QuadrupedShape shape{};
+  shape.body_height = 0.34;
+  shape.body_back = -0.22;
+  shape.body_front = 0.2;
+  shape.back_radius = 0.085;
+  shape.front_radius = 0.1;
+  shape.leg_x = 0.07;
+  shape.shoulder_z = 0.16;
+  shape.hip_z = -0.16;
+  shape.leg_radius = 0.032;
+  shape.paw_radius = 0.027;
+  shape.neck_top = {0, 0.47, 0.3};
+  shape.neck_radius = 0.06;
+  shape.skull = {0, 0.5, 0.33};
+  shape.snout = {0, 0.47, 0.44};
+  shape.skull_radius = 0.068;
+  shape.snout_radius = 0.036;
+  shape.tail = {{0, 0.36, -0.27}, {0, 0.42, -0.36}, {0, 0.5, -0.42}, {0, 0.58, -0.45}};
+  shape.tail_radii = {0.022, 0.019, 0.016, 0.013};
+  add_quadruped_body(builder, shape);
+  return builder.build();
+}
+
+// Long legs, a long raised neck and a long head, a hanging tail.
+CreatureClass horse() {
+  ClassBuilder builder("horse", "quadruped", 0.014, 0.05);
+  QuadrupedShape shape{};
+  shape.body_height = 0.9;
+  shape.body_back = -0.45;
+  shape.body_front = 0.38;
+  shape.back_radius = 0.17;
+  shape.front_radius = 0.19;
+  shape.leg_x = 0.11;
+  shape.shoulder_z = 0.3;
+  shape.hip_z = -0.35;
+  shape.leg_radius = 0.045;
+  shape.paw_radius = 0.04;
+  shape.neck_top = {0, 1.35, 0.65};
+  shape.neck_radius = 0.1;
+  shape.skull = {0, 1.4, 0.7};
+  shape.snout = {0, 1.2, 0.95};
+  shape.skull_radius = 0.085;
+  shape.snout_radius = 0.06;
+  shape.tail = {{0, 0.98, -0.6}, {0, 0.85, -0.7}, {0, 0.65, -0.75}};
+  shape.tail_radii = {0.045, 0.04, 0.03};
+  add_quadruped_body(builder, shape);
+  return builder.build();
+}
+
 // A horse-like body with four legs and a tail, and a human trunk with arms and head.
 CreatureClass centaur() {
   ClassBuilder builder("centaur", "centaur", 0.014, 0.05);
@@ -482,6 +619,11 @@ CreatureClass centaur() {
 }  // namespace
 
 std::vector<std::string> creature_class_names() {
+  return {"human",      "gorilla",      "cat",   "wolf", "centaur",
+          "slim_human", "stocky_human", "woman", "dog",  "horse"};
+}
+
+std::vector<std::string> original_creature_class_names() {
   return {"human", "gorilla", "cat", "wolf", "centaur"};
 }
 
@@ -491,8 +633,14 @@ CreatureClass creature_class(const std::string& name) {
   if (name == "cat") return cat();
   if (name == "wolf") return wolf();
   if (name == "centaur") return centaur();
-  throw std::invalid_argument("unknown creature class '" + name +
-                              "' (known: human, gorilla, cat, wolf, centaur)");
+  if (name == "slim_human") return slim_human();
+  if (name == "stocky_human") return stocky_human();
+  if (name == "woman") return woman();
+  if (name == "dog") return dog();
+  if (name == "horse") return horse();
+  std::string known;
+  for (const auto& n : creature_class_names()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown creature class '" + name + "' (known: " + known + ")");
 }
 
 }  // namespace isopart::synth

@@ -1,7 +1,8 @@
 // The built-in creature classes of `isopart synth`: three topologies of extremities
 // (biped: head, 2 hands, 2 feet; quadruped: head, 4 feet, tail; centaur: head, 2 hands,
-// 4 feet, tail), and proportion variants for hybrid pairs (human vs gorilla: short vs
-// long arms; cat vs wolf: long vs short tail).
+// 4 feet, tail), and proportion variants for hybrid pairs and near duplicates (family
+// "biped": human, slim_human, stocky_human, woman, gorilla; family "quadruped": cat,
+// wolf, dog, horse).
 #pragma once
 
 #include <string>
@@ -11,7 +12,10 @@
 
 namespace isopart::synth {
 
-std::vector<std::string> creature_class_names();  // human, gorilla, cat, wolf, centaur
+// All ten: human, gorilla, cat, wolf, centaur, slim_human, stocky_human, woman, dog, horse.
+std::vector<std::string> creature_class_names();
+// The first five (what the small, medium and large benchmark presets keep using).
+std::vector<std::string> original_creature_class_names();
 
 // Throws std::invalid_argument for an unknown name.
 CreatureClass creature_class(const std::string& name);
