@@ -46,6 +46,11 @@ BenchPreset bench_preset(const std::string& name) {
                            4, 3, 3500, {12500});
     p.collection.classes = synth::creature_class_names();
     p.collection.range_scans = 2;
+    p.collection.pose_amplitude = 1.4;  // wider poses: geodesics change ~3% between poses
+    p.collection.range_scan.remesh_probability = 1;  // a scan never has the stored connectivity
+    p.collection.range_scan.depth_noise = 0.003;
+    p.collection.range_scan.min_elevation_degrees = -15;  // a camera on a tripod
+    p.collection.range_scan.max_elevation_degrees = 50;
     return p;
   }
   throw std::invalid_argument("unknown benchmark preset \"" + name +

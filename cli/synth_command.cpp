@@ -144,6 +144,19 @@ void add_synth_command(CLI::App& app) {
                          "Range scans: viewpoints showing less of the area are redrawn")
             ->capture_default_str(),
         command
+            ->add_option("--scan-min-incidence", r.min_incidence_cosine,
+                         "Range scans: faces seen at a grazing angle (cosine below this) "
+                         "give no return")
+            ->capture_default_str(),
+        command
+            ->add_option("--scan-min-elevation", r.min_elevation_degrees,
+                         "Range scans: least camera elevation above the horizontal, degrees")
+            ->capture_default_str(),
+        command
+            ->add_option("--scan-max-elevation", r.max_elevation_degrees,
+                         "Range scans: largest camera elevation above the horizontal, degrees")
+            ->capture_default_str(),
+        command
             ->add_option("--scan-min-distance", r.min_distance,
                          "Range scans: least camera distance, in bounding radii")
             ->capture_default_str(),

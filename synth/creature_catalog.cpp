@@ -282,10 +282,10 @@ CreatureClass slim_human() {
 // Short limbs, a thick trunk and thick limbs.
 CreatureClass stocky_human() {
   BipedShape shape{};
-  shape.hip_height = 0.8;
+  shape.hip_height = 0.84;
   shape.pelvis_half_width = 0.08;
   shape.pelvis_radius = 0.135;
-  shape.spine_length = 0.32;
+  shape.spine_length = 0.33;
   shape.spine_bottom_radius = 0.145;
   shape.spine_top_radius = 0.16;
   shape.chest_half_width = 0.12;
@@ -294,10 +294,10 @@ CreatureClass stocky_human() {
   shape.neck_radius = 0.065;
   shape.head_radius = 0.1;
   shape.shoulder = {0.22, 0.03, 0};
-  shape.arm = {50, 0.25, 0.22, 0.1, 0.06, 0.05, 0.04, 0.033};
+  shape.arm = {50, 0.265, 0.235, 0.1, 0.06, 0.05, 0.04, 0.033};
   shape.hip_x = 0.11;
-  shape.thigh = 0.35;
-  shape.shin = 0.34;
+  shape.thigh = 0.375;
+  shape.shin = 0.365;
   shape.thigh_radius = 0.095;
   shape.knee_radius = 0.068;
   shape.ankle_radius = 0.052;
@@ -310,10 +310,10 @@ CreatureClass stocky_human() {
 // Narrow shoulders and chest, a wider pelvis, slightly shorter limbs.
 CreatureClass woman() {
   BipedShape shape{};
-  shape.hip_height = 0.88;
+  shape.hip_height = 0.9;
   shape.pelvis_half_width = 0.085;
   shape.pelvis_radius = 0.125;
-  shape.spine_length = 0.31;
+  shape.spine_length = 0.32;
   shape.spine_bottom_radius = 0.11;
   shape.spine_top_radius = 0.125;
   shape.chest_half_width = 0.09;
@@ -322,10 +322,10 @@ CreatureClass woman() {
   shape.neck_radius = 0.048;
   shape.head_radius = 0.09;
   shape.shoulder = {0.175, 0.03, 0};
-  shape.arm = {50, 0.27, 0.24, 0.1, 0.044, 0.036, 0.03, 0.025};
+  shape.arm = {50, 0.28, 0.25, 0.1, 0.044, 0.036, 0.03, 0.025};
   shape.hip_x = 0.105;
-  shape.thigh = 0.4;
-  shape.shin = 0.38;
+  shape.thigh = 0.405;
+  shape.shin = 0.395;
   shape.thigh_radius = 0.082;
   shape.knee_radius = 0.054;
   shape.ankle_radius = 0.04;

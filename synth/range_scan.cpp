@@ -27,11 +27,16 @@ Kernel::Point_3 point_of(const Eigen::Vector3d& p) {
   return {p.x(), p.y(), p.z()};
 }
 
-Eigen::Vector3d uniform_direction(DeterministicRandom& random) {
-  const double z = random.uniform(-1, 1);
+// Uniform over the area of the band of the unit sphere between two elevations (y up):
+// the height y = sin(elevation) is uniform there (Archimedes).
+Eigen::Vector3d uniform_direction(DeterministicRandom& random, double min_elevation_degrees,
+                                  double max_elevation_degrees) {
+  const double degree = std::numbers::pi / 180;
+  const double y = random.uniform(std::sin(min_elevation_degrees * degree),
+                                  std::sin(max_elevation_degrees * degree));
   const double phi = random.uniform(0, 2 * std::numbers::pi);
-  const double r = std::sqrt(std::max(0.0, 1 - z * z));
-  return {r * std::cos(phi), r * std::sin(phi), z};
+  const double r = std::sqrt(std::max(0.0, 1 - y * y));
+  return {r * std::cos(phi), y, r * std::sin(phi)};
 }
 
 // Box-Muller.
@@ -133,8 +138,9 @@ RangeScan make_range_scan(const Mesh& posed, DeterministicRandom& random,
   std::vector<bool> kept;
   for (int attempt = 0; attempt < attempts && kept.empty(); ++attempt) {
     const Eigen::Vector3d viewpoint =
-        center + random.uniform(options.min_distance, options.max_distance) * radius *
-                     uniform_direction(random);
+        center +
+        random.uniform(options.min_distance, options.max_distance) * radius *
+            uniform_direction(random, options.min_elevation_degrees, options.max_elevation_degrees);
     std::vector<bool> piece = largest_piece(
         posed, adjacency, visible_faces(posed, viewpoint, options.min_incidence_cosine));
     if (selected_area(posed, piece) >= options.min_area_fraction * complete_area) {

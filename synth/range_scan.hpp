@@ -18,14 +18,20 @@ namespace isopart::synth {
 
 struct RangeScanOptions {
   // Camera distance from the bounding-box centre, in bounding radii (half diagonals),
-  // drawn uniformly in [min, max]; the direction is uniform on the sphere.
-  double min_distance = 2;
-  double max_distance = 4;
+  // drawn uniformly in [min, max] (a person of 1.8 m seen from 1.4-2.8 m); the direction
+  // is uniform over the band of the sphere between two elevations above the horizontal
+  // plane (y up, as the creatures stand): -90 to 90 is the whole sphere; a camera on a
+  // tripod sees from a little below to well above.
+  double min_distance = 1.5;
+  double max_distance = 3;
+  double min_elevation_degrees = -90;
+  double max_elevation_degrees = 90;
   // Viewpoints whose largest visible piece keeps less area than this are redrawn.
   double min_area_fraction = 0.25;
   // Faces seen at a grazing angle (|cos| of the incidence angle below this) are dropped,
-  // as a depth sensor gets no return from them; 0 keeps every front-facing face.
-  double min_incidence_cosine = 0.1;
+  // as a depth sensor gets no return from them (0.25: beyond about 75 degrees); 0 keeps
+  // every front-facing face.
+  double min_incidence_cosine = 0.25;
   // Standard deviation of the displacement along each vertex's view ray, as a fraction
   // of the bounding-box diagonal.
   double depth_noise = 0.002;

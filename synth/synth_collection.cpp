@@ -123,6 +123,7 @@ nlohmann::json parameters_json(const SynthOptions& options,
     const RangeScanOptions& r = options.range_scan;
     json["range_scans"] = options.range_scans;
     json["range_scan"] = {{"distance", {r.min_distance, r.max_distance}},
+                          {"elevation_degrees", {r.min_elevation_degrees, r.max_elevation_degrees}},
                           {"min_area_fraction", r.min_area_fraction},
                           {"min_incidence_cosine", r.min_incidence_cosine},
                           {"depth_noise", r.depth_noise},
@@ -141,8 +142,13 @@ void check(const SynthOptions& options) {
   if (options.partials + options.range_scans > 0 && options.poses == 0 &&
       !options.partials_from_unstored_poses)
     throw std::invalid_argument("partials cut from stored poses need --poses >= 1");
-  if (!(0 < r.min_distance && r.min_distance <= r.max_distance))
-    throw std::invalid_argument("range-scan distances must satisfy 0 < min <= max");
+  if (!(1 < r.min_distance && r.min_distance <= r.max_distance))
+    throw std::invalid_argument(
+        "range-scan distances (bounding radii) must satisfy 1 < min <= max: the camera is "
+        "outside the shape");
+  if (!(-90 <= r.min_elevation_degrees && r.min_elevation_degrees <= r.max_elevation_degrees &&
+        r.max_elevation_degrees <= 90))
+    throw std::invalid_argument("range-scan elevations must satisfy -90 <= min <= max <= 90");
   if (!(0 < r.min_area_fraction && r.min_area_fraction < 0.5))
     throw std::invalid_argument("the least range-scan area fraction must be in (0, 0.5)");
   if (!(0 <= r.depth_noise && 0 <= r.min_incidence_cosine && r.min_incidence_cosine < 1))

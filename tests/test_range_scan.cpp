@@ -149,11 +149,11 @@ TEST_CASE("range scan: ground truth maps every scan vertex to its class vertex",
             worst, (scan.mesh.positions[v] / scan.scale - posed.mesh.positions[truth]).norm());
       }
       CHECK(worst <= tolerance);
-      // The camera is outside the shape, 2-4 bounding radii from its centre.
+      // The camera is outside the shape, at the drawn distance from its centre.
       const auto box = bounding_box(posed.mesh);
       const double distance = (range.viewpoint - 0.5 * (box[0] + box[1])).norm();
-      CHECK(distance >= 2 * 0.5 * diagonal - 1e-9);
-      CHECK(distance <= 4 * 0.5 * diagonal + 1e-9);
+      CHECK(distance >= options.min_distance * 0.5 * diagonal - 1e-9);
+      CHECK(distance <= options.max_distance * 0.5 * diagonal + 1e-9);
     }
   }
 }

@@ -385,3 +385,38 @@ TEST_CASE("collection reader: a TOSCA-style folder becomes a manifest", "[synth]
   CHECK(to_json(again.manifest) == to_json(manifest));
   CHECK(to_json(manifest)["shapes"][0]["mirror"].is_null());
 }
+
+TEST_CASE("synth: near duplicates share a family and a skeleton, and mesh cleanly", "[synth]") {
+  const std::vector<std::string> names = creature_class_names();
+  REQUIRE(names.size() >= 10);
+  std::map<std::string, std::vector<std::string>> families;
+  for (const auto& name : names) families[creature_class(name).family].push_back(name);
+  CHECK(families["biped"].size() >= 4);  // three humans or more, and the gorilla
+  CHECK(families["quadruped"].size() >= 3);
+  for (const auto& [family, members] : families) {
+    const CreatureClass first = creature_class(members.front());
+    for (const auto& name : members) {
+      INFO(family << ": " << name << " against " << members.front());
+      const CreatureClass creature = creature_class(name);
+      REQUIRE(creature.bones.size() == first.bones.size());
+      for (std::size_t b = 0; b < first.bones.size(); ++b) {
+        CHECK(creature.bones[b].name == first.bones[b].name);
+        CHECK(creature.bones[b].parent == first.bones[b].parent);
+      }
+      CHECK(creature.extremities.size() == first.extremities.size());
+    }
+  }
+  // The classes added after the first five: closed genus-0 meshes, posable.
+  SymmetricMeshingParams params;
+  params.target_vertices = 1200;
+  for (const std::string name : {"slim_human", "stocky_human", "woman", "dog", "horse"}) {
+    INFO(name);
+    const ClassModel model = build_class_model(creature_class(name), params);
+    const Mesh& mesh = model.rest;
+    REQUIRE_NOTHROW(to_surface_mesh(mesh));
+    CHECK(mesh.vertex_count() - 3 * mesh.face_count() / 2 + mesh.face_count() == 2);
+    CHECK(connected_pieces(mesh) == 1);
+    CHECK_FALSE(self_intersects(mesh));
+    CHECK_FALSE(self_intersects(class_pose(model, 1, 0).mesh));
+  }
+}
