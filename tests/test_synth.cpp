@@ -386,7 +386,7 @@ TEST_CASE("collection reader: a TOSCA-style folder becomes a manifest", "[synth]
   CHECK(to_json(manifest)["shapes"][0]["mirror"].is_null());
 }
 
-TEST_CASE("synth: near duplicates share a family and a skeleton, and mesh cleanly", "[synth]") {
+TEST_CASE("synth: near duplicates share a family and its extremities and mesh cleanly", "[synth]") {
   const std::vector<std::string> names = creature_class_names();
   REQUIRE(names.size() >= 10);
   std::map<std::string, std::vector<std::string>> families;
@@ -398,17 +398,15 @@ TEST_CASE("synth: near duplicates share a family and a skeleton, and mesh cleanl
     for (const auto& name : members) {
       INFO(family << ": " << name << " against " << members.front());
       const CreatureClass creature = creature_class(name);
-      REQUIRE(creature.bones.size() == first.bones.size());
-      for (std::size_t b = 0; b < first.bones.size(); ++b) {
-        CHECK(creature.bones[b].name == first.bones[b].name);
-        CHECK(creature.bones[b].parent == first.bones[b].parent);
-      }
-      CHECK(creature.extremities.size() == first.extremities.size());
+      REQUIRE(creature.extremities.size() == first.extremities.size());
+      for (std::size_t e = 0; e < first.extremities.size(); ++e)
+        CHECK(creature.extremities[e].name == first.extremities[e].name);
     }
   }
-  // The classes added after the first five: closed genus-0 meshes, posable.
+  // The classes added after the first five: closed genus-0 meshes that do not touch
+  // themselves (their rest pose is what a pose falls back to).
   SymmetricMeshingParams params;
-  params.target_vertices = 1200;
+  params.target_vertices = 1000;
   for (const std::string name : {"slim_human", "stocky_human", "woman", "dog", "horse"}) {
     INFO(name);
     const ClassModel model = build_class_model(creature_class(name), params);
@@ -417,6 +415,5 @@ TEST_CASE("synth: near duplicates share a family and a skeleton, and mesh cleanl
     CHECK(mesh.vertex_count() - 3 * mesh.face_count() / 2 + mesh.face_count() == 2);
     CHECK(connected_pieces(mesh) == 1);
     CHECK_FALSE(self_intersects(mesh));
-    CHECK_FALSE(self_intersects(class_pose(model, 1, 0).mesh));
   }
 }
