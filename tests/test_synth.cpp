@@ -322,16 +322,30 @@ TEST_CASE("synth: partials can come from poses that are not stored", "[synth]") 
   SynthOptions options = small_collection_options();
   options.poses = 1;
   options.partials = 1;
+  options.range_scans = 1;
   options.partials_from_unstored_poses = true;
   isopart_test::TempDir dir;
   const Manifest manifest = generate_collection(options, dir.path());
-  REQUIRE(manifest.shapes.size() == 2);
+  REQUIRE(manifest.shapes.size() == 3);
   const ManifestEntry& partial = manifest.shapes[1];
   CHECK(partial.kind == "partial");
+  CHECK(partial.scan == "plane_cut");
   CHECK_FALSE(partial.source_stored);
   CHECK(partial.source_pose == 1);
   CHECK(partial.source == "cat1");
   CHECK_FALSE(fs::exists(dir.path() / "complete" / "cat1.off"));
+  // Range scans come after the plane cuts' poses, from a pose of their own.
+  const ManifestEntry& range = manifest.shapes[2];
+  CHECK(range.kind == "partial");
+  CHECK(range.scan == "range_scan");
+  CHECK(range.name == "cat_scan0");
+  CHECK(range.source_pose == 2);
+  CHECK_FALSE(range.source_stored);
+  CHECK(range.cut.rfind("range scan from (", 0) == 0);
+  CHECK(fs::exists(dir.path() / range.file));
+  CHECK(read_ground_truth((dir.path() / range.ground_truth).string()).size() ==
+        static_cast<std::size_t>(range.vertex_count));
+  CHECK(read_manifest(dir.path() / "manifest.json").shapes[2].scan == "range_scan");
 }
 
 TEST_CASE("collection reader: a TOSCA-style folder becomes a manifest", "[synth]") {
@@ -370,4 +384,36 @@ TEST_CASE("collection reader: a TOSCA-style folder becomes a manifest", "[synth]
   const Collection again = read_collection(dir.path());
   CHECK(to_json(again.manifest) == to_json(manifest));
   CHECK(to_json(manifest)["shapes"][0]["mirror"].is_null());
+}
+
+TEST_CASE("synth: near duplicates share a family and its extremities and mesh cleanly", "[synth]") {
+  const std::vector<std::string> names = creature_class_names();
+  REQUIRE(names.size() >= 10);
+  std::map<std::string, std::vector<std::string>> families;
+  for (const auto& name : names) families[creature_class(name).family].push_back(name);
+  CHECK(families["biped"].size() >= 4);  // three humans or more, and the gorilla
+  CHECK(families["quadruped"].size() >= 3);
+  for (const auto& [family, members] : families) {
+    const CreatureClass first = creature_class(members.front());
+    for (const auto& name : members) {
+      INFO(family << ": " << name << " against " << members.front());
+      const CreatureClass creature = creature_class(name);
+      REQUIRE(creature.extremities.size() == first.extremities.size());
+      for (std::size_t e = 0; e < first.extremities.size(); ++e)
+        CHECK(creature.extremities[e].name == first.extremities[e].name);
+    }
+  }
+  // The classes added after the first five: closed genus-0 meshes that do not touch
+  // themselves (their rest pose is what a pose falls back to).
+  SymmetricMeshingParams params;
+  params.target_vertices = 1000;
+  for (const std::string name : {"slim_human", "stocky_human", "woman", "dog", "horse"}) {
+    INFO(name);
+    const ClassModel model = build_class_model(creature_class(name), params);
+    const Mesh& mesh = model.rest;
+    REQUIRE_NOTHROW(to_surface_mesh(mesh));
+    CHECK(mesh.vertex_count() - 3 * mesh.face_count() / 2 + mesh.face_count() == 2);
+    CHECK(connected_pieces(mesh) == 1);
+    CHECK_FALSE(self_intersects(mesh));
+  }
 }
