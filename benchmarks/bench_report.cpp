@@ -119,6 +119,20 @@ nlohmann::json summary_json(const MeasureSummary& s) {
           {"kappa_error_median", s.kappa_error_median}};
 }
 
+nlohmann::json pipeline_json(const PipelineFigures& f) {
+  return {{"queries", f.queries},
+          {"nearest_neighbour", f.nearest_neighbour},
+          {"mean_average_precision", f.mean_average_precision},
+          {"stage1_recall", f.stage1_recall},
+          {"pairs", f.pairs},
+          {"with_truth", f.with_truth},
+          {"right_candidate", f.right_candidate},
+          {"chosen_right", f.chosen_right},
+          {"flips_known", f.flips_known},
+          {"dense_flips", f.dense_flips},
+          {"kappa_error_median", f.kappa_error_median}};
+}
+
 std::string row_name(const CorrespondenceRow& row) {
   return fmt::format("{} ({})", row.group, to_string(row.type));
 }
@@ -150,6 +164,11 @@ nlohmann::json report_json(const BenchResults& r) {
                      {"geodesics", to_string(r.indexing.backend)}};
   j["total_seconds"] = r.total_seconds;
   j["failures"] = r.failures;
+  j["pipelines"] = nlohmann::json::array();
+  for (const PipelineRow& row : r.pipelines)
+    j["pipelines"].push_back({{"group", row.group},
+                              {"isopart", pipeline_json(row.isopart)},
+                              {"paper", pipeline_json(row.paper)}});
 
   nlohmann::json retrieval;
   retrieval["overall"] = scores_json(r.retrieval.overall);
@@ -248,6 +267,38 @@ nlohmann::json report_json(const BenchResults& r) {
   return j;
 }
 
+namespace {
+
+// isopart beside the paper's pipeline, per group of queries and pairs.
+std::string pipelines_markdown(const BenchResults& r) {
+  if (r.pipelines.empty()) return "";
+  std::string md = "## isopart against the paper's pipeline\n\n";
+  md +=
+      "The same queries and pairs through isopart's matcher (verified candidates, stage-2 "
+      "re-ranking) and through the paper's (N = 10, K = 5, least D̂_iso), each cell "
+      "*isopart / paper*. Stage-1 recall: the right class among the R survivors of the "
+      "ranking scan. A map is right when its D_grd is at most 0.1 and it is not a flip; "
+      "'right candidate' counts pairs with a right sparse map among the K candidates.\n\n";
+  MarkdownTable table({"group", "queries", "P@1", "mAP", "stage-1 recall@R", "pairs",
+                       "right candidate", "chosen map right", "dense flips", "κ error median"});
+  const auto both = [](double a, double b) { return figure_text(a) + " / " + figure_text(b); };
+  const auto counts = [](int a, int b, int of) { return fmt::format("{} / {} of {}", a, b, of); };
+  for (const PipelineRow& row : r.pipelines) {
+    const PipelineFigures &a = row.isopart, &b = row.paper;
+    table.rows.push_back({row.group, std::to_string(a.queries),
+                          both(a.nearest_neighbour, b.nearest_neighbour),
+                          both(a.mean_average_precision, b.mean_average_precision),
+                          both(a.stage1_recall, b.stage1_recall), std::to_string(a.pairs),
+                          counts(a.right_candidate, b.right_candidate, a.with_truth),
+                          counts(a.chosen_right, b.chosen_right, a.with_truth),
+                          counts(a.dense_flips, b.dense_flips, a.flips_known),
+                          both(a.kappa_error_median, b.kappa_error_median)});
+  }
+  return md + table.text();
+}
+
+}  // namespace
+
 std::string report_markdown(const BenchResults& r) {
   std::string md = "# isopart benchmark report\n\n";
   std::set<std::string> classes;
@@ -262,6 +313,8 @@ std::string report_markdown(const BenchResults& r) {
       measure_name(r.match.measure), r.refine, to_string(r.indexing.backend),
       r.match.use_orientation ? "on" : "off (the paper's rule)", r.threads,
       std::thread::hardware_concurrency(), r.total_seconds, utc_now());
+
+  md += pipelines_markdown(r);
 
   // 1. Retrieval.
   md += "## 1. Retrieval\n\n";

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <mutex>
 #include <numeric>
 #include <set>
@@ -98,15 +99,32 @@ RetrievalScores scores_of(const std::vector<QueryOutcome>& queries, const std::s
   return mean_retrieval_scores(rankings);
 }
 
-// Every partial scan as a query: a full ranking of the store, the top R refined.
+// 0-based rank of the first hit of `label` when the hits are ordered by the stage-1 score
+// (ties by name, as the ranking orders them); -1 when none is among them.
+int stage1_rank_of(const std::vector<QueryHit>& hits, const std::string& label) {
+  std::vector<const QueryHit*> order;
+  for (const QueryHit& h : hits) order.push_back(&h);
+  std::stable_sort(order.begin(), order.end(), [](const QueryHit* a, const QueryHit* b) {
+    if (a->search_distortion != b->search_distortion)
+      return a->search_distortion < b->search_distortion;
+    return a->name < b->name;
+  });
+  for (std::size_t i = 0; i < order.size(); ++i)
+    if (order[i]->label == label) return static_cast<int>(i);
+  return -1;
+}
+
+// Every partial scan as a query: a full ranking of the store, the top R refined. With
+// `speed` (the default pipeline's run), also the stage timings, the bounded-vs-exhaustive
+// comparison and the scans' descriptors for the correspondence stage.
 RetrievalReport run_queries(Store& store, const synth::Collection& collection,
-                            const BenchOptions& options,
-                            std::map<std::string, ShapeDescriptor>& query_shapes,
-                            SpeedReport& speed, std::vector<std::string>& failures) {
+                            const BenchOptions& options, const MatchParams& match,
+                            std::map<std::string, ShapeDescriptor>* query_shapes,
+                            SpeedReport* speed, std::vector<std::string>& failures) {
   std::map<std::string, int> stored_of_label;
   for (const ShapeSummary& s : store.list()) ++stored_of_label[s.label];
   QueryParams params;
-  params.match = options.match;
+  params.match = match;
   params.top = store.shape_count();
   params.refine = options.refine;
   params.threads = 1;  // latency of one query on one core
@@ -117,9 +135,12 @@ RetrievalReport run_queries(Store& store, const synth::Collection& collection,
 
   // Stored blocks once, for the bounded-vs-exhaustive comparison.
   std::vector<ExtremityBlock> blocks;
-  store.scan_extremities(options.match.target_extremities,
-                         [&](const ExtremityBlock& b) { blocks.push_back(b); });
-  speed.ranking = {{.top = 10}, {.top = static_cast<int>(blocks.size())}};
+  if (speed) {
+    store.scan_extremities(match.target_extremities,
+                           [&](const ExtremityBlock& b) { blocks.push_back(b); });
+    speed->ranking = {{.top = 10}, {.top = static_cast<int>(blocks.size())}};
+  }
+  const std::string stage = speed ? "queries" : "queries, the paper's pipeline";
 
   RetrievalReport retrieval;
   std::vector<double> vertices;
@@ -130,14 +151,16 @@ RetrievalReport run_queries(Store& store, const synth::Collection& collection,
     try {
       result = run_query(store, collection.path_of(e.file).string(), params);
     } catch (const std::exception& error) {  // a bad scan is reported, the others go on
-      failures.push_back(std::string("query ") + error.what());
-      report(options, "queries", static_cast<int>(q + 1), static_cast<int>(partials.size()));
+      if (speed) failures.push_back(std::string("query ") + error.what());
+      report(options, stage, static_cast<int>(q + 1), static_cast<int>(partials.size()));
       continue;
     }
     QueryOutcome outcome;
     outcome.seconds = seconds_since(start);
     outcome.name = e.name;
     outcome.label = e.label;
+    outcome.scan = e.scan;
+    outcome.stage1_rank = stage1_rank_of(result.hits, e.label);
     outcome.relevant_total = stored_of_label[e.label];
     outcome.timings = result.timings;
     for (const QueryHit& hit : result.hits) {
@@ -147,15 +170,20 @@ RetrievalReport run_queries(Store& store, const synth::Collection& collection,
     if (!result.hits.empty()) outcome.kappa = result.hits.front().kappa;
     outcome.kappa_true = e.scale;  // completes are stored at scale 1
     vertices.push_back(result.scan.mesh.vertex_count());
+    if (!speed) {
+      retrieval.queries.push_back(std::move(outcome));
+      report(options, stage, static_cast<int>(q + 1), static_cast<int>(partials.size()));
+      continue;
+    }
 
-    const int m = options.match.source_samples;
+    const int m = match.source_samples;
     const Eigen::MatrixXd query_geodesics = result.scan_shape.samples.geodesics.topLeftCorner(m, m);
-    for (SpeedReport::RankingComparison& c : speed.ranking) {
+    for (SpeedReport::RankingComparison& c : speed->ranking) {
       if (static_cast<int>(q) >= ranking_comparison_queries) break;
       ++c.queries;
       RankingParams ranking;
-      ranking.extremities = options.match.target_extremities;
-      ranking.measure = options.match.measure;
+      ranking.extremities = match.target_extremities;
+      ranking.measure = match.measure;
       ranking.top = c.top;
       std::vector<RankedShape> hits[2];
       for (const bool exhaustive : {false, true}) {
@@ -175,24 +203,26 @@ RetrievalReport run_queries(Store& store, const synth::Collection& collection,
                                         a.best.distortion == b.best.distortion;
                                });
     }
-    query_shapes[e.name] = std::move(result.scan_shape);
-    speed.query_seconds.push_back(outcome.seconds);
-    speed.query_stage_means.preparation += result.timings.preparation;
-    speed.query_stage_means.ranking_read += result.timings.ranking_read;
-    speed.query_stage_means.ranking_search += result.timings.ranking_search;
-    speed.query_stage_means.refinement += result.timings.refinement;
+    (*query_shapes)[e.name] = std::move(result.scan_shape);
+    speed->query_seconds.push_back(outcome.seconds);
+    speed->query_stage_means.preparation += result.timings.preparation;
+    speed->query_stage_means.ranking_read += result.timings.ranking_read;
+    speed->query_stage_means.ranking_search += result.timings.ranking_search;
+    speed->query_stage_means.refinement += result.timings.refinement;
     retrieval.queries.push_back(std::move(outcome));
-    report(options, "queries", static_cast<int>(q + 1), static_cast<int>(partials.size()));
+    report(options, stage, static_cast<int>(q + 1), static_cast<int>(partials.size()));
   }
   // No partial scans (e.g. a TOSCA-style folder of complete shapes): retrieval and query
   // speed are not measured; the report says so.
   if (retrieval.queries.empty()) return retrieval;
-  speed.query_mean_vertices = mean_of(vertices);
-  const double n = static_cast<double>(retrieval.queries.size());
-  for (double* stage :
-       {&speed.query_stage_means.preparation, &speed.query_stage_means.ranking_read,
-        &speed.query_stage_means.ranking_search, &speed.query_stage_means.refinement})
-    *stage /= n;
+  if (speed) {
+    speed->query_mean_vertices = mean_of(vertices);
+    const double n = static_cast<double>(retrieval.queries.size());
+    for (double* mean :
+         {&speed->query_stage_means.preparation, &speed->query_stage_means.ranking_read,
+          &speed->query_stage_means.ranking_search, &speed->query_stage_means.refinement})
+      *mean /= n;
+  }
   retrieval.overall = scores_of(retrieval.queries, nullptr);
   std::set<std::string> labels;
   for (const QueryOutcome& q : retrieval.queries) labels.insert(q.label);
@@ -275,6 +305,7 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
     record.target = p.target->name;
     record.label = p.source->label;
     record.type = p.type;
+    record.scan = p.type == PairType::partial ? p.source->scan : "";
     for (const DistortionMeasure measure :
          {DistortionMeasure::scale_invariant, DistortionMeasure::normalized_geodesic}) {
       MatchParams params = options.match;
@@ -287,6 +318,17 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
                                          *target.solver, truth);
       e.kappa_true = p.source->scale / p.target->scale;
       (measure == DistortionMeasure::scale_invariant ? record.d1 : record.d2) = std::move(e);
+    }
+    if (options.compare_paper) {
+      MatchParams params = paper_match_params();
+      params.source_samples = options.match.source_samples;
+      params.target_extremities =
+          std::min(params.target_extremities, target.descriptor.samples.size());
+      const MatchResult result = match_shapes(source.descriptor, target.descriptor, params);
+      const std::lock_guard solver_lock(target.solver_mutex);
+      record.paper = evaluate_match(result, source.descriptor, target.descriptor, target.mesh,
+                                    *target.solver, truth);
+      record.paper.kappa_true = p.source->scale / p.target->scale;
     }
     const std::lock_guard lock(progress_mutex);
     report(options, "correspondences", ++done, static_cast<int>(pairs.size()));
@@ -429,6 +471,71 @@ ErrorCurve dense_error_curve(const std::vector<PairRecord>& pairs) {
   return curve;
 }
 
+std::vector<PipelineRow> compare_pipelines(const BenchResults& results) {
+  struct Group {
+    std::string name;
+    std::function<bool(const std::string& scan)> query;  // which queries
+    std::function<bool(const PairRecord&)> pair;         // which pairs
+  };
+  const std::vector<Group> groups = {
+      {"plane cuts", [](const std::string& scan) { return scan != "range_scan"; },
+       [](const PairRecord& p) { return p.type == PairType::partial && p.scan != "range_scan"; }},
+      {"range scans", [](const std::string& scan) { return scan == "range_scan"; },
+       [](const PairRecord& p) { return p.type == PairType::partial && p.scan == "range_scan"; }},
+      {"all partials", [](const std::string&) { return true; },
+       [](const PairRecord& p) { return p.type == PairType::partial; }},
+      {"complete pairs", [](const std::string&) { return false; },
+       [](const PairRecord& p) { return p.type == PairType::complete; }},
+  };
+  const auto retrieval_figures = [&](const std::vector<QueryOutcome>& queries, const Group& g,
+                                     PipelineFigures& f) {
+    std::vector<RankedRelevance> rankings;
+    int recalled = 0;
+    for (const QueryOutcome& q : queries) {
+      if (!g.query(q.scan)) continue;
+      rankings.push_back(q.relevance());
+      recalled += q.stage1_rank >= 0 && q.stage1_rank < results.refine;
+    }
+    f.queries = static_cast<int>(rankings.size());
+    if (rankings.empty()) return;
+    const RetrievalScores scores = mean_retrieval_scores(rankings);
+    f.nearest_neighbour = scores.nearest_neighbour;
+    f.mean_average_precision = scores.mean_average_precision;
+    f.stage1_recall = static_cast<double>(recalled) / f.queries;
+  };
+  const auto pair_figures = [&](const Group& g, bool paper, PipelineFigures& f) {
+    std::vector<double> kappa_errors;
+    for (const PairRecord& p : results.correspondence.pairs) {
+      if (!g.pair(p)) continue;
+      const MatchEvaluation& e = paper ? p.paper : p.d1;
+      ++f.pairs;
+      if (!e.has_truth()) continue;
+      ++f.with_truth;
+      f.right_candidate += e.right_candidate_exists;
+      f.chosen_right += e.dense_right();
+      f.flips_known += e.flip_known();
+      f.dense_flips += e.flip_known() && e.dense_flip();
+      kappa_errors.push_back(std::abs(e.kappa / e.kappa_true - 1));
+    }
+    f.kappa_error_median = median_of(kappa_errors);
+  };
+  std::vector<PipelineRow> rows;
+  for (const Group& g : groups) {
+    PipelineRow row;
+    row.group = g.name;
+    retrieval_figures(results.retrieval.queries, g, row.isopart);
+    retrieval_figures(results.paper_retrieval.queries, g, row.paper);
+    pair_figures(g, false, row.isopart);
+    if (!results.paper_retrieval.queries.empty() ||
+        std::any_of(results.correspondence.pairs.begin(), results.correspondence.pairs.end(),
+                    [](const PairRecord& p) { return p.paper.has_truth(); }))
+      pair_figures(g, true, row.paper);
+    if (row.isopart.queries == 0 && row.isopart.pairs == 0) continue;
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
 BenchResults run_bench(const BenchOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   BenchResults results;
@@ -447,12 +554,20 @@ BenchResults run_bench(const BenchOptions& options) {
   results.indexing = indexing_params(store);
 
   std::map<std::string, ShapeDescriptor> query_shapes;
-  results.retrieval =
-      run_queries(store, collection, options, query_shapes, results.speed, results.failures);
+  results.retrieval = run_queries(store, collection, options, options.match, &query_shapes,
+                                  &results.speed, results.failures);
+  if (options.compare_paper) {
+    MatchParams paper = paper_match_params();
+    paper.source_samples = options.match.source_samples;
+    paper.measure = options.match.measure;
+    results.paper_retrieval =
+        run_queries(store, collection, options, paper, nullptr, nullptr, results.failures);
+  }
   results.correspondence.pairs = run_correspondences(
       store, collection, options, query_shapes, results.indexing, results.speed, results.failures);
   results.correspondence.rows = summarize_pairs(results.correspondence.pairs);
   results.correspondence.error_curve = dense_error_curve(results.correspondence.pairs);
+  results.pipelines = compare_pipelines(results);
 
   // The preset names the probe sizes also when a collection is given.
   const std::vector<int> probe_sizes = options.speed_probe_vertices.empty()

@@ -4,6 +4,7 @@
 // it returns are what bench_report.hpp writes out.
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -22,17 +23,22 @@ struct BenchOptions {
   std::filesystem::path out;         // the report folder
   std::filesystem::path database;    // empty: out/index.db
   std::string preset = "small";
-  MatchParams match;  // M, N, K, dense radius; the measure is the retrieval's
+  MatchParams match;                  // M, N, K, dense radius; the measure is the retrieval's
   int refine = QueryParams{}.refine;  // R: stage-1 survivors verified per query
-  int threads = 1;    // indexing and correspondence workers
+  int threads = 1;                    // indexing and correspondence workers
   bool force_index = false;
   std::vector<int> speed_probe_vertices;  // empty: the preset's
+  // Also run the paper's pipeline (paper_match_params, same M, R and measure) on every
+  // query and pair, reported beside isopart's.
+  bool compare_paper = true;
   // (stage, done, total): called as work finishes.
   std::function<void(const std::string&, int, int)> progress;
 };
 
 struct QueryOutcome {
   std::string name, label;
+  std::string scan;      // "plane_cut" or "range_scan" (the manifest's kind of partial)
+  int stage1_rank = -1;  // 0-based rank of the first relevant shape by the stage-1 score
   std::vector<std::string> ranked_names, ranked_labels;  // every stored shape, rank order
   int relevant_total = 0;                                // stored shapes of the label
   double seconds = 0;                                    // the whole query
@@ -50,7 +56,26 @@ struct RetrievalReport {
 struct PairRecord {
   std::string source, target, label;  // label of the source
   PairType type = PairType::partial;
+  std::string scan;        // partials: "plane_cut" or "range_scan"
   MatchEvaluation d1, d2;  // with D_iso^(1) and D_iso^(2) as the search measure
+  MatchEvaluation paper;   // the paper's pipeline (D_iso^(1)), when compared
+};
+
+// isopart's pipeline or the paper's on one group of queries and pairs (issue 11's figures).
+struct PipelineFigures {
+  int queries = 0;
+  double nearest_neighbour = NAN, mean_average_precision = NAN;
+  double stage1_recall = NAN;  // right class among the R stage-1 survivors
+  int pairs = 0, with_truth = 0;
+  int right_candidate = 0;  // a sparse candidate is right (D_grd <= 0.1, not a flip)
+  int chosen_right = 0;     // the chosen dense map is right
+  int flips_known = 0, dense_flips = 0;
+  double kappa_error_median = NAN;
+};
+
+struct PipelineRow {
+  std::string group;  // "plane cuts", "range scans", "complete pairs", "all partials"
+  PipelineFigures isopart, paper;
 };
 
 // One row of the Table-1-style summary for one search measure.
@@ -131,9 +156,14 @@ struct BenchResults {
   double total_seconds = 0;
   std::vector<std::string> failures;  // "PATH: reason" for queries and pairs left out
   RetrievalReport retrieval;
+  RetrievalReport paper_retrieval;  // empty unless compare_paper
   CorrespondenceReport correspondence;
+  std::vector<PipelineRow> pipelines;  // isopart beside the paper, per group
   SpeedReport speed;
 };
+
+// The rows of the isopart-against-the-paper summary (exposed for tests).
+std::vector<PipelineRow> compare_pipelines(const BenchResults& results);
 
 // Throws std::runtime_error (collection unreadable, no complete shapes, every one failed
 // to index) with a one-line message naming the path. A collection without partial scans

@@ -45,6 +45,19 @@ void print_summary(const isopart::bench::BenchResults& r,
         isopart::bench::figure_text(row.d1.dense_d_grd_unflipped), row.d1.unflipped,
         row.d1.dense_flips, row.d1.flips_known);
   }
+  for (const auto& row : r.pipelines) {
+    const auto& a = row.isopart;
+    const auto& b = row.paper;
+    fmt::print(
+        "{:<15} isopart / paper: P@1 {} / {}, mAP {} / {}, stage-1 recall {} / {}; chosen map "
+        "right {} / {} of {}, right candidate {} / {}\n",
+        row.group, isopart::bench::figure_text(a.nearest_neighbour),
+        isopart::bench::figure_text(b.nearest_neighbour),
+        isopart::bench::figure_text(a.mean_average_precision),
+        isopart::bench::figure_text(b.mean_average_precision),
+        isopart::bench::figure_text(a.stage1_recall), isopart::bench::figure_text(b.stage1_recall),
+        a.chosen_right, b.chosen_right, a.with_truth, a.right_candidate, b.right_candidate);
+  }
   fmt::print("{:.1f} s in all; report: {}\n", r.total_seconds, files.front().string());
 }
 
@@ -103,6 +116,8 @@ void add_bench_command(CLI::App& app) {
   command->add_option("--probe-vertices", bench.speed_probe_vertices,
                       "Mesh sizes of the speed probes (default: the preset's)");
   command->add_flag("--no-probes", options->no_probes, "Skip the speed probes");
+  command->add_flag("!--no-paper", bench.compare_paper,
+                    "Do not run the paper's pipeline beside isopart's");
   command->add_flag("--json", options->json, "No progress; print report.json to stdout");
   command->callback([options] { run_bench(*options); });
 }

@@ -1,5 +1,5 @@
 // `isopart demo`: the main job end to end on an embedded default. Generates a small
-// synthetic collection (three creature classes, posed), indexes the complete shapes,
+// synthetic collection (five creature classes, posed), indexes the complete shapes,
 // and queries every partial scan (cut from poses that are not stored, rescaled,
 // reshuffled), printing the top hit, its scale and the correspondence error.
 #include <fmt/core.h>
@@ -41,6 +41,7 @@ void run(const DemoOptions& options) {
   const bool progress = !options.json;
   const fs::path out = options.out;
   synth::SynthOptions synth_options;
+  synth_options.classes = synth::original_creature_class_names();  // the five of the demo
   synth_options.poses = 3;
   synth_options.partials = 2;
   synth_options.vertices = 3000;

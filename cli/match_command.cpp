@@ -82,6 +82,7 @@ void run_match(const MatchOptions& options) {
                           {"refined", c.refined},
                           {"verification", c.verification.score},
                           {"pair_consistency", c.verification.pair_consistency},
+                          {"fit", c.verification.fit},
                           {"dhat_iso", c.dense.dhat_iso},
                           {"dense_size", c.dense.pairs.size()},
                           {"sparse", to_file_vertices(pairs, source_shape, target_shape)}});

@@ -30,6 +30,7 @@ nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult
     const MatchResult& match = hit.match;
     const ShapeDescriptor& stored = hit.shape.descriptor;
     j["dhat_iso"] = match.dense().dhat_iso;
+    j["stage2_score"] = hit.stage2_score;
     j["verification"] = match.score();
     j["pair_consistency"] = match.best().verification.pair_consistency;
     j["orientation"] = match.best().orientation;
@@ -103,20 +104,22 @@ void run(const QueryOptions& options) {
     return;
   }
   isopart_cli::Table table(
-      {"rank", "name", "label", "D_iso", "verified", "D^_iso", "kappa", "time (s)"});
+      {"rank", "name", "label", "D_iso", "stage 2", "verified", "kappa", "time (s)"});
   for (std::size_t r = 0; r < result.hits.size(); ++r) {
     const QueryHit& hit = result.hits[r];
     table.add({fmt::format("{}", r + 1), hit.name, hit.label,
                fmt::format("{:.4f}", hit.search_distortion),
+               hit.refined ? fmt::format("{:.4f}", hit.stage2_score) : "-",
                hit.refined ? fmt::format("{:.3f}", hit.match.score()) : "-",
-               hit.refined ? fmt::format("{:.4f}", hit.match.dense().dhat_iso) : "-",
                fmt::format("{:.4f}", hit.kappa),
                hit.refined ? fmt::format("{:.3f}", hit.refine_seconds) : "-"});
   }
   table.print();
   fmt::print(
-      "\nverified = fraction of the scan's dense samples in a geodesically consistent map "
-      "(higher is better); kappa = the query's scale relative to the hit. Timings (s): preparation "
+      "\nD_iso = stage 1 (ranking scan); stage 2 = D^_iso (eq. 7) of the paper's dense map, "
+      "which orders the refined hits; verified = fraction of the scan's dense samples in the "
+      "reported map that are geodesically consistent; kappa = the query's scale relative to "
+      "the hit. Timings (s): preparation "
       "{:.3f}, "
       "ranking {:.3f} (read {:.3f}), refinement {:.3f}; {} of {} shapes abandoned early\n",
       t.preparation, t.ranking_read + t.ranking_search, t.ranking_read, t.refinement,

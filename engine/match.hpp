@@ -61,6 +61,7 @@ struct MatchCandidate {
   Verification verification;     // of the dense map
   bool mirror_composed = false;  // a reversing candidate composed with the target's mirror
   bool refined = false;          // went through the full refinement (the shortlist)
+  double first_dhat_iso = 0;     // eq. 7 of the candidate's first (the paper's) dense map
 };
 
 struct MatchResult {
@@ -74,9 +75,6 @@ struct MatchResult {
   const DenseMap& dense() const { return best().dense; }
   double kappa() const { return best().kappa; }
   double score() const { return best().verification.score; }
-  // How well the scan lies on the target at best, whichever candidate (orientation aside):
-  // the least verification fit of all candidates. What ranks stored shapes.
-  double fit() const;
 };
 
 // N for a run: `requested` when > 0, else the paper's 10 with its rule, else the default.

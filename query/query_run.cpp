@@ -71,18 +71,27 @@ QueryResult run_query(Store& store, const std::string& scan_path, const QueryPar
           std::min(match.target_extremities, hit.shape.descriptor.samples.size());
       hit.match = match_shapes(result.scan_shape, hit.shape.descriptor, match);
       hit.kappa = hit.match.kappa();
+      if (match.verify) {
+        MatchParams paper = paper_match_params();
+        paper.source_samples = match.source_samples;
+        paper.measure = match.measure;
+        paper.target_extremities = std::min(paper.target_extremities, match.target_extremities);
+        hit.stage2_score =
+            match_shapes(result.scan_shape, hit.shape.descriptor, paper).dense().dhat_iso;
+      } else {
+        hit.stage2_score = hit.match.dense().dhat_iso;
+      }
       hit.refined = true;
       hit.refine_seconds = seconds_since(refine_start);
     }
     result.hits.push_back(std::move(hit));
   }
-  // Stage 2: refined hits re-ranked by their verification fit, or by D̂_iso (eq. 7) under the
-  // paper's rule; stable, so ties keep the ranking order.
+  // Stage 2: refined hits re-ranked by their stage-2 score; stable, so ties keep the
+  // ranking order.
   const auto refined_end = std::partition_point(result.hits.begin(), result.hits.end(),
                                                 [](const QueryHit& h) { return h.refined; });
   std::stable_sort(result.hits.begin(), refined_end, [&](const QueryHit& a, const QueryHit& b) {
-    if (params.match.verify) return a.match.fit() < b.match.fit();
-    return a.match.dense().dhat_iso < b.match.dense().dhat_iso;
+    return a.stage2_score < b.stage2_score;
   });
   result.timings.refinement = seconds_since(start);
   return result;

@@ -35,6 +35,10 @@ struct QueryHit {
   // Filled for refined hits.
   bool refined = false;
   MatchResult match;
+  // Stage-2 score, lower is better: eq. 7 of the paper's dense map (K = 5, N = 10). On the
+  // real-like preset it separated shapes better than any verification score measured
+  // (P@1 27/50 against 20-24/50), so isopart ranks by it and reports `match`'s map.
+  double stage2_score = 0;
   StoredShape shape;
   double refine_seconds = 0;
 };
