@@ -16,7 +16,8 @@ struct BenchPreset {
   std::vector<int> speed_probe_vertices;  // one synthetic human meshed at each size
 };
 
-// "small" (the default, about 15 s on 2 cores: CI's smoke test), "medium", "large". Throws
+// "small" (the default, about 15 s on 2 cores: CI's smoke test), "medium", "large" (the
+// five original classes), "real-like" (all ten classes, range scans too). Throws
 // std::invalid_argument for another name.
 BenchPreset bench_preset(const std::string& name);
 std::vector<std::string> bench_preset_names();

@@ -94,7 +94,9 @@ void add_bench_command(CLI::App& app) {
   command->add_option("--db", options->database, "Index database (default OUT/index.db)");
   command
       ->add_option("--preset", bench.preset,
-                   "small (about 15 s on 2 cores), medium (about 30 s) or large (about 2 min)")
+                   "small (about 15 s on 2 cores), medium (about 30 s), large (about 2 min) or "
+                   "real-like (10 classes with near duplicates, plane cuts and range scans; "
+                   "about 3 min)")
       ->check(CLI::IsMember(isopart::bench::bench_preset_names()))
       ->capture_default_str();
   command->add_option("-M", bench.match.source_samples, "Query samples")->capture_default_str();
