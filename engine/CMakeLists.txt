@@ -1,6 +1,7 @@
 add_library(isopart_engine STATIC
   mesh.cpp
   mesh_io.cpp
+  bisected_cholesky.cpp
   geodesics.cpp
   farthest_point_sampling.cpp
   shape_descriptor.cpp
@@ -17,5 +18,5 @@ add_library(isopart_engine STATIC
 target_include_directories(isopart_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_engine
   PUBLIC Eigen3::Eigen
-  PRIVATE CGAL::CGAL isopart_warnings)
+  PRIVATE CGAL::CGAL TBB::tbb isopart_warnings)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_engine)

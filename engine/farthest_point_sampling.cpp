@@ -1,7 +1,10 @@
 #include "farthest_point_sampling.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <utility>
 
 namespace isopart {
 
@@ -27,6 +30,71 @@ double absorb_field(const std::vector<double>& field, std::vector<double>& neare
   return largest;
 }
 
+// Distance fields for a farthest-point traversal, computed a few at a time. Asked for the
+// field of the next sample, it also computes the fields of the samples most likely to
+// follow it — the highest local maxima of the distance to the samples so far whose
+// straight-line distance to the next sample and to each other exceeds their own value, so
+// that the next sample's field probably leaves them as they are — in one batch (the heat
+// method shares its passes over the factorisations). A guess the traversal takes saves a
+// solve; a wrong one costs part of a shared pass. Every field is the solver's exact field,
+// so the samples are those of one solve at a time.
+class SpeculativeFields {
+ public:
+  SpeculativeFields(const Mesh& mesh, const GeodesicSolver& solver)
+      : mesh_(mesh),
+        solver_(solver),
+        batch_size_(solver.shared_batch_size()),
+        graph_(batch_size_ > 1 ? edge_graph(mesh) : EdgeGraph{}) {}
+
+  // The field of `source`, chosen as the farthest point from the samples so far
+  // (`nearest` = distance to them, infinite before the first); `last` when no sample
+  // follows.
+  std::vector<double> take(int source, const std::vector<double>& nearest, bool last = false) {
+    for (auto it = cache_.begin(); it != cache_.end(); ++it)
+      if (it->first == source) {
+        std::vector<double> field = std::move(it->second);
+        cache_.erase(it);
+        return field;
+      }
+    std::vector<int> batch{source};
+    if (!last && batch_size_ > 1 && std::isfinite(nearest[source]))
+      add_guesses(source, nearest, batch);
+    std::vector<std::vector<double>> fields = solver_.distances_from_each(batch);
+    cache_.clear();  // older guesses were passed over: drop them
+    for (std::size_t g = 1; g < batch.size(); ++g)
+      cache_.emplace_back(batch[g], std::move(fields[g]));
+    return std::move(fields[0]);
+  }
+
+ private:
+  void add_guesses(int source, const std::vector<double>& nearest, std::vector<int>& batch) const {
+    std::vector<std::pair<double, int>> maxima;
+    const std::vector<int>& offsets = graph_.offsets;
+    const std::vector<int>& neighbours = graph_.neighbours;
+    for (int v = 0; v < mesh_.vertex_count(); ++v) {
+      if (v == source || !(nearest[v] > 0)) continue;
+      bool peak = true;
+      for (int e = offsets[v]; peak && e < offsets[v + 1]; ++e)
+        peak = nearest[neighbours[e]] < nearest[v] ||
+               (nearest[neighbours[e]] == nearest[v] && neighbours[e] > v);
+      if (peak) maxima.emplace_back(nearest[v], v);
+    }
+    std::sort(maxima.begin(), maxima.end(), std::greater<>());
+    for (const auto& [value, v] : maxima) {
+      if (static_cast<int>(batch.size()) == batch_size_) break;
+      bool apart = true;
+      for (int b : batch) apart = apart && (mesh_.positions[v] - mesh_.positions[b]).norm() > value;
+      if (apart) batch.push_back(v);
+    }
+  }
+
+  const Mesh& mesh_;
+  const GeodesicSolver& solver_;
+  int batch_size_;   // fields per call, the next sample's included
+  EdgeGraph graph_;  // to find local maxima
+  std::vector<std::pair<int, std::vector<double>>> cache_;
+};
+
 }  // namespace
 
 int integral_geodesic_maximum(const Mesh& mesh, const GeodesicSolver& solver, int base_vertices) {
@@ -41,9 +109,12 @@ int integral_geodesic_maximum(const Mesh& mesh, const GeodesicSolver& solver, in
     if ((mesh.positions[v] - centroid).squaredNorm() >
         (mesh.positions[base] - centroid).squaredNorm())
       base = v;
-  for (int k = 0; k < std::min(base_vertices, n); ++k) {
-    const std::vector<double> field = solver.distances_from(base);
+  SpeculativeFields fields(mesh, solver);
+  const int count = std::min(base_vertices, n);
+  for (int k = 0; k < count; ++k) {
+    const std::vector<double> field = fields.take(base, nearest, k + 1 == count);
     for (int v = 0; v < n; ++v) integral[v] += field[v];
+    if (k + 1 == count) break;  // the last base's nearest point is not needed
     absorb_field(field, nearest);
     base = index_of_max(nearest);
   }
@@ -60,9 +131,10 @@ SampleSequence farthest_point_sequence(const Mesh& mesh, const GeodesicSolver& s
   std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
 
   int next = integral_geodesic_maximum(mesh, solver, params.base_vertices);
+  SpeculativeFields fields(mesh, solver);
   double radius = 0;
   while (true) {
-    const std::vector<double> field = solver.distances_from(next);
+    const std::vector<double> field = fields.take(next, nearest);
     std::vector<double> to_earlier(sequence.vertices.size());
     for (std::size_t i = 0; i < sequence.vertices.size(); ++i)
       to_earlier[i] = field[sequence.vertices[i]];

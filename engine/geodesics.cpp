@@ -1,10 +1,19 @@
 #include "geodesics.hpp"
 
-#include <CGAL/Heat_method_3/Surface_mesh_geodesic_distances_3.h>
+#include "bisected_cholesky.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+
+#include <CGAL/Heat_method_3/internal/Intrinsic_Delaunay_triangulation_3.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
-
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <cmath>
 #include <limits>
+#include <optional>
 #include <queue>
 #include <stdexcept>
 
@@ -20,43 +29,68 @@ std::string to_string(GeodesicBackend backend) {
   return backend == GeodesicBackend::dijkstra ? "dijkstra" : "heat";
 }
 
+std::vector<std::vector<double>> GeodesicSolver::distances_from_each(
+    const std::vector<int>& sources) const {
+  std::vector<std::vector<double>> fields(sources.size());
+  tbb::parallel_for(std::size_t{0}, sources.size(),
+                    [&](std::size_t s) { fields[s] = distances_from(sources[s]); });
+  return fields;
+}
+
+EdgeGraph edge_graph(const Mesh& mesh) {
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(6 * mesh.triangles.size());
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      edges.emplace_back(t[k], t[(k + 1) % 3]);
+      edges.emplace_back(t[(k + 1) % 3], t[k]);
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  EdgeGraph graph;
+  graph.offsets.assign(mesh.vertex_count() + 1, 0);
+  graph.neighbours.reserve(edges.size());
+  for (const auto& [from, to] : edges) {
+    ++graph.offsets[from + 1];
+    graph.neighbours.push_back(to);
+  }
+  for (std::size_t v = 1; v < graph.offsets.size(); ++v) graph.offsets[v] += graph.offsets[v - 1];
+  return graph;
+}
+
 namespace {
 
-// Shortest paths along mesh edges (an upper bound of the true geodesic).
+// Shortest paths along mesh edges (an upper bound of the true geodesic), on the edge graph
+// in compressed rows.
 class DijkstraSolver final : public GeodesicSolver {
  public:
-  explicit DijkstraSolver(const Mesh& mesh) : offsets_(mesh.vertex_count() + 1, 0) {
-    std::vector<std::pair<int, int>> edges;
-    for (const auto& t : mesh.triangles)
-      for (int k = 0; k < 3; ++k) {
-        edges.emplace_back(t[k], t[(k + 1) % 3]);
-        edges.emplace_back(t[(k + 1) % 3], t[k]);
-      }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (const auto& [from, to] : edges) {
-      ++offsets_[from + 1];
-      neighbours_.push_back(to);
-      lengths_.push_back((mesh.positions[from] - mesh.positions[to]).norm());
-    }
-    for (std::size_t v = 1; v < offsets_.size(); ++v) offsets_[v] += offsets_[v - 1];
+  explicit DijkstraSolver(const Mesh& mesh) : graph_(edge_graph(mesh)) {
+    lengths_.reserve(graph_.neighbours.size());
+    for (int v = 0; v + 1 < static_cast<int>(graph_.offsets.size()); ++v)
+      for (int e = graph_.offsets[v]; e < graph_.offsets[v + 1]; ++e)
+        lengths_.push_back((mesh.positions[v] - mesh.positions[graph_.neighbours[e]]).norm());
   }
 
   std::vector<double> distances_from(int source) const override {
-    std::vector<double> distance(offsets_.size() - 1, std::numeric_limits<double>::infinity());
+    const std::vector<int>& offsets = graph_.offsets;
+    const std::vector<int>& neighbours = graph_.neighbours;
+    std::vector<double> distance(offsets.size() - 1, std::numeric_limits<double>::infinity());
     using Entry = std::pair<double, int>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    std::vector<Entry> storage;
+    storage.reserve(distance.size());
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue(std::greater<>{},
+                                                                         std::move(storage));
     distance[source] = 0;
     queue.emplace(0.0, source);
     while (!queue.empty()) {
       const auto [d, v] = queue.top();
       queue.pop();
       if (d > distance[v]) continue;
-      for (int e = offsets_[v]; e < offsets_[v + 1]; ++e) {
+      for (int e = offsets[v]; e < offsets[v + 1]; ++e) {
         const double candidate = d + lengths_[e];
-        if (candidate < distance[neighbours_[e]]) {
-          distance[neighbours_[e]] = candidate;
-          queue.emplace(candidate, neighbours_[e]);
+        if (candidate < distance[neighbours[e]]) {
+          distance[neighbours[e]] = candidate;
+          queue.emplace(candidate, neighbours[e]);
         }
       }
     }
@@ -64,38 +98,164 @@ class DijkstraSolver final : public GeodesicSolver {
   }
 
  private:
-  std::vector<int> offsets_;
-  std::vector<int> neighbours_;
-  std::vector<double> lengths_;
+  EdgeGraph graph_;
+  std::vector<double> lengths_;  // per entry of graph_.neighbours
 };
 
-// CGAL's heat method (Crane et al.) on the intrinsic Delaunay triangulation.
+// The heat method (Crane, Weischedel & Wardetzky 2013) on the intrinsic Delaunay
+// triangulation built by CGAL's Heat_method_3, with the same operators CGAL uses
+// (lumped mass M, cotan Laplacian L_c + 1e-8 I, t = mean edge length squared), factorised
+// once (in an order whose back-substitutions run on two threads); each source then costs
+// two back-substitutions, a pass over the faces and one over the vertices. Every per-face
+// constant of the gradient and divergence is precomputed at build time.
 class HeatSolver final : public GeodesicSolver {
   using Kernel = CGAL::Simple_cartesian<double>;
   using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
   using VertexIndex = SurfaceMesh::Vertex_index;
-  using Method = CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<
-      SurfaceMesh, CGAL::Heat_method_3::Intrinsic_Delaunay>;
+  using Idt = CGAL::Heat_method_3::Intrinsic_Delaunay_triangulation_3<SurfaceMesh, Kernel>;
+  using SparseMatrix = Eigen::SparseMatrix<double>;
+
+  // One intrinsic triangle (i, j, k) laid out in its own plane.
+  struct Face {
+    std::array<int, 3> vertex;
+    // Heat gradient (eq. 3): grad u = sum_c u_c (N x e_c) / 2A, e_c the edge opposite
+    // corner c; only its direction is used, so the 1 / 2A is dropped.
+    std::array<Eigen::Vector2d, 3> rotated_opposite_edge;
+  };
 
  public:
-  explicit HeatSolver(const Mesh& mesh)
-      : surface_(to_surface_mesh(mesh)),
-        method_(surface_),
-        distance_map_(surface_.add_property_map<VertexIndex, double>("v:distance", 0).first) {}
+  explicit HeatSolver(const Mesh& mesh) : vertex_count_(mesh.vertex_count()) {
+    const SurfaceMesh surface = to_surface_mesh(mesh);
+    const Idt idt(surface);
+    build_faces(idt, surface);
+    const int n = vertex_count_;
+
+    std::vector<Eigen::Triplet<double>> cotan, mass;
+    cotan.reserve(12 * faces_.size());
+    mass.reserve(3 * faces_.size());
+    double edge_sum = 0;
+    for (std::size_t f = 0; f < faces_.size(); ++f) {
+      const auto& [i, j, k] = faces_[f].vertex;
+      const std::array<int, 3> corner{i, j, k};
+      const auto& p = positions_[f];
+      const double twice_area = std::abs(cross(p[1] - p[0], p[2] - p[0]));
+      for (int c = 0; c < 3; ++c) {
+        // cot of the angle at corner c couples the two other corners (eq. 5).
+        const int a = corner[(c + 1) % 3], b = corner[(c + 2) % 3];
+        const double half_cot = 0.5 * cotangent(p[(c + 2) % 3], p[c], p[(c + 1) % 3]);
+        cotan.emplace_back(a, b, -half_cot);
+        cotan.emplace_back(b, a, -half_cot);
+        cotan.emplace_back(a, a, half_cot);
+        cotan.emplace_back(b, b, half_cot);
+        cotan.emplace_back(corner[c], corner[c], 1e-8);
+        mass.emplace_back(corner[c], corner[c], twice_area / 6);
+        const double length = (p[(c + 1) % 3] - p[c]).norm();
+        edge_sum += border_[f][c] ? length : 0.5 * length;
+      }
+    }
+    SparseMatrix cotan_matrix(n, n), mass_matrix(n, n);
+    cotan_matrix.setFromTriplets(cotan.begin(), cotan.end());
+    mass_matrix.setFromTriplets(mass.begin(), mass.end());
+    const double mean_edge = edge_sum / static_cast<double>(surface.number_of_edges());
+    const double time_step = mean_edge * mean_edge;
+
+    const BisectionOrder order = bisection_order(cotan_matrix, mesh.positions);
+    try {
+      tbb::parallel_invoke(
+          [&] { heat_.emplace(SparseMatrix(mass_matrix + time_step * cotan_matrix), order); },
+          [&] { poisson_.emplace(cotan_matrix, order); });
+    } catch (const std::invalid_argument&) {
+      throw std::invalid_argument("heat method: the Laplacian could not be factorised");
+    }
+    build_corners(divergence_weights_);
+    divergence_weights_.clear();
+    divergence_weights_.shrink_to_fit();
+    positions_.clear();
+    positions_.shrink_to_fit();
+    border_.clear();
+    border_.shrink_to_fit();
+  }
 
   std::vector<double> distances_from(int source) const override {
-    method_.clear_sources();
-    method_.add_source(VertexIndex(source));
-    method_.estimate_geodesic_distances(distance_map_);
-    std::vector<double> distance(surface_.number_of_vertices());
-    // The heat method can return tiny negative values next to the source.
-    for (VertexIndex v : surface_.vertices()) distance[v.idx()] = std::max(0.0, distance_map_[v]);
-    return distance;
+    return std::move(distances_from_each({source})[0]);
+  }
+
+  int shared_batch_size() const override { return BisectedCholesky::max_block; }
+
+  std::vector<std::vector<double>> distances_from_each(
+      const std::vector<int>& sources) const override {
+    const int k = static_cast<int>(sources.size());
+    // Heat flow for time t from each source (eq. 1): (M + t L) u = delta_source.
+    Eigen::MatrixXd heat = Eigen::MatrixXd::Zero(vertex_count_, k);
+    for (int c = 0; c < k; ++c) heat(sources[c], c) = 1;
+    heat = heat_->solve(heat);
+    Eigen::MatrixXd divergence(vertex_count_, k);
+    for (int c = 0; c < k; ++c) divergence.col(c) = normalized_gradient_divergence(heat.col(c));
+    // Poisson equation L phi = div X (eq. 2), then shifted to zero at the source.
+    const Eigen::MatrixXd phi = poisson_->solve(divergence);
+    std::vector<std::vector<double>> fields(k, std::vector<double>(vertex_count_));
+    for (int c = 0; c < k; ++c) {
+      const double at_source = phi(sources[c], c);
+      for (int v = 0; v < vertex_count_; ++v)
+        fields[c][v] = phi(v, c) == at_source ? 0.0 : std::abs(phi(v, c) - at_source);
+    }
+    return fields;
   }
 
  private:
+  // Divergence of the normalised gradient of the heat u per vertex (eqs. 3 and 4): the
+  // direction per face (zero where no heat arrived), then gathered over each vertex's
+  // corners in a fixed order.
+  Eigen::VectorXd normalized_gradient_divergence(const Eigen::VectorXd& u) const {
+    std::vector<Eigen::Vector2d> direction(faces_.size());
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, faces_.size(), 4096), [&](const auto& range) {
+          for (std::size_t f = range.begin(); f != range.end(); ++f) {
+            const Face& face = faces_[f];
+            const auto& [i, j, k] = face.vertex;
+            double ui = std::abs(u[i]), uj = std::abs(u[j]), uk = std::abs(u[k]);
+            // Heat values of roughly unit size (they decay by orders of magnitude).
+            const double largest = std::max({ui, uj, uk});
+            if (largest > 0) {
+              ui /= largest;
+              uj /= largest;
+              uk /= largest;
+            }
+            const Eigen::Vector2d gradient = ui * face.rotated_opposite_edge[0] +
+                                             uj * face.rotated_opposite_edge[1] +
+                                             uk * face.rotated_opposite_edge[2];
+            const double magnitude = gradient.norm();
+            direction[f] =
+                magnitude > 0 ? Eigen::Vector2d(gradient / magnitude) : Eigen::Vector2d::Zero();
+          }
+        });
+    Eigen::VectorXd divergence(vertex_count_);
+    tbb::parallel_for(tbb::blocked_range<int>(0, vertex_count_, 4096), [&](const auto& range) {
+      for (int v = range.begin(); v != range.end(); ++v) {
+        double sum = 0;
+        for (int c = corner_start_[v]; c < corner_start_[v + 1]; ++c)
+          sum += direction[corner_face_[c]].dot(corner_weight_[c]);
+        divergence[v] = sum;
+      }
+    });
+    return divergence;
+  }
+
+  static double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() * b.y() - a.y() * b.x();
+  }
+  // cot of the angle at q in the triangle (p, q, r).
+  static double cotangent(const Eigen::Vector2d& p, const Eigen::Vector2d& q,
+                          const Eigen::Vector2d& r) {
+    const Eigen::Vector2d a = r - q, b = p - q;
+    const double sine = std::abs(cross(a, b));
+    return sine != 0 ? a.dot(b) / sine : 0.0;
+  }
+
   static SurfaceMesh to_surface_mesh(const Mesh& mesh) {
     SurfaceMesh surface;
+    surface.reserve(mesh.vertex_count(), 3 * mesh.face_count() / 2 + mesh.vertex_count(),
+                    mesh.face_count());
     for (const auto& p : mesh.positions) surface.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z()));
     for (const auto& t : mesh.triangles)
       if (surface.add_face(VertexIndex(t[0]), VertexIndex(t[1]), VertexIndex(t[2])) ==
@@ -104,9 +264,88 @@ class HeatSolver final : public GeodesicSolver {
     return surface;
   }
 
-  SurfaceMesh surface_;
-  mutable Method method_;
-  SurfaceMesh::Property_map<VertexIndex, double> distance_map_;
+  // Reads every intrinsic triangle: its vertices (input numbering), its planar layout and
+  // which of its edges are on the border; then the per-face constants.
+  void build_faces(const Idt& idt, const SurfaceMesh& surface) {
+    const SurfaceMesh& intrinsic = idt.triangle_mesh();
+    // The intrinsic mesh is a copy of the input: map its vertices back through CGAL's own
+    // correspondence (its distance map writes to the input vertex of an intrinsic one).
+    std::vector<int> input_of(intrinsic.number_of_vertices(), -1);
+    {
+      SurfaceMesh probe = surface;
+      auto ids = probe.add_property_map<VertexIndex, double>("v:isopart_id", -1).first;
+      auto writer = idt.vertex_distance_map(ids);
+      for (auto v : vertices(idt))
+        put(writer, v, static_cast<double>(target(v.hd, intrinsic).idx()));
+      for (VertexIndex v : probe.vertices())
+        if (ids[v] >= 0) input_of[static_cast<std::size_t>(ids[v])] = static_cast<int>(v);
+    }
+    const auto& coordinates = idt.hcmap();
+    faces_.reserve(intrinsic.number_of_faces());
+    positions_.reserve(intrinsic.number_of_faces());
+    border_.reserve(intrinsic.number_of_faces());
+    for (auto f : intrinsic.faces()) {
+      Face face;
+      std::array<Eigen::Vector2d, 3> p;
+      std::array<bool, 3> on_border{};
+      auto h = intrinsic.halfedge(f);
+      for (int c = 0; c < 3; ++c) {
+        const int intrinsic_vertex = static_cast<int>(intrinsic.target(h));
+        face.vertex[c] = input_of[intrinsic_vertex];
+        if (face.vertex[c] < 0) throw std::logic_error("heat method: unmapped intrinsic vertex");
+        const auto& xy = get(coordinates, h);
+        p[c] = Eigen::Vector2d(xy.first, xy.second);
+        h = intrinsic.next(h);
+        // Edge (c, c+1) is the halfedge after the one ending at c.
+        on_border[c] = intrinsic.is_border(intrinsic.opposite(h));
+      }
+      const double orientation = cross(p[1] - p[0], p[2] - p[0]) >= 0 ? 1.0 : -1.0;
+      const auto rotate = [&](const Eigen::Vector2d& e) {  // N x e, N the face normal
+        return Eigen::Vector2d(-orientation * e.y(), orientation * e.x());
+      };
+      std::array<Eigen::Vector2d, 3> weight;
+      for (int c = 0; c < 3; ++c) {
+        const int a = (c + 1) % 3, b = (c + 2) % 3;
+        face.rotated_opposite_edge[c] = rotate(p[b] - p[a]);
+        // Edges leaving c: towards a (opposite angle at b) and towards b (angle at a).
+        weight[c] = 0.5 * ((p[a] - p[c]) * cotangent(p[a], p[b], p[c]) +
+                           (p[b] - p[c]) * cotangent(p[c], p[a], p[b]));
+      }
+      faces_.push_back(face);
+      divergence_weights_.push_back(weight);
+      positions_.push_back(p);
+      border_.push_back(on_border);
+    }
+  }
+
+  // The corners at vertex v are [corner_start_[v], corner_start_[v + 1]), in face order:
+  // the face of each and its divergence weight (eq. 4): div X at corner c = 1/2 sum of
+  // cot(opposite angle) (e . X) over the two edges e leaving c, as one vector w with
+  // div X = w . X.
+  void build_corners(const std::vector<std::array<Eigen::Vector2d, 3>>& weights) {
+    corner_start_.assign(vertex_count_ + 1, 0);
+    for (const Face& face : faces_)
+      for (int v : face.vertex) ++corner_start_[v + 1];
+    for (int v = 0; v < vertex_count_; ++v) corner_start_[v + 1] += corner_start_[v];
+    corner_face_.resize(3 * faces_.size());
+    corner_weight_.resize(3 * faces_.size());
+    std::vector<int> fill(corner_start_.begin(), corner_start_.end() - 1);
+    for (std::size_t f = 0; f < faces_.size(); ++f)
+      for (int c = 0; c < 3; ++c) {
+        const int slot = fill[faces_[f].vertex[c]]++;
+        corner_face_[slot] = static_cast<int>(f);
+        corner_weight_[slot] = weights[f][c];
+      }
+  }
+
+  int vertex_count_;
+  std::vector<Face> faces_;
+  std::vector<int> corner_start_, corner_face_;
+  std::vector<Eigen::Vector2d> corner_weight_;
+  std::vector<std::array<Eigen::Vector2d, 3>> positions_;           // build time only
+  std::vector<std::array<bool, 3>> border_;                         // build time only
+  std::vector<std::array<Eigen::Vector2d, 3>> divergence_weights_;  // build time only
+  std::optional<BisectedCholesky> heat_, poisson_;
 };
 
 }  // namespace

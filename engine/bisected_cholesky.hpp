@@ -1,0 +1,50 @@
+// Sparse LDL^T factorisation of a symmetric positive definite mesh operator in an order
+// that splits the unknowns into two halves with no coupling between them and a vertex
+// separator last. Each half's part of a back-substitution is then independent, so one
+// solve runs on two threads; the result does not depend on how many threads there are.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <vector>
+
+namespace isopart {
+
+// Elimination order: first half [0, first_end), second half [first_end, second_end),
+// separator [second_end, n); new_index[v] is vertex v's position.
+struct BisectionOrder {
+  std::vector<int> new_index;
+  int first_end = 0, second_end = 0;
+};
+
+// Geometric nested dissection: halves by the median position along the widest axis of
+// `positions` (one per unknown), the separator being the first half's vertices coupled to
+// the second half in `pattern`; each half split again the same way down to small parts,
+// which are ordered by approximate minimum degree (less fill than minimum degree alone on
+// large meshes). The top split gives the two halves solved at once.
+BisectionOrder bisection_order(const Eigen::SparseMatrix<double>& pattern,
+                               const std::vector<Eigen::Vector3d>& positions);
+
+class BisectedCholesky {
+ public:
+  // Throws std::invalid_argument when the matrix is not positive definite.
+  BisectedCholesky(const Eigen::SparseMatrix<double>& matrix, const BisectionOrder& order);
+
+  // x with matrix x = b. Thread-safe.
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  // One column of x per column of b, up to max_block of them per pass over the factor;
+  // each column is bitwise the single solve of its right-hand side.
+  Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
+  static constexpr int max_block = 4;
+
+  long long factor_nonzeros() const { return ldlt_.matrixL().nestedExpression().nonZeros(); }
+
+ private:
+  using Ldlt =
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>;
+  BisectionOrder order_;
+  Ldlt ldlt_;
+};
+
+}  // namespace isopart
