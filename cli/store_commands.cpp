@@ -107,8 +107,11 @@ void print_stats(const isopart::StoreStats& stats) {
   for (const auto& set : stats.parameter_sets)
     fmt::print("parameters      {}: {} shapes\n",
                describe_params(set.params, set.algorithm_version), set.shapes);
-  fmt::print("size            {} on disk ({} per shape, {} free)\n", format_bytes(stats.file_bytes),
-             format_bytes(mean(double(stats.file_bytes))), format_bytes(stats.free_bytes));
+  fmt::print(
+      "size            {} on disk, {:.0f} bytes per shape in use ({:.0f} of BLOBs), {} free\n",
+      format_bytes(stats.file_bytes), mean(double(stats.file_bytes - stats.free_bytes)),
+      mean(double(stats.geodesic_bytes + stats.extremity_bytes + stats.sample_bytes)),
+      format_bytes(stats.free_bytes));
   fmt::print("                geodesic matrices {}, extremity blocks {}, other sample data {}\n",
              format_bytes(stats.geodesic_bytes), format_bytes(stats.extremity_bytes),
              format_bytes(stats.sample_bytes));

@@ -12,6 +12,7 @@ add_custom_command(
 
 add_library(isopart_schema STATIC
   blob_codec.cpp
+  migration_functions.cpp
   migrations.cpp
   sqlite_connection.cpp
   store.cpp

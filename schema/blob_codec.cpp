@@ -135,4 +135,48 @@ Eigen::MatrixXd decode_float32_block(std::span<const std::byte> bytes, int rows,
   return matrix;
 }
 
+std::size_t lower_triangle_count(int size) {
+  return size > 1 ? static_cast<std::size_t>(size) * (size - 1) / 2 : 0;
+}
+
+Bytes encode_float32_lower_triangle(const Eigen::MatrixXd& matrix, int size,
+                                    std::string_view what) {
+  Bytes bytes;
+  bytes.reserve(lower_triangle_count(size) * sizeof(float));
+  for (int i = 0; i < size; ++i) {
+    if (static_cast<float>(matrix(i, i)) != 0.0f)
+      throw StoreError(fmt::format("{}: diagonal element {} is not zero", what, i));
+    for (int j = 0; j < i; ++j) {
+      const auto lower = static_cast<float>(matrix(i, j));
+      if (lower != static_cast<float>(matrix(j, i)))
+        throw StoreError(fmt::format("{}: not symmetric at ({}, {})", what, i, j));
+      append_little_endian(bytes, lower);
+    }
+  }
+  return bytes;
+}
+
+Eigen::MatrixXd decode_float32_lower_triangle(std::span<const std::byte> bytes, int size, int block,
+                                              std::string_view what) {
+  check_size(bytes, lower_triangle_count(size) * sizeof(float), what);
+  Eigen::MatrixXd matrix = Eigen::MatrixXd::Zero(block, block);
+  const std::byte* data = bytes.data();
+  for (int i = 1; i < block; ++i)
+    for (int j = 0; j < i; ++j, data += sizeof(float))
+      matrix(i, j) = matrix(j, i) = read_little_endian<float>(data);
+  return matrix;
+}
+
+Bytes float32_matrix_to_lower_triangle(std::span<const std::byte> bytes, int size,
+                                       std::string_view what) {
+  check_size(bytes, static_cast<std::size_t>(size) * size * sizeof(float), what);
+  Bytes triangle;
+  triangle.reserve(lower_triangle_count(size) * sizeof(float));
+  for (int i = 1; i < size; ++i) {
+    const std::byte* row = bytes.data() + static_cast<std::size_t>(i) * size * sizeof(float);
+    triangle.insert(triangle.end(), row, row + static_cast<std::size_t>(i) * sizeof(float));
+  }
+  return triangle;
+}
+
 }  // namespace isopart

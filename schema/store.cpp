@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "blob_codec.hpp"
+#include "migration_functions.hpp"
 #include "sqlite_connection.hpp"
 
 namespace isopart {
@@ -17,6 +18,9 @@ namespace {
 
 constexpr std::int64_t isopart_application_id = 0x49534F50;  // 'ISOP'
 constexpr int busy_timeout_milliseconds = 10000;
+// From this version on, geodesic matrices keep one triangle (blob_codec.hpp) and a
+// file_vertex_ids equal to vertex_ids is stored empty.
+constexpr int triangle_layout_version = 3;
 
 // Columns of a full record, in the order read_shape() expects them.
 constexpr std::string_view shape_columns =
@@ -51,7 +55,16 @@ DescriptorParams read_params(const SqliteStatement& row, int first, int* algorit
   return params;
 }
 
-StoredShape read_shape(const SqliteStatement& row) {
+// A stored geodesic matrix (full or extremity block) of `stored` x `stored`, its top-left
+// `block` x `block`, in the layout of `schema_version`.
+Eigen::MatrixXd decode_geodesics(std::span<const std::byte> bytes, int stored, int block,
+                                 int schema_version, std::string_view what) {
+  if (schema_version >= triangle_layout_version)
+    return decode_float32_lower_triangle(bytes, stored, block, what);
+  return decode_float32_block(bytes, stored, stored, block, what);
+}
+
+StoredShape read_shape(const SqliteStatement& row, int schema_version) {
   StoredShape shape;
   shape.name = row.column_text(0);
   shape.label = row.column_text(1);
@@ -69,14 +82,17 @@ StoredShape read_shape(const SqliteStatement& row) {
   const std::string& n = shape.name;
   const auto count = static_cast<std::size_t>(u);
   d.samples.vertices = decode_int32(row.column_blob(22), count, fmt::format("{}.vertex_ids", n));
+  const auto file_vertex_ids = row.column_blob(23);
   d.sample_file_vertex_ids =
-      decode_int32(row.column_blob(23), count, fmt::format("{}.file_vertex_ids", n));
+      file_vertex_ids.empty() && schema_version >= triangle_layout_version
+          ? d.samples.vertices
+          : decode_int32(file_vertex_ids, count, fmt::format("{}.file_vertex_ids", n));
   d.samples.insertion_radii =
       decode_float64(row.column_blob(24), count, fmt::format("{}.insertion_radii", n));
   d.sample_positions = decode_vectors3(row.column_blob(25), count, fmt::format("{}.positions", n));
   d.sample_normals = decode_vectors3(row.column_blob(26), count, fmt::format("{}.normals", n));
   d.samples.geodesics =
-      decode_float32_matrix(row.column_blob(27), u, u, fmt::format("{}.geodesics", n));
+      decode_geodesics(row.column_blob(27), u, u, schema_version, fmt::format("{}.geodesics", n));
   return shape;
 }
 
@@ -146,6 +162,7 @@ struct Store::Impl {
 
   // Each pending migration in its own transaction, with the version it reaches.
   void migrate(int target) {
+    register_migration_functions(connection.handle());
     for (const Migration& migration : schema_migrations()) {
       if (migration.version <= schema_version || migration.version > target) continue;
       SqliteTransaction transaction(connection);
@@ -162,6 +179,14 @@ struct Store::Impl {
       transaction.commit();
       schema_version = std::max(current, migration.version);
     }
+  }
+
+  // The top-left size x size of a geodesic matrix in the layout of this database's version.
+  Bytes encode_geodesics(const Eigen::MatrixXd& geodesics, int size,
+                         const std::string& name) const {
+    if (schema_version >= triangle_layout_version)
+      return encode_float32_lower_triangle(geodesics, size, fmt::format("shape '{}'", name));
+    return encode_float32_matrix(geodesics, size, size);
   }
 
   void write_shape(const StoredShape& shape) {
@@ -197,7 +222,7 @@ struct Store::Impl {
           .bind(d.algorithm_version)
           .bind(u)
           .bind(e)
-          .bind_blob(encode_float32_matrix(d.samples.geodesics, e, e));
+          .bind_blob(encode_geodesics(d.samples.geodesics, e, shape.name));
       insert->run();
     }
     const std::int64_t shape_id = sqlite3_last_insert_rowid(connection.handle());
@@ -207,11 +232,14 @@ struct Store::Impl {
                                   "geodesics) VALUES (?, ?, ?, ?, ?, ?, ?)"));
     insert->bind(shape_id)
         .bind_blob(encode_int32(d.samples.vertices))
-        .bind_blob(encode_int32(d.sample_file_vertex_ids))
+        .bind_blob(schema_version >= triangle_layout_version &&
+                           d.sample_file_vertex_ids == d.samples.vertices
+                       ? Bytes{}
+                       : encode_int32(d.sample_file_vertex_ids))
         .bind_blob(encode_float64(d.samples.insertion_radii))
         .bind_blob(encode_vectors3(d.sample_positions))
         .bind_blob(encode_vectors3(d.sample_normals))
-        .bind_blob(encode_float32_matrix(d.samples.geodesics));
+        .bind_blob(encode_geodesics(d.samples.geodesics, u, shape.name));
     insert->run();
   }
 
@@ -253,17 +281,16 @@ struct Store::Impl {
     const int stored = static_cast<int>(row.column_integer(8));
     const int wanted = std::clamp(n, 0, block.sample_count);
     if (wanted <= stored) {
-      block.geodesics = decode_float32_block(row.column_blob(9), stored, stored, wanted,
-                                             fmt::format("{}.extremity_geodesics", block.name));
+      block.geodesics = decode_geodesics(row.column_blob(9), stored, wanted, schema_version,
+                                         fmt::format("{}.extremity_geodesics", block.name));
       return block;
     }
     StatementUse matrix(
         statement(select_matrix, "SELECT geodesics FROM shape_samples WHERE shape_id = ?"));
     matrix->bind(shape_id);
     if (!matrix->step()) fail(fmt::format("shape '{}' has no samples", block.name));
-    block.geodesics =
-        decode_float32_block(matrix->column_blob(0), block.sample_count, block.sample_count, wanted,
-                             fmt::format("{}.geodesics", block.name));
+    block.geodesics = decode_geodesics(matrix->column_blob(0), block.sample_count, wanted,
+                                       schema_version, fmt::format("{}.geodesics", block.name));
     return block;
   }
 };
@@ -315,12 +342,12 @@ std::optional<StoredShape> Store::get(std::string_view name) {
       impl_->statement(impl_->select_by_name, full_record_query("WHERE s.name = ?")));
   select->bind(name);
   if (!select->step()) return std::nullopt;
-  return read_shape(*select);
+  return read_shape(*select, impl_->schema_version);
 }
 
 void Store::for_each_shape(const std::function<void(const StoredShape&)>& visit) {
   StatementUse select(impl_->statement(impl_->select_all, full_record_query("ORDER BY s.name")));
-  while (select->step()) visit(read_shape(*select));
+  while (select->step()) visit(read_shape(*select, impl_->schema_version));
 }
 
 std::optional<ExtremityBlock> Store::extremities(std::string_view name, int n) {

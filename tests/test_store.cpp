@@ -3,6 +3,7 @@
 // isopart databases.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <limits>
 
 #include "blob_codec.hpp"
@@ -57,7 +58,8 @@ StoredShape awkward_shape() {
                                                : 1.0 / (i + 0.3));
     d.sample_positions.emplace_back(-0.0, i * 0.1, std::numeric_limits<double>::denorm_min());
     d.sample_normals.emplace_back(std::nan(""), -1e-320, 1.0 / 7.0);
-    for (int j = 0; j < u; ++j) d.samples.geodesics(i, j) = i == j ? 0.0 : 1.0 / (1 + i + j * 0.3);
+    for (int j = 0; j < u; ++j)  // symmetric with a zero diagonal, as geodesics are
+      d.samples.geodesics(i, j) = i == j ? 0.0 : 1.0 / (1 + i + j + 0.3 * std::min(i, j));
   }
   d.samples.max_geodesic = 1.0 / 1.3;
   return shape;
@@ -185,7 +187,8 @@ TEST_CASE("store: put replaces by name, remove deletes the samples too", "[store
   const int u = second.descriptor.samples.size();
   StoreStats stats = store.stats();
   CHECK(stats.shapes == 1);
-  CHECK(stats.geodesic_bytes == 4LL * u * u);  // the first record's samples are gone
+  // The first record's samples are gone; one float32 triangle remains.
+  CHECK(stats.geodesic_bytes == 2LL * u * (u - 1));
   CHECK(stats.samples == u);
   CHECK(stats.journal_mode == "wal");
   CHECK(stats.schema_version == latest_schema_version());

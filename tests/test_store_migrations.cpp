@@ -107,3 +107,96 @@ TEST_CASE("store: a database from a newer isopart is refused", "[store][migratio
   CHECK(index.exit_code == 1);
   CHECK_THAT(index.err, Catch::Contains("newer than this isopart supports"));
 }
+
+namespace {
+
+// One integer from raw SQLite.
+std::int64_t query_integer(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open(path.c_str(), &db) == SQLITE_OK);
+  sqlite3_stmt* statement = nullptr;
+  REQUIRE(sqlite3_prepare_v2(db, sql.c_str(), -1, &statement, nullptr) == SQLITE_OK);
+  REQUIRE(sqlite3_step(statement) == SQLITE_ROW);
+  const std::int64_t value = sqlite3_column_int64(statement, 0);
+  sqlite3_finalize(statement);
+  sqlite3_close(db);
+  return value;
+}
+
+}  // namespace
+
+TEST_CASE("store: a version-2 database with full matrices is converted to triangles",
+          "[store][migration]") {
+  TempDir dir;
+  const std::string path = dir / "v2.db";
+  StoredShape ball = small_shape("ball");
+  StoredShape renumbered = small_shape("renumbered");
+  renumbered.descriptor = describe_shape(isopart::icosphere(2), DescriptorParams{});
+  for (int& id : renumbered.descriptor.sample_file_vertex_ids) id += 7;  // not the identity
+  const int u_ball = ball.descriptor.samples.size();
+  const int u_renumbered = renumbered.descriptor.samples.size();
+  REQUIRE(u_renumbered > stored_extremity_count);
+  {
+    StoreOptions version_2;
+    version_2.schema_version = 2;
+    Store old = Store::open(path, version_2);
+    old.put_batch(std::vector<StoredShape>{ball, renumbered});
+  }
+  // The old layout, as written: full U x U and E x E matrices.
+  const std::string geodesic_bytes =
+      "SELECT length(geodesics) FROM shape_samples JOIN shapes USING (shape_id) WHERE name = ";
+  CHECK(query_integer(path, geodesic_bytes + "'renumbered'") == 4 * u_renumbered * u_renumbered);
+
+  Store store = Store::open(path);
+  REQUIRE(store.schema_version() == latest_schema_version());
+  CHECK(query_integer(path, geodesic_bytes + "'renumbered'") ==
+        2 * u_renumbered * (u_renumbered - 1));
+  CHECK(query_integer(path, geodesic_bytes + "'ball'") == 2 * u_ball * (u_ball - 1));
+  CHECK(query_integer(path,
+                      "SELECT length(extremity_geodesics) FROM shapes WHERE name = "
+                      "'renumbered'") == 2 * stored_extremity_count * (stored_extremity_count - 1));
+  CHECK(query_integer(path,
+                      "SELECT length(file_vertex_ids) FROM shape_samples JOIN shapes USING "
+                      "(shape_id) WHERE name = 'ball'") == 0);
+  CHECK(query_integer(path,
+                      "SELECT length(file_vertex_ids) FROM shape_samples JOIN shapes USING "
+                      "(shape_id) WHERE name = 'renumbered'") == 4 * u_renumbered);
+
+  for (const StoredShape* original : {&ball, &renumbered}) {
+    const std::optional<StoredShape> read = store.get(original->name);
+    REQUIRE(read);
+    const ShapeDescriptor& d = original->descriptor;
+    CHECK(read->descriptor.samples.vertices == d.samples.vertices);
+    CHECK(read->descriptor.sample_file_vertex_ids == d.sample_file_vertex_ids);
+    CHECK(read->descriptor.samples.insertion_radii == d.samples.insertion_radii);
+    const Eigen::MatrixXd rounded = d.samples.geodesics.cast<float>().cast<double>();
+    CHECK(read->descriptor.samples.geodesics == rounded);
+    const int u = d.samples.size();
+    for (int n : {4, stored_extremity_count, u}) {  // extremity block and full-matrix paths
+      const std::optional<ExtremityBlock> block = store.extremities(original->name, n);
+      REQUIRE(block);
+      const int b = std::min(n, u);
+      CHECK(block->geodesics == rounded.topLeftCorner(b, b));
+    }
+  }
+  CHECK(store.integrity_check() == "ok");
+  // The rebuilt tables keep the cascade and the label index.
+  CHECK(query_integer(path, "SELECT count(*) FROM sqlite_schema WHERE name = 'shapes_by_label'") ==
+        1);
+  CHECK(store.remove(std::vector<std::string>{"ball"}).empty());
+  CHECK(query_integer(path, "SELECT count(*) FROM shape_samples") == 1);
+  // New shapes are written in the new layout next to the converted ones.
+  store.put(small_shape("fresh"));
+  CHECK(query_integer(path, geodesic_bytes + "'fresh'") == 2 * u_ball * (u_ball - 1));
+  CHECK(store.get("fresh")->descriptor.samples.geodesics ==
+        ball.descriptor.samples.geodesics.cast<float>().cast<double>());
+}
+
+TEST_CASE("store: a matrix that is not symmetric is refused, nothing written", "[store]") {
+  TempDir dir;
+  Store store = Store::open(dir / "s.db");
+  StoredShape shape = small_shape("ball");
+  shape.descriptor.samples.geodesics(2, 1) += 0.5;
+  CHECK_THROWS_WITH(store.put(shape), Catch::Contains("not symmetric"));
+  CHECK(store.shape_count() == 0);
+}
