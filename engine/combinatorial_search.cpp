@@ -1,6 +1,7 @@
 #include "combinatorial_search.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -72,6 +73,7 @@ void enumerate(const SearchProblem& problem, std::vector<int>& target_of, std::v
 // Branch and bound. `partial` is the raw sum of the eq. 2 (or eq. 5) terms among the
 // assigned source samples 0..depth-1; dividing by `normaliser` gives a lower bound of
 // the distortion of every completion, since the remaining terms are all >= 0.
+// No allocation below the constructor: the children of each depth live in one array.
 class BranchAndBound {
  public:
   BranchAndBound(const SearchProblem& problem, BestMaps& best, SearchStats& stats)
@@ -81,25 +83,44 @@ class BranchAndBound {
         best_(best),
         stats_(stats),
         ratios_(Eigen::MatrixXd::Zero(m_, m_)),
-        used_(n_, false) {
+        used_(n_, 0),
+        children_(static_cast<std::size_t>(m_) * n_) {
     const double others = m_ - 1.0;
     normaliser_ = p_.measure == DistortionMeasure::scale_invariant
                       ? m_ * (others * (others - 1) / 2.0)  // M * |C(§')|
                       : m_ * others;                        // M * |§'|
     source_max_ = p_.source_geodesics.maxCoeff();
     target_max_ = p_.target_geodesics.maxCoeff();
+    target_of_.reserve(m_);
+    if (p_.measure == DistortionMeasure::scale_invariant) tabulate_first_triangle();
+    spread_.resize(n_);
   }
 
   void run() { descend(0.0); }
 
  private:
+  double source(int a, int b) const { return p_.source_geodesics(a, b) / source_max_; }
+  double target(int a, int b) const { return p_.target_geodesics(a, b) / target_max_; }
+
+  // eq. 3 for the source pairs among samples 0, 1, 2 and every target pair, row-major:
+  // first_triangle_[q][t n + u] = rho of pair q = {0,1}, {0,2}, {1,2} mapped to (t, u).
+  void tabulate_first_triangle() {
+    constexpr int pair_of[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+    for (int q = 0; q < 3; ++q) {
+      first_triangle_[q].resize(static_cast<std::size_t>(n_) * n_);
+      const double s = source(pair_of[q][0], pair_of[q][1]);
+      for (int t = 0; t < n_; ++t)
+        for (int u = 0; u < n_; ++u)
+          first_triangle_[q][static_cast<std::size_t>(t) * n_ + u] =
+              t == u ? 0.0 : geodesic_ratio(s, target(t, u));
+    }
+  }
+
   // eq. 3 between source sample `depth` (mapped to t) and every assigned sample.
   void assign_ratios(int t) {
     const int s = static_cast<int>(target_of_.size());
     for (int x = 0; x < s; ++x)
-      ratios_(s, x) = ratios_(x, s) =
-          geodesic_ratio(p_.source_geodesics(s, x) / source_max_,
-                         p_.target_geodesics(t, target_of_[x]) / target_max_);
+      ratios_(s, x) = ratios_(x, s) = geodesic_ratio(source(s, x), target(t, target_of_[x]));
   }
 
   // Sum of the new terms that assigning target t to source sample `depth` adds.
@@ -107,10 +128,18 @@ class BranchAndBound {
     const int s = static_cast<int>(target_of_.size());
     if (p_.measure == DistortionMeasure::normalized_geodesic) {
       double sum = 0;
-      for (int x = 0; x < s; ++x)
-        sum += std::abs(p_.source_geodesics(s, x) / source_max_ -
-                        p_.target_geodesics(t, target_of_[x]) / target_max_);
+      for (int x = 0; x < s; ++x) sum += std::abs(source(s, x) - target(t, target_of_[x]));
       return 2 * sum;  // terms (s, x) and (x, s)
+    }
+    if (s < 2) return 0;  // eq. 2 needs three correspondences
+    if (s == 2) {
+      // Samples 0, 1, 2: the three terms |rho01 - rho02| + |rho01 - rho12| + |rho02 - rho12|
+      // are twice the spread of the three ratios, read from the table.
+      const std::size_t t0 = target_of_[0], t1 = target_of_[1], size = n_;
+      const double r01 = first_triangle_[0][t0 * size + t1];
+      const double r02 = first_triangle_[1][t0 * size + t];
+      const double r12 = first_triangle_[2][t1 * size + t];
+      return 2 * (std::max({r01, r02, r12}) - std::min({r01, r02, r12}));
     }
     assign_ratios(t);
     double sum = 0;
@@ -136,19 +165,39 @@ class BranchAndBound {
       best_.offer({target_of_, score(p_, target_of_)});
       return;
     }
-    // Cheapest extensions first: good maps early make the threshold tight early.
-    std::vector<std::pair<double, int>> children;
-    for (int t = 0; t < n_; ++t)
-      if (!used_[t]) children.emplace_back(partial + increment(t), t);
-    std::sort(children.begin(), children.end());
-    for (const auto& [bound, t] : children) {
+    // Cheapest extensions first: good maps early make the threshold tight early. The
+    // threshold only falls, so a child hopeless now stays hopeless: it is not kept.
+    const auto children = children_.begin() + static_cast<std::ptrdiff_t>(depth) * n_;
+    int count = 0;
+    if (depth == 2 && p_.measure == DistortionMeasure::scale_invariant) {
+      // The widest level: every child from the table in one branch-free pass.
+      const std::size_t t0 = target_of_[0], t1 = target_of_[1], size = n_;
+      const double r01 = first_triangle_[0][t0 * size + t1];
+      const double* r02 = &first_triangle_[1][t0 * size];
+      const double* r12 = &first_triangle_[2][t1 * size];
+      double* bound = spread_.data();
+      for (int t = 0; t < n_; ++t)
+        bound[t] = partial + 2 * (std::max(std::max(r01, r02[t]), r12[t]) -
+                                  std::min(std::min(r01, r02[t]), r12[t]));
+      for (int t = 0; t < n_; ++t)
+        if (!used_[t] && !hopeless(bound[t])) children[count++] = {bound[t], t};
+    } else {
+      for (int t = 0; t < n_; ++t)
+        if (!used_[t]) {
+          const double bound = partial + increment(t);
+          if (!hopeless(bound)) children[count++] = {bound, t};
+        }
+    }
+    std::sort(children, children + count);
+    for (int c = 0; c < count; ++c) {
+      const auto [bound, t] = children[c];
       if (hopeless(bound)) break;  // sorted: every later child is worse
       if (p_.measure == DistortionMeasure::scale_invariant) assign_ratios(t);
-      used_[t] = true;
+      used_[t] = 1;
       target_of_.push_back(t);
       descend(bound);
       target_of_.pop_back();
-      used_[t] = false;
+      used_[t] = 0;
     }
   }
 
@@ -157,8 +206,11 @@ class BranchAndBound {
   BestMaps& best_;
   SearchStats& stats_;
   Eigen::MatrixXd ratios_;  // rho between assigned samples, filled as they are assigned
-  std::vector<bool> used_;
+  std::vector<char> used_;
   std::vector<int> target_of_;
+  std::vector<std::pair<double, int>> children_;  // depth d's candidates at [d n, d n + n)
+  std::array<std::vector<double>, 3> first_triangle_;
+  std::vector<double> spread_;  // depth-2 bounds of one node
   double normaliser_ = 1, source_max_ = 1, target_max_ = 1;
 };
 

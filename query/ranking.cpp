@@ -46,14 +46,15 @@ std::vector<RankedShape> rank_shapes(const Eigen::MatrixXd& query_geodesics,
 
   auto work = [&] {
     RankingStats local;
+    // One problem per worker: its matrices keep their storage from shape to shape.
+    SearchProblem problem;
+    problem.source_geodesics = query_geodesics;
+    problem.measure = params.measure;
+    problem.k = 1;
     for (int b = next++; b < static_cast<int>(blocks.size()); b = next++) {
       const int n = std::min<int>(params.extremities, static_cast<int>(blocks[b].geodesics.rows()));
       if (n < m) continue;
-      SearchProblem problem;
-      problem.source_geodesics = query_geodesics;
       problem.target_geodesics = blocks[b].geodesics.topLeftCorner(n, n);
-      problem.measure = params.measure;
-      problem.k = 1;
       problem.worst_wanted = params.exhaustive ? params.max_score : shared.bound();
       SearchStats search;
       std::vector<SparseMap> maps = params.exhaustive
