@@ -4,7 +4,7 @@
 // N=10); then ranking scans at the default parameters (M=5 into N=16, top 10) over 100,
 // 1000 and 10000 stored shapes (perturbed copies of the given shapes' extremity blocks)
 // time the bounded scan in shapes/s/core, and check it against the exhaustive scan on
-// 100 shapes.
+// 100 shapes, one thread.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -111,8 +111,8 @@ int main(int argc, char** argv) {
             seconds_of([&] { fast = rank_shapes(query, blocks, params, &fast_stats); }));
       std::sort(timings.begin(), timings.end());
       const double t_fast = timings[timings.size() / 2];
-      std::string check = "not run (exhaustive at N=16 is 524160 maps per shape)";
-      if (count <= exhaustive_limit) {
+      std::string check = "exhaustive not run (524160 maps per shape at N=16)";
+      if (count <= exhaustive_limit && threads == 1) {
         params.exhaustive = true;
         std::vector<RankedShape> slow;
         const double t_slow = seconds_of([&] { slow = rank_shapes(query, blocks, params); });

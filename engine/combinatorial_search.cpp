@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -108,12 +109,36 @@ class BranchAndBound {
     constexpr int pair_of[3][2] = {{0, 1}, {0, 2}, {1, 2}};
     for (int q = 0; q < 3; ++q) {
       first_triangle_[q].resize(static_cast<std::size_t>(n_) * n_);
-      const double s = source(pair_of[q][0], pair_of[q][1]);
+      // geodesic_ratio(s, target(t, u)), its floor and quotients spelled out so that the
+      // loop inlines; the same operations, so the same values.
+      constexpr double floor = std::numeric_limits<double>::min();
+      const double s = std::max(source(pair_of[q][0], pair_of[q][1]), floor);
       for (int t = 0; t < n_; ++t)
-        for (int u = 0; u < n_; ++u)
+        for (int u = 0; u < n_; ++u) {
+          const double g = std::max(target(t, u), floor);
           first_triangle_[q][static_cast<std::size_t>(t) * n_ + u] =
-              t == u ? 0.0 : geodesic_ratio(s, target(t, u));
+              t == u ? 0.0 : std::max(s / g, g / s);
+        }
     }
+    // Lower bounds before sample 2 is placed: the least depth-2 partial over every t2
+    // (computed as at depth 2, so never above it) for each (t0, t1), and over t1 for t0.
+    const std::size_t size = n_;
+    pair_bound_.assign(size * size, std::numeric_limits<double>::infinity());
+    first_bound_.assign(size, std::numeric_limits<double>::infinity());
+    for (std::size_t t0 = 0; t0 < size; ++t0)
+      for (std::size_t t1 = 0; t1 < size; ++t1) {
+        if (t1 == t0) continue;
+        const double r01 = first_triangle_[0][t0 * size + t1];
+        const double* r02 = &first_triangle_[1][t0 * size];
+        const double* r12 = &first_triangle_[2][t1 * size];
+        double least = std::numeric_limits<double>::infinity();
+        for (std::size_t t2 = 0; t2 < size; ++t2)
+          if (t2 != t0 && t2 != t1)
+            least = std::min(least, 0.0 + 2 * (std::max(std::max(r01, r02[t2]), r12[t2]) -
+                                               std::min(std::min(r01, r02[t2]), r12[t2])));
+        pair_bound_[t0 * size + t1] = least;
+        first_bound_[t0] = std::min(first_bound_[t0], least);
+      }
   }
 
   // eq. 3 between source sample `depth` (mapped to t) and every assigned sample.
@@ -166,10 +191,23 @@ class BranchAndBound {
       return;
     }
     // Cheapest extensions first: good maps early make the threshold tight early. The
-    // threshold only falls, so a child hopeless now stays hopeless: it is not kept.
+    // threshold only falls, so a child hopeless now stays hopeless: it is not kept. The
+    // test is hopeless() multiplied out, a little looser, so it drops nothing hopeless()
+    // would keep.
     const auto children = children_.begin() + static_cast<std::ptrdiff_t>(depth) * n_;
+    const double limit = best_.threshold() * (1 + 1e-9) * normaliser_ * (1 + 1e-12);
     int count = 0;
-    if (depth == 2 && p_.measure == DistortionMeasure::scale_invariant) {
+    if (depth < 2 && p_.measure == DistortionMeasure::scale_invariant) {
+      // No term yet (eq. 2 needs three samples): the tabulated bounds order and prune;
+      // the partial passed down stays 0.
+      for (int t = 0; t < n_; ++t) {
+        if (used_[t]) continue;
+        const double bound = depth == 0
+                                 ? first_bound_[t]
+                                 : pair_bound_[static_cast<std::size_t>(target_of_[0]) * n_ + t];
+        if (!(bound > limit)) children[count++] = {bound, t};
+      }
+    } else if (depth == 2 && p_.measure == DistortionMeasure::scale_invariant) {
       // The widest level: every child from the table in one branch-free pass.
       const std::size_t t0 = target_of_[0], t1 = target_of_[1], size = n_;
       const double r01 = first_triangle_[0][t0 * size + t1];
@@ -180,12 +218,12 @@ class BranchAndBound {
         bound[t] = partial + 2 * (std::max(std::max(r01, r02[t]), r12[t]) -
                                   std::min(std::min(r01, r02[t]), r12[t]));
       for (int t = 0; t < n_; ++t)
-        if (!used_[t] && !hopeless(bound[t])) children[count++] = {bound[t], t};
+        if (!used_[t] && !(bound[t] > limit)) children[count++] = {bound[t], t};
     } else {
       for (int t = 0; t < n_; ++t)
         if (!used_[t]) {
           const double bound = partial + increment(t);
-          if (!hopeless(bound)) children[count++] = {bound, t};
+          if (!(bound > limit)) children[count++] = {bound, t};
         }
     }
     std::sort(children, children + count);
@@ -195,7 +233,7 @@ class BranchAndBound {
       if (p_.measure == DistortionMeasure::scale_invariant) assign_ratios(t);
       used_[t] = 1;
       target_of_.push_back(t);
-      descend(bound);
+      descend(depth < 2 && p_.measure == DistortionMeasure::scale_invariant ? partial : bound);
       target_of_.pop_back();
       used_[t] = 0;
     }
@@ -211,6 +249,7 @@ class BranchAndBound {
   std::vector<std::pair<double, int>> children_;  // depth d's candidates at [d n, d n + n)
   std::array<std::vector<double>, 3> first_triangle_;
   std::vector<double> spread_;  // depth-2 bounds of one node
+  std::vector<double> pair_bound_, first_bound_;
   double normaliser_ = 1, source_max_ = 1, target_max_ = 1;
 };
 
