@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "creature_catalog.hpp"
 #include "evaluation.hpp"
 #include "index_run.hpp"
 #include "query_run.hpp"
