@@ -1,8 +1,10 @@
 // `isopart query DB SCAN`: rank the stored shapes against a partial scan, refine the top.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "commands.hpp"
 #include "correspondence_export.hpp"
@@ -15,7 +17,8 @@ namespace {
 struct QueryOptions {
   std::string database, scan, label, export_dir;
   isopart_cli::MatchOptions match;
-  int top = isopart::QueryParams{}.top, refine = isopart::QueryParams{}.refine, threads = 1;
+  int top = isopart::QueryParams{}.top, refine = isopart::QueryParams{}.refine;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   double max_score = std::numeric_limits<double>::infinity();
   bool exhaustive = false, json = false;
 };
@@ -139,7 +142,8 @@ void add_query_command(CLI::App& app) {
   cmd->add_option("--label", options->label, "only stored shapes with this label");
   cmd->add_option("--max-score", options->max_score, "only hits with D_iso at most this");
   isopart_cli::add_match_options(*cmd, options->match);
-  cmd->add_option("-j,--threads", options->threads, "threads for the ranking scan")
+  cmd->add_option("-j,--threads", options->threads,
+                  "threads for the ranking scan and stage 2 (default: all cores)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--exhaustive", options->exhaustive, "brute-force every map (for checking)");
   cmd->add_option("--export", options->export_dir, "write colored PLY pairs of refined hits here");

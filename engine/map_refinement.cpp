@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "assignment.hpp"
-#include "distortion.hpp"
 
 namespace isopart {
 namespace {
@@ -40,7 +39,6 @@ RefinedMap refine_dense_map(const ShapeDescriptor& source, const ShapeDescriptor
       target.samples.prefix_with_radius(target_radius, needed_prefix(seed, false));
 
   RefinedMap best;
-  double first_dhat_iso = 0;
   std::vector<std::pair<int, int>> anchors = seed;
   // Round 0 is the paper's dense map: untruncated costs against the seed (eq. 5).
   double truncation = std::numeric_limits<double>::infinity();
@@ -70,7 +68,6 @@ RefinedMap refine_dense_map(const ShapeDescriptor& source, const ShapeDescriptor
     map.verification =
         verify_correspondence(source, target, map.pairs, kappa,
                               {source_count, target_count, target_radius}, params.verification);
-    if (round == 0) first_dhat_iso = dense_distortion(gs, gt, map.pairs, kappa, diameter);
     const bool improved = round == 0 || map.verification.score > best.verification.score;
     if (improved) best = map;
     if (!improved && round > 1) break;
@@ -84,7 +81,6 @@ RefinedMap refine_dense_map(const ShapeDescriptor& source, const ShapeDescriptor
     anchors = std::move(inliers);
     truncation = params.cost_truncation * diameter;
   }
-  best.first_dhat_iso = first_dhat_iso;
   return best;
 }
 

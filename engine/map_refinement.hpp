@@ -30,8 +30,7 @@ struct RefinedMap {
   Verification verification;
   int source_dense_samples = 0;
   int target_dense_samples = 0;
-  int rounds = 0;             // rounds run (the first dense map counts as round 0)
-  double first_dhat_iso = 0;  // eq. 7 of the first dense map (the paper's)
+  int rounds = 0;  // rounds run (the first dense map counts as round 0)
 };
 
 // `seed` holds (source sample, target sample) pairs (a sparse map); `kappa` its eq. 6 scale.

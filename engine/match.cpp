@@ -93,10 +93,9 @@ void densify_once(MatchCandidate& c, const PairContext& pair) {
             {dense.source_dense_samples, dense.target_dense_samples, pair.radius});
 }
 
-// The refined dense map from `seed` (the sparse map, or a composed dense map); returns
-// eq. 7 of its first round.
-double densify_refined(MatchCandidate& c, const PairContext& pair, const SampleCorrespondence& seed,
-                       int rounds) {
+// The refined dense map from `seed` (the sparse map, or a composed dense map).
+void densify_refined(MatchCandidate& c, const PairContext& pair, const SampleCorrespondence& seed,
+                     int rounds) {
   RefinementParams refinement = pair.params.refinement;
   refinement.rounds = rounds;
   RefinedMap map =
@@ -104,7 +103,6 @@ double densify_refined(MatchCandidate& c, const PairContext& pair, const SampleC
   c.kappa = map.kappa;
   set_dense(c, pair, std::move(map.pairs),
             {map.source_dense_samples, map.target_dense_samples, pair.radius});
-  return map.first_dhat_iso;
 }
 
 // Index of the best candidate among those accepted by `allowed`; -1 when none.
@@ -215,7 +213,7 @@ int choose_by_verification(std::vector<MatchCandidate>& candidates, const PairCo
                            LazyMirror& lazy_mirror) {
   const MatchParams& params = pair.params;
   for (MatchCandidate& c : candidates)
-    c.first_dhat_iso = densify_refined(c, pair, sample_pairs(c.sparse), params.screening_rounds);
+    densify_refined(c, pair, sample_pairs(c.sparse), params.screening_rounds);
   std::vector<int> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),

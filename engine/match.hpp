@@ -61,7 +61,6 @@ struct MatchCandidate {
   Verification verification;     // of the dense map
   bool mirror_composed = false;  // a reversing candidate composed with the target's mirror
   bool refined = false;          // went through the full refinement (the shortlist)
-  double first_dhat_iso = 0;     // eq. 7 of the candidate's first (the paper's) dense map
 };
 
 struct MatchResult {

@@ -5,5 +5,5 @@ add_library(isopart_query STATIC
 )
 target_include_directories(isopart_query PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_query PUBLIC isopart_engine isopart_schema Threads::Threads
-  PRIVATE isopart_warnings fmt::fmt)
+  PRIVATE isopart_warnings fmt::fmt TBB::tbb)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_query)

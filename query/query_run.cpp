@@ -4,6 +4,9 @@
 #include <chrono>
 #include <stdexcept>
 
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include "stopwatch.hpp"
 
 namespace isopart {
@@ -13,6 +16,30 @@ DescriptorParams indexing_params(Store& store) {
   const std::vector<ParameterSetCount> sets = store.parameter_sets();
   return sets.empty() ? DescriptorParams{} : sets.front().params;
 }
+
+namespace {
+
+// Stage 2 for one survivor: isopart's matcher for the reported map, and the stage-2 score.
+void refine_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params) {
+  const auto start = std::chrono::steady_clock::now();
+  MatchParams match = params;
+  match.target_extremities =
+      std::min(match.target_extremities, hit.shape.descriptor.samples.size());
+  hit.match = match_shapes(scan, hit.shape.descriptor, match);
+  hit.kappa = hit.match.kappa();
+  if (match.verify) {
+    MatchParams paper = paper_match_params();
+    paper.source_samples = match.source_samples;
+    paper.measure = match.measure;
+    paper.target_extremities = std::min(paper.target_extremities, match.target_extremities);
+    hit.stage2_score = match_shapes(scan, hit.shape.descriptor, paper).dense().dhat_iso;
+  } else {
+    hit.stage2_score = hit.match.dense().dhat_iso;
+  }
+  hit.refine_seconds = seconds_since(start);
+}
+
+}  // namespace
 
 QueryResult run_query(Store& store, const std::string& scan_path, const QueryParams& params) {
   QueryResult result;
@@ -61,33 +88,25 @@ QueryResult run_query(Store& store, const std::string& scan_path, const QueryPar
     hit.kappa = scale_factor(query_geodesics, block.geodesics.topLeftCorner(n, n),
                              sample_pairs(ranked[r].best));
     if (static_cast<int>(r) < params.refine) {
-      const auto refine_start = std::chrono::steady_clock::now();
+      // Stored records are read here, one connection, one thread; matched below.
       std::optional<StoredShape> shape = store.get(block.name);
       if (!shape) throw std::runtime_error(block.name + ": removed during the query");
       hit.shape = std::move(*shape);
       hit.source_path = hit.shape.source_path;
-      MatchParams match = params.match;
-      match.target_extremities =
-          std::min(match.target_extremities, hit.shape.descriptor.samples.size());
-      hit.match = match_shapes(result.scan_shape, hit.shape.descriptor, match);
-      hit.kappa = hit.match.kappa();
-      if (match.verify) {
-        MatchParams paper = paper_match_params();
-        paper.source_samples = match.source_samples;
-        paper.measure = match.measure;
-        paper.target_extremities = std::min(paper.target_extremities, match.target_extremities);
-        hit.stage2_score =
-            match_shapes(result.scan_shape, hit.shape.descriptor, paper).dense().dhat_iso;
-      } else {
-        hit.stage2_score = hit.match.dense().dhat_iso;
-      }
       hit.refined = true;
-      hit.refine_seconds = seconds_since(refine_start);
     }
     result.hits.push_back(std::move(hit));
   }
-  // Stage 2: refined hits re-ranked by their stage-2 score; stable, so ties keep the
-  // ranking order.
+  // Stage 2: the survivors matched, on `threads` workers (each hit is independent).
+  const auto refined_count = static_cast<std::size_t>(std::count_if(
+      result.hits.begin(), result.hits.end(), [](const QueryHit& h) { return h.refined; }));
+  tbb::task_arena workers(std::max(1, params.threads));
+  workers.execute([&] {
+    tbb::parallel_for(std::size_t{0}, refined_count, [&](std::size_t r) {
+      refine_hit(result.hits[r], result.scan_shape, params.match);
+    });
+  });
+  // Refined hits re-ranked by their stage-2 score; stable, so ties keep the ranking order.
   const auto refined_end = std::partition_point(result.hits.begin(), result.hits.end(),
                                                 [](const QueryHit& h) { return h.refined; });
   std::stable_sort(result.hits.begin(), refined_end, [&](const QueryHit& a, const QueryHit& b) {

@@ -21,7 +21,7 @@ struct QueryParams {
   int refine = 20;
   std::optional<std::string> label;  // only shapes with this label
   double max_score = std::numeric_limits<double>::infinity();
-  int threads = 1;
+  int threads = 1;  // ranking scan and stage-2 workers
   bool exhaustive = false;
 };
 

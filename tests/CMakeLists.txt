@@ -6,7 +6,7 @@ add_executable(isopart_tests main.cpp ${isopart_test_sources})
 target_link_libraries(isopart_tests PRIVATE isopart_cli_libs isopart_warnings Catch2::Catch2
   nlohmann_json::nlohmann_json fmt::fmt CGAL::CGAL)
 target_compile_definitions(isopart_tests PRIVATE
-  ISOPART_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  ISOPART_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   ISOPART_BINARY="$<TARGET_FILE:isopart>")
 add_dependencies(isopart_tests isopart)
 catch_discover_tests(isopart_tests)

@@ -100,6 +100,57 @@ TEST_CASE("the dense error curve is the fraction of correspondences within each 
   CHECK(unflipped.fraction[25] == Approx(0.75));
 }
 
+TEST_CASE("isopart beside the paper: per group retrieval, stage-1 recall and map counts") {
+  BenchResults r;
+  r.refine = 2;  // R
+  const auto query = [](const std::string& scan, int stage1_rank,
+                        std::vector<std::string> ranked_labels) {
+    QueryOutcome q;
+    q.name = scan + std::to_string(stage1_rank);
+    q.label = "a";
+    q.scan = scan;
+    q.stage1_rank = stage1_rank;
+    q.ranked_labels = std::move(ranked_labels);
+    q.ranked_names = q.ranked_labels;
+    q.relevant_total = 1;
+    return q;
+  };
+  r.retrieval.queries = {query("plane_cut", 0, {"a", "b"}), query("range_scan", 3, {"b", "a"})};
+  r.paper_retrieval.queries = {query("plane_cut", 1, {"b", "a"}),
+                               query("range_scan", 1, {"b", "a"})};
+  MatchEvaluation right = evaluation(0.02, 0.4, 0.05, 0.3, 1.0);
+  right.right_candidate_exists = true;
+  MatchEvaluation flipped = evaluation(0.3, 0.05, 0.3, 0.04, 1.2);
+  flipped.right_candidate_exists = true;
+  PairRecord cut = record("a", PairType::partial, right);
+  cut.scan = "plane_cut";
+  cut.paper = flipped;
+  PairRecord scan = record("a", PairType::partial, flipped);
+  scan.scan = "range_scan";
+  scan.paper = flipped;
+  r.correspondence.pairs = {cut, scan};
+
+  const std::vector<PipelineRow> rows = compare_pipelines(r);
+  REQUIRE(rows.size() == 3);  // plane cuts, range scans, all partials (no complete pairs)
+  CHECK(rows[0].group == "plane cuts");
+  CHECK(rows[0].isopart.nearest_neighbour == Approx(1));
+  CHECK(rows[0].paper.nearest_neighbour == Approx(0));
+  CHECK(rows[0].isopart.stage1_recall == Approx(1));
+  CHECK(rows[0].isopart.chosen_right == 1);
+  CHECK(rows[0].paper.chosen_right == 0);
+  CHECK(rows[0].paper.dense_flips == 1);
+  CHECK(rows[1].group == "range scans");
+  CHECK(rows[1].isopart.stage1_recall == Approx(0));  // rank 3 is beyond R = 2
+  CHECK(rows[1].paper.stage1_recall == Approx(1));
+  CHECK(rows[1].isopart.chosen_right == 0);
+  CHECK(rows[1].isopart.right_candidate == 1);
+  CHECK(rows[2].isopart.queries == 2);
+  CHECK(rows[2].isopart.stage1_recall == Approx(0.5));
+  CHECK(rows[2].isopart.pairs == 2);
+  CHECK(rows[2].isopart.chosen_right == 1);
+  CHECK(rows[2].isopart.kappa_error_median == Approx(0.1));  // of 0 and 0.2
+}
+
 TEST_CASE("the small default benchmark writes every report section, and reuses its index") {
   TempDir scratch;
   const std::string out = scratch / "report";
@@ -113,7 +164,8 @@ TEST_CASE("the small default benchmark writes every report section, and reuses i
 
   const std::string md = read_text(std::filesystem::path(out) / "report.md");
   for (const char* section :
-       {"## 1. Retrieval", "| class | queries | P@1 | first tier | second tier | DCG | mAP |",
+       {"## isopart against the paper's pipeline", "stage-1 recall@R", "## 1. Retrieval",
+        "| class | queries | P@1 | first tier | second tier | DCG | mAP |",
         "![Precision-recall](precision_recall.svg)", "## 2. Correspondence",
         "extremity, D2 search: D_iso^(2), D_grd", "dense, D1 search: D̂_iso, D_grd",
         "### All pairs, flips included", "### Without flips", "### Flips and scale",
@@ -176,6 +228,14 @@ TEST_CASE("the small default benchmark writes every report section, and reuses i
     const std::vector<double> fraction = series["fraction"];
     for (std::size_t i = 1; i < fraction.size(); ++i) CHECK(fraction[i] >= fraction[i - 1]);
     CHECK(fraction.back() <= 1.0);
+  }
+
+  // isopart beside the paper: the same queries and pairs through both pipelines.
+  REQUIRE(report["pipelines"].size() >= 2);
+  for (const auto& row : report["pipelines"]) {
+    CHECK(row["isopart"]["pairs"] == row["paper"]["pairs"]);
+    CHECK(row["isopart"]["queries"] == row["paper"]["queries"]);
+    CHECK(row["isopart"]["chosen_right"].get<int>() <= row["isopart"]["with_truth"].get<int>());
   }
 
   // Speed: the bounded ranking returns the exhaustive one's hits with fewer maps scored.

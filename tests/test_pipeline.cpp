@@ -14,7 +14,7 @@ using namespace isopart;
 
 namespace {
 
-const std::string bunny_path = std::string(ISOPART_SHARED_DATA) + "/bunny.off";
+const std::string bunny_path = std::string(ISOPART_TEST_DATA) + "/bunny.off";
 
 struct PipelineOutcome {
   double kappa;
