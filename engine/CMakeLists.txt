@@ -1,6 +1,7 @@
 add_library(isopart_engine STATIC
   mesh.cpp
   mesh_io.cpp
+  polygon_soup.cpp
   geodesics.cpp
   farthest_point_sampling.cpp
   shape_descriptor.cpp

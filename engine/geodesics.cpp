@@ -4,9 +4,35 @@
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <cmath>
 #include <limits>
 #include <queue>
 #include <stdexcept>
+
+namespace isopart {
+namespace {
+
+using HeatKernel = CGAL::Simple_cartesian<double>;
+using HeatSurfaceMesh = CGAL::Surface_mesh<HeatKernel::Point_3>;
+
+// Edge checks left to CGAL's intrinsic Delaunay flipping on this thread. Flipping ends in
+// exact arithmetic, but round-off on nearly degenerate input can make it cycle forever;
+// the budget turns that into an error.
+thread_local long long delaunay_checks_left = 0;
+
+}  // namespace
+}  // namespace isopart
+
+// Each flip step of CGAL's intrinsic Delaunay loop asks this test once: counting it bounds
+// the loop without changing its result (the test itself is CGAL's: cotangent weight >= 0).
+template <>
+bool CGAL::Heat_method_3::Intrinsic_Delaunay_triangulation_3<
+    isopart::HeatSurfaceMesh, isopart::HeatKernel>::is_edge_locally_delaunay(edge_descriptor ed) {
+  if (--isopart::delaunay_checks_left < 0)
+    throw std::invalid_argument(
+        "heat method: intrinsic Delaunay flips do not settle (nearly degenerate triangles)");
+  return get_cotan_weight(ed) >= 0;
+}
 
 namespace isopart {
 
@@ -71,15 +97,16 @@ class DijkstraSolver final : public GeodesicSolver {
 
 // CGAL's heat method (Crane et al.) on the intrinsic Delaunay triangulation.
 class HeatSolver final : public GeodesicSolver {
-  using Kernel = CGAL::Simple_cartesian<double>;
-  using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+  using Kernel = HeatKernel;
+  using SurfaceMesh = HeatSurfaceMesh;
   using VertexIndex = SurfaceMesh::Vertex_index;
   using Method = CGAL::Heat_method_3::Surface_mesh_geodesic_distances_3<
       SurfaceMesh, CGAL::Heat_method_3::Intrinsic_Delaunay>;
 
  public:
   explicit HeatSolver(const Mesh& mesh)
-      : surface_(to_surface_mesh(mesh)),
+      : unit_(power_of_two_extent(mesh)),
+        surface_(to_surface_mesh(mesh, 1.0 / unit_)),
         method_(surface_),
         distance_map_(surface_.add_property_map<VertexIndex, double>("v:distance", 0).first) {}
 
@@ -89,21 +116,35 @@ class HeatSolver final : public GeodesicSolver {
     method_.estimate_geodesic_distances(distance_map_);
     std::vector<double> distance(surface_.number_of_vertices());
     // The heat method can return tiny negative values next to the source.
-    for (VertexIndex v : surface_.vertices()) distance[v.idx()] = std::max(0.0, distance_map_[v]);
+    for (VertexIndex v : surface_.vertices())
+      distance[v.idx()] = std::max(0.0, distance_map_[v]) * unit_;
     return distance;
   }
 
  private:
-  static SurfaceMesh to_surface_mesh(const Mesh& mesh) {
+  // The power of two nearest above the largest bounding-box side: dividing by it brings
+  // the mesh to unit size exactly (no rounding), so distances scale back exactly too.
+  static double power_of_two_extent(const Mesh& mesh) {
+    const auto box = bounding_box(mesh);
+    const double extent = (box[1] - box[0]).maxCoeff();
+    if (!(extent > 0)) return 1.0;
+    return std::ldexp(1.0, std::ilogb(extent) + 1);
+  }
+
+  static SurfaceMesh to_surface_mesh(const Mesh& mesh, double scale) {
     SurfaceMesh surface;
-    for (const auto& p : mesh.positions) surface.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z()));
+    for (const auto& p : mesh.positions)
+      surface.add_vertex(Kernel::Point_3(p.x() * scale, p.y() * scale, p.z() * scale));
     for (const auto& t : mesh.triangles)
       if (surface.add_face(VertexIndex(t[0]), VertexIndex(t[1]), VertexIndex(t[2])) ==
           SurfaceMesh::null_face())
         throw std::invalid_argument("heat method: mesh is not an oriented 2-manifold");
+    // A generous bound on the Delaunay flipping that the method's constructor runs next.
+    delaunay_checks_left = 64 * static_cast<long long>(surface.number_of_edges()) + 1'000'000;
     return surface;
   }
 
+  double unit_;
   SurfaceMesh surface_;
   mutable Method method_;
   SurfaceMesh::Property_map<VertexIndex, double> distance_map_;
@@ -114,6 +155,8 @@ class HeatSolver final : public GeodesicSolver {
 std::unique_ptr<GeodesicSolver> make_geodesic_solver(const Mesh& mesh, GeodesicBackend backend) {
   if (mesh.vertex_count() == 0 || mesh.face_count() == 0)
     throw std::invalid_argument("geodesics: empty mesh");
+  for (const auto& p : mesh.positions)
+    if (!p.allFinite()) throw std::invalid_argument("geodesics: non-finite vertex position");
   if (backend == GeodesicBackend::dijkstra) return std::make_unique<DijkstraSolver>(mesh);
   return std::make_unique<HeatSolver>(mesh);
 }

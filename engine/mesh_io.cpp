@@ -1,16 +1,19 @@
 #include "mesh_io.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 
 #include <algorithm>
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <numeric>
+#include <unordered_map>
 
 namespace isopart {
 namespace {
@@ -18,52 +21,247 @@ namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
 using Polygon = std::vector<std::size_t>;
+using Triangle = std::array<int, 3>;
 namespace PMP = CGAL::Polygon_mesh_processing;
+namespace fs = std::filesystem;
+
+// Coordinates beyond this are refused: squared lengths and areas of such a mesh would
+// overflow a double.
+constexpr double max_coordinate = 1e100;
 
 [[noreturn]] void fail(const std::string& path, const std::string& problem) {
   throw MeshError(path + ": " + problem);
 }
 
 std::string lowercase_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
+  std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 
+std::string read_whole_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, std::string("cannot open: ") + std::strerror(errno));
+  std::string bytes;
+  std::error_code error;
+  const auto size = fs::file_size(path, error);
+  if (error) fail(path, "cannot read: " + error.message());
+  bytes.resize(size);
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  if (in.bad() || static_cast<std::uintmax_t>(in.gcount()) != size)
+    fail(path, std::string("read error: ") + std::strerror(errno));
+  return bytes;
+}
+
+Eigen::Vector3d vector_of(const std::array<double, 3>& p) {
+  return {p[0], p[1], p[2]};
+}
+
+// Refuses non-finite and absurdly large coordinates before anything is computed on them.
+void check_coordinates(const PolygonSoup& soup, const std::string& path) {
+  for (std::size_t v = 0; v < soup.points.size(); ++v)
+    for (const double coordinate : soup.points[v]) {
+      if (!std::isfinite(coordinate))
+        fail(path, "vertex " + std::to_string(v) + " has a non-finite coordinate");
+      if (std::abs(coordinate) > max_coordinate)
+        fail(path, "vertex " + std::to_string(v) + " has a coordinate beyond 1e100 in magnitude");
+    }
+}
+
 // Fans every polygon with more than three corners; drops polygons with fewer.
-std::vector<Polygon> fan_triangulate(const std::vector<Polygon>& polygons, int& fanned) {
-  std::vector<Polygon> triangles;
-  triangles.reserve(polygons.size());
-  for (const Polygon& p : polygons) {
-    if (p.size() < 3) continue;
-    if (p.size() > 3) ++fanned;
-    for (std::size_t k = 1; k + 1 < p.size(); ++k) triangles.push_back({p[0], p[k], p[k + 1]});
+std::vector<Triangle> fan_triangulate(const PolygonSoup& soup, int& fanned) {
+  std::vector<Triangle> triangles;
+  triangles.reserve(soup.face_count());
+  for (int f = 0; f < soup.face_count(); ++f) {
+    const int* p = soup.corners.data() + soup.face_offsets[f];
+    const int corners = soup.face_offsets[f + 1] - soup.face_offsets[f];
+    if (corners < 3) continue;
+    if (corners > 3) ++fanned;
+    for (int k = 1; k + 1 < corners; ++k) triangles.push_back({p[0], p[k], p[k + 1]});
   }
   return triangles;
 }
 
-// Keeps the faces of the connected component (through shared vertices) with most faces.
-std::vector<Polygon> largest_component(const std::vector<Polygon>& triangles, std::size_t points,
-                                       int& components) {
+// A triangle without area: repeated or collinear corners (exact predicate), or one so thin
+// that its edge lengths break the strict triangle inequality in double precision (a vertex
+// far from the rest: cotangent weights of such a triangle are not defined).
+bool is_degenerate(const PolygonSoup& soup, const Triangle& t) {
+  if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return true;
+  const auto& a = soup.points[t[0]];
+  const auto& b = soup.points[t[1]];
+  const auto& c = soup.points[t[2]];
+  if (CGAL::collinear(Point(a[0], a[1], a[2]), Point(b[0], b[1], b[2]), Point(c[0], c[1], c[2])))
+    return true;
+  const Eigen::Vector3d pa = vector_of(a), pb = vector_of(b), pc = vector_of(c);
+  const double ab = (pb - pa).norm(), bc = (pc - pb).norm(), ca = (pa - pc).norm();
+  return !(ab + bc > ca && bc + ca > ab && ca + ab > bc) ||
+         !((pb - pa).cross(pc - pa).squaredNorm() > 0);
+}
+
+// An exact position as a hash key (-0 and +0 are the same point).
+struct PositionKey {
+  std::array<std::uint64_t, 3> bits;
+  bool operator==(const PositionKey&) const = default;
+};
+struct PositionHash {
+  std::size_t operator()(const PositionKey& key) const {
+    std::uint64_t h = 0x9e3779b97f4a7c15ull;
+    for (const std::uint64_t b : key.bits) h = (h ^ b) * 0xff51afd7ed558ccdull, h ^= h >> 32;
+    return h;
+  }
+};
+PositionKey key_of(double x, double y, double z) {
+  return {{std::bit_cast<std::uint64_t>(x + 0.0), std::bit_cast<std::uint64_t>(y + 0.0),
+           std::bit_cast<std::uint64_t>(z + 0.0)}};
+}
+
+// For every point, the lowest-numbered point at the same exact position.
+std::vector<int> first_point_at_same_position(const PolygonSoup& soup) {
+  std::unordered_map<PositionKey, int, PositionHash> first;
+  first.reserve(soup.points.size());
+  std::vector<int> representative(soup.points.size());
+  for (std::size_t v = 0; v < soup.points.size(); ++v) {
+    const auto& p = soup.points[v];
+    representative[v] =
+        first.try_emplace(key_of(p[0], p[1], p[2]), static_cast<int>(v)).first->second;
+  }
+  return representative;
+}
+
+// True when the triangles already form an oriented 2-manifold (possibly with boundary and
+// several components): around every vertex the incident triangles form one fan, wound the
+// same way. Repair and orientation would then change nothing. The fan of vertex v is its
+// link: triangle (v, a, b) contributes the link edge a -> b.
+bool is_oriented_manifold(const std::vector<Triangle>& triangles, std::size_t point_count) {
+  std::vector<int> offsets(point_count + 1, 0);
+  for (const Triangle& t : triangles)
+    for (const int v : t) ++offsets[v + 1];
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  std::vector<std::pair<int, int>> link(offsets.back());
+  std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+  for (const Triangle& t : triangles)
+    for (int k = 0; k < 3; ++k) link[fill[t[k]]++] = {t[(k + 1) % 3], t[(k + 2) % 3]};
+  std::vector<int> targets;
+  for (std::size_t v = 0; v < point_count; ++v) {
+    const auto begin = link.begin() + offsets[v], end = link.begin() + offsets[v + 1];
+    const auto degree = end - begin;
+    if (degree == 0) continue;
+    std::sort(begin, end);
+    targets.clear();
+    for (auto e = begin; e != end; ++e) targets.push_back(e->second);
+    std::sort(targets.begin(), targets.end());
+    // Each link vertex starts and ends at most one link edge (else an edge is used twice
+    // in one direction: non-manifold or inconsistently wound).
+    for (auto e = begin; e + 1 != end; ++e)
+      if (e->first == (e + 1)->first) return false;
+    if (std::adjacent_find(targets.begin(), targets.end()) != targets.end()) return false;
+    int starts = 0, start = begin->first;
+    for (auto e = begin; e != end; ++e)
+      if (!std::binary_search(targets.begin(), targets.end(), e->first)) ++starts, start = e->first;
+    if (starts > 1) return false;
+    // One chain (boundary vertex) or one cycle of at least three (interior vertex).
+    if (starts == 0 && degree < 3) return false;
+    int current = start;
+    std::ptrdiff_t steps = 0;
+    for (;;) {
+      const auto next = std::lower_bound(begin, end, std::pair<int, int>{current, -1});
+      if (next == end || next->first != current) break;
+      current = next->second;
+      if (++steps > degree || current == start) break;
+    }
+    if (steps != degree) return false;
+  }
+  return true;
+}
+
+// Keeps the triangles of the connected component (through shared vertices) with most faces.
+std::vector<Triangle> largest_component(const std::vector<Triangle>& triangles, std::size_t points,
+                                        int& components) {
   std::vector<std::size_t> parent(points);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](std::size_t x) {
     while (parent[x] != x) x = parent[x] = parent[parent[x]];
     return x;
   };
-  for (const Polygon& t : triangles)
+  for (const Triangle& t : triangles)
     for (int k = 1; k < 3; ++k) parent[find(t[k])] = find(t[0]);
-  std::map<std::size_t, std::size_t> faces_per_root;
-  for (const Polygon& t : triangles) ++faces_per_root[find(t[0])];
-  components = static_cast<int>(faces_per_root.size());
+  std::vector<std::size_t> faces_per_root(points, 0);
+  for (const Triangle& t : triangles) ++faces_per_root[find(t[0])];
+  components = 0;
   std::size_t best_root = 0, best_count = 0;
-  for (const auto& [root, count] : faces_per_root)
-    if (count > best_count) best_root = root, best_count = count;
-  std::vector<Polygon> kept;
-  for (const Polygon& t : triangles)
+  for (std::size_t root = 0; root < points; ++root) {
+    if (faces_per_root[root] > 0) ++components;
+    if (faces_per_root[root] > best_count) best_root = root, best_count = faces_per_root[root];
+  }
+  std::vector<Triangle> kept;
+  kept.reserve(best_count);
+  for (const Triangle& t : triangles)
     if (find(t[0]) == best_root) kept.push_back(t);
   return kept;
+}
+
+// The mesh of `triangles` over `positions`, vertices numbered by first appearance;
+// file_id_of_point gives each point's number in the file.
+template <typename PositionOf, typename FileIdOf>
+Mesh mesh_of(const std::vector<Triangle>& triangles, std::size_t point_count,
+             PositionOf position_of, FileIdOf file_id_of_point) {
+  Mesh mesh;
+  std::vector<int> internal_of_point(point_count, -1);
+  mesh.triangles.reserve(triangles.size());
+  for (const Triangle& t : triangles) {
+    Triangle tri{};
+    for (int k = 0; k < 3; ++k) {
+      int& id = internal_of_point[t[k]];
+      if (id < 0) {
+        id = mesh.vertex_count();
+        mesh.positions.push_back(position_of(t[k]));
+        mesh.file_vertex_ids.push_back(file_id_of_point(t[k]));
+      }
+      tri[k] = id;
+    }
+    mesh.triangles.push_back(tri);
+  }
+  return mesh;
+}
+
+// CGAL's soup repair (merge duplicate points and faces) and orientation (splitting
+// non-manifold vertices), for soups that need it.
+Mesh repaired_mesh(const PolygonSoup& soup, const std::vector<Triangle>& triangles,
+                   const std::vector<int>& first_at_position, const std::string& path,
+                   LoadReport& report) {
+  std::vector<Point> points;
+  points.reserve(soup.points.size());
+  for (const auto& p : soup.points) points.emplace_back(p[0], p[1], p[2]);
+  std::vector<Polygon> polygons;
+  polygons.reserve(triangles.size());
+  for (const Triangle& t : triangles)
+    polygons.push_back({std::size_t(t[0]), std::size_t(t[1]), std::size_t(t[2])});
+  PMP::repair_polygon_soup(points, polygons);
+  if (polygons.empty()) fail(path, "degenerate: no face with non-zero area");
+  const std::size_t points_before_orient = points.size();
+  PMP::orient_polygon_soup(points, polygons);
+  report.split_vertices = static_cast<int>(points.size() - points_before_orient);
+  if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) fail(path, "non-manifold beyond repair");
+
+  // Positions are never moved by the repairs, only merged or copied: an exact position
+  // identifies the file vertex (the lowest-numbered of identical ones).
+  std::unordered_map<PositionKey, int, PositionHash> file_id_of_position;
+  file_id_of_position.reserve(soup.points.size());
+  for (std::size_t v = 0; v < soup.points.size(); ++v) {
+    const auto& p = soup.points[v];
+    file_id_of_position.emplace(key_of(p[0], p[1], p[2]), first_at_position[v]);
+  }
+  std::vector<Triangle> repaired;
+  repaired.reserve(polygons.size());
+  for (const Polygon& p : polygons) repaired.push_back({int(p[0]), int(p[1]), int(p[2])});
+  repaired = largest_component(repaired, points.size(), report.components);
+  return mesh_of(
+      repaired, points.size(),
+      [&](int v) { return Eigen::Vector3d(points[v].x(), points[v].y(), points[v].z()); },
+      [&](int v) {
+        return file_id_of_position.at(key_of(points[v].x(), points[v].y(), points[v].z()));
+      });
 }
 
 // Flips every face when the normals point inward on the whole: the volume of the cones
@@ -85,68 +283,63 @@ bool orient_outward(Mesh& mesh) {
 }  // namespace
 
 LoadedMesh load_mesh(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) fail(path, "no such file");
-  if (std::filesystem::file_size(path) == 0) fail(path, "empty file");
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  if (!fs::exists(status)) fail(path, "no such file");
+  if (fs::is_directory(status)) fail(path, "is a folder, not a mesh file");
+  if (!fs::is_regular_file(status)) fail(path, "not a regular file");
   const std::string ext = lowercase_extension(path);
-  if (ext != ".off" && ext != ".obj" && ext != ".ply" && ext != ".stl")
+  SoupFormat format = SoupFormat::off;
+  if (ext == ".off")
+    format = SoupFormat::off;
+  else if (ext == ".obj")
+    format = SoupFormat::obj;
+  else if (ext == ".ply")
+    format = SoupFormat::ply;
+  else if (ext == ".stl")
+    format = SoupFormat::stl;
+  else
     fail(path, "unsupported format '" + ext + "' (expected .off, .obj, .ply or .stl)");
-
-  std::vector<Point> points;
-  std::vector<Polygon> polygons;
-  bool read_ok = false;
-  try {
-    read_ok = CGAL::IO::read_polygon_soup(path, points, polygons, CGAL::parameters::verbose(false));
-  } catch (const std::exception& e) {
-    read_ok = false;
+  PolygonSoup soup;
+  {
+    const std::string bytes = read_whole_file(path);
+    if (bytes.empty()) fail(path, "empty file");
+    try {
+      soup = parse_polygon_soup(bytes, format);
+    } catch (const SoupError& e) {
+      fail(path, "unreadable or malformed " + ext.substr(1) + " file: " + e.what());
+    }
   }
-  if (!read_ok) fail(path, "unreadable or malformed " + ext.substr(1) + " file");
-  if (points.empty() || polygons.empty()) fail(path, "no faces");
-  for (const Polygon& p : polygons)
-    for (std::size_t v : p)
-      if (v >= points.size()) fail(path, "face refers to a vertex that does not exist");
+  return mesh_from_soup(soup, path);
+}
+
+LoadedMesh mesh_from_soup(const PolygonSoup& soup, const std::string& path, RepairPath repair) {
+  if (soup.points.empty() || soup.face_count() == 0) fail(path, "no faces");
+  check_coordinates(soup, path);
 
   LoadReport report;
-  report.file_vertices = static_cast<int>(points.size());
-  report.file_faces = static_cast<int>(polygons.size());
+  report.file_vertices = static_cast<int>(soup.points.size());
+  report.file_faces = soup.face_count();
 
-  // Positions are never moved by the repairs below, only merged or copied: an exact
-  // position identifies the file vertex (the lowest-numbered of identical ones).
-  std::map<std::array<double, 3>, int> file_id_of_position;
-  for (std::size_t v = 0; v < points.size(); ++v)
-    file_id_of_position.emplace(std::array<double, 3>{points[v].x(), points[v].y(), points[v].z()},
-                                static_cast<int>(v));
+  std::vector<Triangle> triangles = fan_triangulate(soup, report.triangulated_polygons);
+  std::erase_if(triangles, [&](const Triangle& t) { return is_degenerate(soup, t); });
+  if (triangles.empty()) fail(path, "degenerate: no face with non-zero area");
 
-  polygons = fan_triangulate(polygons, report.triangulated_polygons);
-  // Drop degenerate triangles: repeated corners or collinear corners (exact predicate).
-  std::erase_if(polygons, [&](const Polygon& t) {
-    return t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
-           CGAL::collinear(points[t[0]], points[t[1]], points[t[2]]);
-  });
-  PMP::repair_polygon_soup(points, polygons);
-  if (polygons.empty()) fail(path, "degenerate: no face with non-zero area");
-
-  const std::size_t points_before_orient = points.size();
-  PMP::orient_polygon_soup(points, polygons);
-  report.split_vertices = static_cast<int>(points.size() - points_before_orient);
-  if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) fail(path, "non-manifold beyond repair");
-
-  polygons = largest_component(polygons, points.size(), report.components);
-
+  // The cheap path first: merge points at the same position (each to the lowest-numbered),
+  // and when that leaves an oriented manifold, nothing else needs repair.
+  const std::vector<int> first_at_position = first_point_at_same_position(soup);
+  std::vector<Triangle> merged = triangles;
+  for (Triangle& t : merged)
+    for (int& v : t) v = first_at_position[v];
   Mesh mesh;
-  std::vector<int> internal_of_point(points.size(), -1);
-  for (const Polygon& t : polygons) {
-    std::array<int, 3> tri{};
-    for (int k = 0; k < 3; ++k) {
-      int& id = internal_of_point[t[k]];
-      if (id < 0) {
-        id = mesh.vertex_count();
-        const Point& p = points[t[k]];
-        mesh.positions.emplace_back(p.x(), p.y(), p.z());
-        mesh.file_vertex_ids.push_back(file_id_of_position.at({p.x(), p.y(), p.z()}));
-      }
-      tri[k] = id;
-    }
-    mesh.triangles.push_back(tri);
+  if (repair == RepairPath::automatic && is_oriented_manifold(merged, soup.points.size())) {
+    merged = largest_component(merged, soup.points.size(), report.components);
+    mesh = mesh_of(
+        merged, soup.points.size(), [&](int v) { return vector_of(soup.points[v]); },
+        [](int v) { return v; });
+  } else {
+    report.repaired = true;
+    mesh = repaired_mesh(soup, triangles, first_at_position, path, report);
   }
   if (mesh.face_count() == 0) fail(path, "no faces");
   report.reoriented_outward = orient_outward(mesh);

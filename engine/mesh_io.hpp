@@ -1,11 +1,12 @@
-// Reading meshes from files (OFF, OBJ, PLY, STL through CGAL) and cleaning them into a
-// single oriented, connected triangle mesh; writing OFF and colored PLY.
+// Reading meshes from files (OFF, OBJ, PLY, STL) and cleaning them into a single oriented,
+// connected triangle mesh; writing OFF and colored PLY.
 #pragma once
 
 #include <stdexcept>
 #include <string>
 
 #include "mesh.hpp"
+#include "polygon_soup.hpp"
 
 namespace isopart {
 
@@ -25,6 +26,7 @@ struct LoadReport {
   int split_vertices = 0;           // copies made to resolve non-manifold vertices
   int triangulated_polygons = 0;    // faces with more than three corners, fanned
   bool reoriented_outward = false;  // all faces flipped so that normals point outward
+  bool repaired = false;            // took CGAL's soup repair and orientation path
 };
 
 struct LoadedMesh {
@@ -32,11 +34,21 @@ struct LoadedMesh {
   LoadReport report;
 };
 
-// Reads a polygon soup, repairs it (merges duplicate points, drops degenerate and
-// duplicate faces, triangulates polygons), orients it consistently (splitting
+// Reads a polygon soup (refusing non-finite or absurd coordinates and lying counts before
+// anything is reserved or computed), repairs it (merges duplicate points, drops degenerate
+// and duplicate faces, triangulates polygons), orients it consistently (splitting
 // non-manifold vertices), and keeps the largest connected component (by face count).
 // mesh.file_vertex_ids maps every kept vertex to its number in the file.
 LoadedMesh load_mesh(const std::string& path);
+
+// Which way a soup becomes a mesh: `automatic` merges duplicate points and takes CGAL's
+// repair and orientation only when the result is not already an oriented manifold;
+// `always` takes it regardless (the two agree on a clean soup).
+enum class RepairPath { automatic, always };
+
+// The cleaning half of load_mesh; `path` names the source in error messages.
+LoadedMesh mesh_from_soup(const PolygonSoup& soup, const std::string& path,
+                          RepairPath repair = RepairPath::automatic);
 
 // Writes an OFF file (positions and triangles as they are, no file ids).
 void write_off(const Mesh& mesh, const std::string& path);
