@@ -17,9 +17,10 @@ struct StoreCommandOptions {
   bool json = false;
 };
 
-isopart::Store open_existing(const std::string& path) {
+isopart::Store open_existing(const std::string& path, bool read_only) {
   isopart::StoreOptions options;
   options.create_if_missing = false;
+  options.read_only = read_only;
   return isopart::Store::open(path, options);
 }
 
@@ -121,7 +122,7 @@ void print_stats(const isopart::StoreStats& stats) {
 }
 
 void run_info(const StoreCommandOptions& options) {
-  isopart::Store store = open_existing(options.database);
+  isopart::Store store = open_existing(options.database, true);
   const isopart::StoreStats stats = store.stats();
   if (options.json)
     fmt::print("{}\n", stats_json(stats).dump(2));
@@ -130,7 +131,7 @@ void run_info(const StoreCommandOptions& options) {
 }
 
 void run_list(const StoreCommandOptions& options) {
-  isopart::Store store = open_existing(options.database);
+  isopart::Store store = open_existing(options.database, true);
   std::vector<isopart::ShapeSummary> shapes = store.list();
   if (!options.label.empty())
     std::erase_if(shapes, [&](const auto& shape) { return shape.label != options.label; });
@@ -156,7 +157,7 @@ void run_list(const StoreCommandOptions& options) {
 }
 
 void run_remove(const StoreCommandOptions& options) {
-  isopart::Store store = open_existing(options.database);
+  isopart::Store store = open_existing(options.database, false);
   const std::vector<std::string> missing = store.remove(options.names);
   const std::size_t removed = options.names.size() - missing.size();
   if (options.json) {

@@ -4,10 +4,34 @@
 #include <fmt/format.h>
 #include <sqlite3.h>
 
+#include <cctype>
+
 namespace isopart {
 
-SqliteConnection::SqliteConnection(const std::string& path, int flags) : path_(path) {
-  const int result = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
+namespace {
+
+// A file: URI for `path` (RFC 3986 percent-encoding of everything but unreserved
+// characters and '/'), so that names with '?', '#' or '%' stay names.
+std::string file_uri(const std::string& path, std::string_view query) {
+  // An absolute path after an empty authority ("file:///..."), a relative one directly.
+  std::string uri = path.starts_with('/') ? "file://" : "file:";
+  for (const unsigned char c : path) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~')
+      uri += static_cast<char>(c);
+    else
+      uri += fmt::format("%{:02X}", c);
+  }
+  if (!query.empty()) uri += fmt::format("?{}", query);
+  return uri;
+}
+
+}  // namespace
+
+SqliteConnection::SqliteConnection(const std::string& path, int flags, OpenMode mode)
+    : path_(path) {
+  const std::string name =
+      mode == OpenMode::immutable ? file_uri(path, "immutable=1") : file_uri(path, "");
+  const int result = sqlite3_open_v2(name.c_str(), &db_, flags | SQLITE_OPEN_URI, nullptr);
   if (result != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(result);
     sqlite3_close(db_);
@@ -15,6 +39,8 @@ SqliteConnection::SqliteConnection(const std::string& path, int flags) : path_(p
     throw StoreError(fmt::format("{}: cannot open database: {}", path, message));
   }
   sqlite3_extended_result_codes(db_, 1);
+  // Before any statement: every lock wait, the first one included, waits this long.
+  sqlite3_busy_timeout(db_, busy_timeout_milliseconds);
 }
 
 SqliteConnection::~SqliteConnection() {
@@ -53,7 +79,7 @@ SqliteStatement::SqliteStatement(SqliteConnection& connection, std::string_view 
     : connection_(connection) {
   if (sqlite3_prepare_v3(connection.handle(), sql.data(), static_cast<int>(sql.size()),
                          SQLITE_PREPARE_PERSISTENT, &statement_, nullptr) != SQLITE_OK)
-    connection.fail(fmt::format("cannot prepare '{}'", sql.substr(0, 60)));
+    connection.fail("cannot read the database (missing or damaged tables)");
 }
 
 SqliteStatement::~SqliteStatement() {
@@ -102,7 +128,7 @@ bool SqliteStatement::step() {
   const int result = sqlite3_step(statement_);
   if (result == SQLITE_ROW) return true;
   if (result == SQLITE_DONE) return false;
-  connection_.fail(fmt::format("'{}'", std::string_view(sqlite3_sql(statement_)).substr(0, 60)));
+  connection_.fail("database error");
 }
 
 void SqliteStatement::run() {

@@ -16,10 +16,17 @@ struct sqlite3_stmt;
 
 namespace isopart {
 
+// How long a statement waits for another connection's lock before failing.
+constexpr int busy_timeout_milliseconds = 10000;
+
 class SqliteConnection {
  public:
-  // flags: SQLITE_OPEN_* (read-write, create, ...).
-  SqliteConnection(const std::string& path, int flags);
+  // `immutable`: the file is read as it is, without locks or a WAL (for a database in a
+  // folder where SQLite cannot create its -shm file; nobody may write it meanwhile).
+  enum class OpenMode { normal, immutable };
+  // flags: SQLITE_OPEN_* (read-write, create, ...). The busy timeout is set before any
+  // statement runs.
+  SqliteConnection(const std::string& path, int flags, OpenMode mode = OpenMode::normal);
   ~SqliteConnection();
   SqliteConnection(const SqliteConnection&) = delete;
   SqliteConnection& operator=(const SqliteConnection&) = delete;

@@ -5,7 +5,12 @@
 #include <fmt/format.h>
 #include <sqlite3.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -16,7 +21,6 @@ namespace isopart {
 namespace {
 
 constexpr std::int64_t isopart_application_id = 0x49534F50;  // 'ISOP'
-constexpr int busy_timeout_milliseconds = 10000;
 
 // Columns of a full record, in the order read_shape() expects them.
 constexpr std::string_view shape_columns =
@@ -104,7 +108,9 @@ struct Store::Impl {
       select_by_name, select_all, select_extremities_by_name, select_all_extremities, select_matrix,
       select_summaries, select_fingerprints, update_metadata, count_shapes, insert_run;
 
-  Impl(const std::string& path, int flags) : connection(path, flags) {}
+  Impl(const std::string& path, int flags,
+       SqliteConnection::OpenMode mode = SqliteConnection::OpenMode::normal)
+      : connection(path, flags, mode) {}
 
   SqliteStatement& statement(std::unique_ptr<SqliteStatement>& slot, std::string_view sql) {
     if (!slot) slot = std::make_unique<SqliteStatement>(connection, sql);
@@ -115,21 +121,24 @@ struct Store::Impl {
     throw StoreError(fmt::format("{}: {}", connection.path(), problem));
   }
 
+  // Refuses anything that is not an isopart database, reading only: a foreign SQLite file,
+  // a non-SQLite file or an empty file is never written.
   void check_identity() {
-    std::int64_t version = 0;
+    std::int64_t version = 0, application_id = 0;
     try {
       version = connection.query_integer("PRAGMA user_version");
+      application_id = connection.query_integer("PRAGMA application_id");
     } catch (const StoreError&) {
       if (sqlite3_errcode(connection.handle()) == SQLITE_NOTADB)
         fail("not an isopart database (not an SQLite file)");
       throw;
     }
-    const std::int64_t application_id = connection.query_integer("PRAGMA application_id");
-    const std::int64_t objects = connection.query_integer("SELECT count(*) FROM sqlite_schema");
-    if (version == 0 && objects > 0)
-      fail("not an isopart database (it has tables but no isopart schema version)");
-    if (version > 0 && application_id != isopart_application_id)
-      fail(fmt::format("not an isopart database (application id {:#x})", application_id));
+    if (application_id != isopart_application_id) {
+      if (connection.query_integer("SELECT count(*) FROM sqlite_schema") == 0 && version == 0)
+        fail("not an isopart database (an empty SQLite database); isopart creates its own");
+      fail(fmt::format("not an isopart database (an SQLite database with application id {:#x})",
+                       application_id));
+    }
     if (version > latest_schema_version())
       fail(fmt::format(
           "schema version {} is newer than this isopart supports (version {}); use a newer "
@@ -139,7 +148,6 @@ struct Store::Impl {
   }
 
   void configure() {
-    sqlite3_busy_timeout(connection.handle(), busy_timeout_milliseconds);
     connection.query_text("PRAGMA journal_mode = WAL");
     connection.execute("PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;");
   }
@@ -273,15 +281,80 @@ Store::Store(Store&&) noexcept = default;
 Store& Store::operator=(Store&&) noexcept = default;
 Store::~Store() = default;
 
+namespace {
+
+[[noreturn]] void fail_open(const std::string& path, std::string_view problem) {
+  throw StoreError(fmt::format("{}: {}", path, problem));
+}
+
+}  // namespace
+
+// Creates a new database at `path` without ever writing a file that is there: the schema
+// is built in a private file next to it, which is then linked into place (link() fails
+// when `path` exists, so of two first-time writers one links and the other opens the
+// winner's database).
+void Store::create_database(const std::string& path, int target_version) {
+  static std::atomic<int> serial = 0;
+  const std::string temporary = fmt::format("{}.new-{}-{}", path, ::getpid(), serial++);
+  try {
+    Impl impl(temporary, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX);
+    impl.configure();
+    impl.migrate(target_version);
+  } catch (...) {
+    std::filesystem::remove(temporary);
+    throw;
+  }  // closed: the WAL is checkpointed into the file and removed
+  const int linked = ::link(temporary.c_str(), path.c_str());
+  const int link_error = errno;
+  std::filesystem::remove(temporary);
+  if (linked != 0 && link_error != EEXIST)
+    fail_open(path, fmt::format("cannot create database: {}", std::strerror(link_error)));
+}
+
 Store Store::open(const std::string& path, const StoreOptions& options) {
-  if (!options.create_if_missing && !std::filesystem::exists(path))
-    throw StoreError(fmt::format("{}: no such database", path));
-  const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX |
-                    (options.create_if_missing ? SQLITE_OPEN_CREATE : 0);
-  auto impl = std::make_unique<Impl>(path, flags);
+  const int target = options.schema_version > 0 ? options.schema_version : latest_schema_version();
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (!std::filesystem::exists(status)) {
+    if (!options.create_if_missing || options.read_only) fail_open(path, "no such database");
+    create_database(path, target);
+  } else if (std::filesystem::is_directory(status)) {
+    fail_open(path, "is a folder, not a database");
+  } else if (std::filesystem::is_regular_file(status) &&
+             std::filesystem::file_size(path, error) == 0) {
+    fail_open(path, "is an empty file, not an isopart database");
+  }
+
+  if (options.read_only) {
+    // In a folder SQLite cannot write (no -shm file possible), read the file as it is.
+    for (const auto mode :
+         {SqliteConnection::OpenMode::normal, SqliteConnection::OpenMode::immutable}) {
+      try {
+        auto impl = std::make_unique<Impl>(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, mode);
+        impl->check_identity();
+        if (impl->schema_version < target)
+          impl->fail(fmt::format(
+              "schema version {} is older than this isopart's ({}); run 'isopart index' on it once "
+              "to migrate",
+              impl->schema_version, target));
+        impl->connection.execute("PRAGMA query_only = ON");
+        return Store(std::move(impl));
+      } catch (const StoreError& e) {
+        const bool cannot_open =
+            std::string_view(e.what()).find("unable to open") != std::string_view::npos;
+        if (!cannot_open || mode == SqliteConnection::OpenMode::immutable) throw;
+      }
+    }
+  }
+  // The identity is checked on a read-only connection before anything can write.
+  {
+    Impl probe(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
+    probe.check_identity();
+  }
+  auto impl = std::make_unique<Impl>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX);
   impl->check_identity();
   impl->configure();
-  impl->migrate(options.schema_version > 0 ? options.schema_version : latest_schema_version());
+  impl->migrate(target);
   return Store(std::move(impl));
 }
 

@@ -17,7 +17,12 @@
 namespace isopart {
 
 struct StoreOptions {
+  // Only isopart's own databases are ever opened; a new one is created only where no file
+  // exists (never over an empty or foreign file).
   bool create_if_missing = true;
+  // Never writes, nor creates, nor migrates (info, list, query); works on a read-only file
+  // in a read-only folder.
+  bool read_only = false;
   // Migrate up to this version (tests build older databases with it); 0 = latest.
   int schema_version = 0;
 };
@@ -68,6 +73,7 @@ class Store {
  private:
   struct Impl;
   explicit Store(std::unique_ptr<Impl> impl);
+  static void create_database(const std::string& path, int target_version);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -4,7 +4,7 @@ include(Catch)
 file(GLOB isopart_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(isopart_tests main.cpp ${isopart_test_sources})
 target_link_libraries(isopart_tests PRIVATE isopart_cli_libs isopart_warnings Catch2::Catch2
-  nlohmann_json::nlohmann_json fmt::fmt)
+  nlohmann_json::nlohmann_json fmt::fmt SQLite::SQLite3)
 target_compile_definitions(isopart_tests PRIVATE
   ISOPART_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   ISOPART_BINARY="$<TARGET_FILE:isopart>")
