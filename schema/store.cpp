@@ -326,25 +326,25 @@ Store Store::open(const std::string& path, const StoreOptions& options) {
   }
 
   if (options.read_only) {
-    // In a folder SQLite cannot write (no -shm file possible), read the file as it is.
-    for (const auto mode :
-         {SqliteConnection::OpenMode::normal, SqliteConnection::OpenMode::immutable}) {
-      try {
-        auto impl = std::make_unique<Impl>(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, mode);
-        impl->check_identity();
-        if (impl->schema_version < target)
-          impl->fail(fmt::format(
-              "schema version {} is older than this isopart's ({}); run 'isopart index' on it once "
-              "to migrate",
-              impl->schema_version, target));
-        impl->connection.execute("PRAGMA query_only = ON");
-        return Store(std::move(impl));
-      } catch (const StoreError& e) {
-        const bool cannot_open =
-            std::string_view(e.what()).find("unable to open") != std::string_view::npos;
-        if (!cannot_open || mode == SqliteConnection::OpenMode::immutable) throw;
-      }
+    // In a folder SQLite cannot write, a WAL database cannot make its -shm file: then the
+    // file is read as it is (immutable).
+    auto impl = std::make_unique<Impl>(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
+    try {
+      impl->check_identity();
+    } catch (const StoreError&) {
+      const int code = sqlite3_errcode(impl->connection.handle()) & 0xff;
+      if (code != SQLITE_CANTOPEN && code != SQLITE_READONLY) throw;
+      impl = std::make_unique<Impl>(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX,
+                                    SqliteConnection::OpenMode::immutable);
+      impl->check_identity();
     }
+    if (impl->schema_version < target)
+      impl->fail(fmt::format(
+          "schema version {} is older than this isopart's ({}); run 'isopart index' on it once "
+          "to migrate",
+          impl->schema_version, target));
+    impl->connection.execute("PRAGMA query_only = ON");
+    return Store(std::move(impl));
   }
   // The identity is checked on a read-only connection before anything can write.
   {
