@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "commands.hpp"
+#include "report_format.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"isopart: retrieve the stored 3D shapes a partial scan belongs to, and where"};
@@ -23,7 +24,7 @@ int main(int argc, char** argv) {
   } catch (const ExitStatus& status) {
     return status.code;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "isopart: {}\n", e.what());
+    fmt::print(stderr, "isopart: {}\n", isopart_cli::printable(e.what()));
     return 1;
   }
   return 0;

@@ -37,8 +37,10 @@ nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult
   return j;
 }
 
-void export_hits(const QueryOptions& options, const isopart::QueryResult& result) {
+// Returns the number of refined hits that could not be exported.
+int export_hits(const QueryOptions& options, const isopart::QueryResult& result) {
   using namespace isopart;
+  int failures = 0;
   for (std::size_t r = 0; r < result.hits.size(); ++r) {
     const QueryHit& hit = result.hits[r];
     if (!hit.refined) continue;
@@ -48,14 +50,19 @@ void export_hits(const QueryOptions& options, const isopart::QueryResult& result
                             result.scan.mesh, result.scan_shape, stored, hit.shape.descriptor,
                             hit.match.dense().pairs, hit.kappa);
     } catch (const std::exception& e) {  // the stored file may have moved since indexing
-      fmt::print(stderr, "isopart query: not exported: {}\n", e.what());
+      fmt::print(stderr, "isopart query: hit {} '{}' not exported: {}\n", r + 1,
+                 isopart_cli::printable(hit.name), isopart_cli::printable(e.what()));
+      ++failures;
     }
   }
+  return failures;
 }
+
+void print_result(const QueryOptions& options, const isopart::QueryResult& result);
 
 void run(const QueryOptions& options) {
   using namespace isopart;
-  Store store = Store::open(options.database, {.create_if_missing = false});
+  Store store = Store::open(options.database, {.create_if_missing = false, .read_only = true});
   QueryParams params;
   params.match.source_samples = options.m;
   params.match.target_extremities = target_extremities_for(options.n, options.paper);
@@ -69,8 +76,14 @@ void run(const QueryOptions& options) {
   params.threads = options.threads;
   params.exhaustive = options.exhaustive;
   const QueryResult result = run_query(store, options.scan, params);
-  if (!options.export_dir.empty()) export_hits(options, result);
+  const int export_failures = options.export_dir.empty() ? 0 : export_hits(options, result);
+  print_result(options, result);
+  // The report is printed all the same; the exit status says that exports are missing.
+  if (export_failures > 0) throw ExitStatus{1};
+}
 
+void print_result(const QueryOptions& options, const isopart::QueryResult& result) {
+  using namespace isopart;
   const QueryTimings& t = result.timings;
   nlohmann::json timings = {{"preparation", t.preparation},
                             {"ranking_read", t.ranking_read},
@@ -94,9 +107,9 @@ void run(const QueryOptions& options) {
     fmt::print("{}\n", out.dump(2));
     return;
   }
-  fmt::print("query {}: {} vertices, {} samples; {} stored shapes\n\n", options.scan,
-             result.scan.mesh.vertex_count(), result.scan_shape.samples.size(),
-             result.stored_shapes);
+  fmt::print("query {}: {} vertices, {} samples; {} stored shapes\n\n",
+             isopart_cli::printable(options.scan), result.scan.mesh.vertex_count(),
+             result.scan_shape.samples.size(), result.stored_shapes);
   if (result.hits.empty()) {
     fmt::print("no stored shape scores within the limits given\n");
     return;

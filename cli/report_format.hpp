@@ -1,15 +1,21 @@
-// Plain-text tables for the terminal.
+// Plain-text tables and escaped text for the terminal.
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace isopart_cli {
 
+// `text` safe to print on a terminal: control characters (C0, DEL, and C1 as UTF-8) become
+// \xNN escapes, so that a stored name cannot move the cursor or change colours.
+std::string printable(std::string_view text);
+
 class Table {
  public:
-  explicit Table(std::vector<std::string> header) : rows_{std::move(header)} {}
-  void add(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
+  explicit Table(std::vector<std::string> header);
+  // Cells are escaped with printable().
+  void add(std::vector<std::string> row);
   void print() const;
 
  private:

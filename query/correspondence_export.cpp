@@ -1,8 +1,10 @@
 #include "correspondence_export.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <stdexcept>
 
 #include "mesh_io.hpp"
 
@@ -37,6 +39,26 @@ std::vector<std::array<unsigned char, 3>> color_by_nearest_sample(
   return colors;
 }
 
+std::string safe_file_stem(std::string_view name) {
+  std::string stem;
+  for (const unsigned char c : name.substr(0, 100)) {
+    const bool kept = std::isalnum(c) || c == '-' || c == '_' || (c == '.' && !stem.empty());
+    stem += kept ? static_cast<char>(c) : '_';
+  }
+  return stem.empty() ? "shape" : stem;
+}
+
+namespace {
+
+// Writing through a link planted in the folder would write outside it.
+std::string checked_output(const std::filesystem::path& path) {
+  if (std::filesystem::is_symlink(path))
+    throw std::runtime_error(path.string() + ": exists as a symbolic link; not written through");
+  return path.string();
+}
+
+}  // namespace
+
 void export_correspondence(const std::string& directory, const std::string& stem, const Mesh& query,
                            const ShapeDescriptor& query_shape, const Mesh& target,
                            const ShapeDescriptor& target_shape,
@@ -49,11 +71,12 @@ void export_correspondence(const std::string& directory, const std::string& stem
   }
   // Patches of the dense radius: about the spacing of the dense samples on each shape.
   const double radius = target_shape.dense_radius();
-  const auto base = std::filesystem::path(directory) / stem;
+  const std::string safe = safe_file_stem(stem);
+  const auto folder = std::filesystem::path(directory);
   write_colored_ply(query, color_by_nearest_sample(query, on_query, 2 * kappa * radius),
-                    base.string() + "_query.ply");
+                    checked_output(folder / (safe + "_query.ply")));
   write_colored_ply(target, color_by_nearest_sample(target, on_target, 2 * radius),
-                    base.string() + "_target.ply");
+                    checked_output(folder / (safe + "_target.ply")));
 }
 
 }  // namespace isopart

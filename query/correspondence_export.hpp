@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -20,7 +21,13 @@ std::vector<std::array<unsigned char, 3>> correspondence_palette(int count);
 std::vector<std::array<unsigned char, 3>> color_by_nearest_sample(
     const Mesh& mesh, const std::vector<Eigen::Vector3d>& sample_positions, double reach);
 
-// Writes DIR/STEM_query.ply and DIR/STEM_target.ply for pairs (query sample, target sample).
+// A file name made of `name` alone: letters, digits, '-', '_' and inner '.' kept, every
+// other byte (path separators, control characters, spaces) replaced by '_', no leading
+// dot, at most 100 bytes; never empty. The result is never a path.
+std::string safe_file_stem(std::string_view name);
+
+// Writes DIR/STEM_query.ply and DIR/STEM_target.ply for pairs (query sample, target sample),
+// STEM made safe with safe_file_stem; refuses to write through a symbolic link.
 void export_correspondence(const std::string& directory, const std::string& stem, const Mesh& query,
                            const ShapeDescriptor& query_shape, const Mesh& target,
                            const ShapeDescriptor& target_shape,
