@@ -6,6 +6,8 @@
 #include <atomic>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
@@ -172,7 +174,8 @@ void print_summary(const IndexSummary& summary, const IndexCommandOptions& optio
 
 void run_index(IndexCommandOptions& options) {
   options.params.backend = isopart::parse_geodesic_backend(options.backend);
-  isopart::Store store = isopart::Store::open(options.database);
+  std::optional<isopart::Store> open_store = isopart::Store::open(options.database);
+  isopart::Store& store = *open_store;
 
   const bool terminal = isatty(STDERR_FILENO) == 1;
   Reporter reporter(terminal && !options.json && !options.quiet, !options.json && !options.quiet);
@@ -201,6 +204,14 @@ void run_index(IndexCommandOptions& options) {
     fmt::print("{}\n", summary_json(summary, options).dump(2));
   else
     print_summary(summary, options);
+  if (summary.workers_abandoned) {
+    // Workers still inside a file were left running: close the database and end now,
+    // without waiting for them or running exit-time destructors under them.
+    open_store.reset();
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(130);
+  }
   if (summary.interrupted) throw ExitStatus{130};
   if (summary.failed > 0) throw ExitStatus{1};
 }

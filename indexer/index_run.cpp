@@ -8,7 +8,9 @@
 #include <condition_variable>
 #include <deque>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "content_hash.hpp"
@@ -23,6 +25,8 @@ using Clock = std::chrono::steady_clock;
 // what an interruption can roll back.
 constexpr std::size_t max_batch = 32;
 constexpr auto progress_interval = std::chrono::milliseconds(200);
+// After a stop request, how long files already being described may take to finish.
+constexpr auto stop_grace = std::chrono::milliseconds(500);
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -230,33 +234,44 @@ IndexSummary index_entries(Store& store, std::span<const IndexEntry> entries,
   IndexSummary summary;
   summary.total = static_cast<int>(entries.size());
 
-  FingerprintMap stored;
+  // What the workers read and write lives as long as the last of them: after a stop, a
+  // worker still inside one long file is abandoned rather than waited for.
+  struct SharedWork {
+    std::vector<IndexEntry> entries;
+    FingerprintMap stored;
+    IndexOptions options;
+    ResultQueue queue;
+    std::atomic<std::size_t> next{0};
+  };
+  const auto shared = std::make_shared<SharedWork>();
+  shared->entries.assign(entries.begin(), entries.end());
+  shared->options = options;
   for (ShapeFingerprint& fingerprint : store.fingerprints())
-    stored.emplace(fingerprint.name, std::move(fingerprint));
+    shared->stored.emplace(fingerprint.name, std::move(fingerprint));
 
-  ResultQueue queue;
-  std::atomic<std::size_t> next{0};
+  ResultQueue& queue = shared->queue;
   const int threads = std::clamp(options.threads, 1, std::max(1, summary.total));
   queue.running_workers = threads;
-  auto stopped = [&] { return options.stop && options.stop->load(); };
-  auto work = [&] {
+  auto stopped = [stop = options.stop] { return stop && stop->load(); };
+  auto work = [shared, stopped] {
     while (!stopped()) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= entries.size()) break;
-      WorkResult result = process_entry(entries[i], stored, options);
-      std::lock_guard lock(queue.mutex);
-      queue.results.push_back(std::move(result));
-      queue.ready.notify_one();
+      const std::size_t i = shared->next.fetch_add(1);
+      if (i >= shared->entries.size()) break;
+      WorkResult result = process_entry(shared->entries[i], shared->stored, shared->options);
+      std::lock_guard lock(shared->queue.mutex);
+      shared->queue.results.push_back(std::move(result));
+      shared->queue.ready.notify_one();
     }
-    std::lock_guard lock(queue.mutex);
-    --queue.running_workers;
-    queue.ready.notify_one();
+    std::lock_guard lock(shared->queue.mutex);
+    --shared->queue.running_workers;
+    shared->queue.ready.notify_one();
   };
-  std::vector<std::jthread> workers;
+  std::vector<std::thread> workers;
   for (int t = 0; t < threads; ++t) workers.emplace_back(work);
 
   BatchWriter writer(store, callbacks, summary);
   int done = 0;
+  std::optional<Clock::time_point> stop_seen;
   while (true) {
     std::vector<WorkResult> batch;
     bool finished = false;
@@ -274,8 +289,20 @@ IndexSummary index_entries(Store& store, std::span<const IndexEntry> entries,
     if (!batch.empty()) writer.write(batch);
     done += static_cast<int>(batch.size());
     if (callbacks.on_progress) callbacks.on_progress({done, summary.total, seconds_since(start)});
+    if (stopped() && batch.empty()) {
+      if (!stop_seen) stop_seen = Clock::now();
+      if (Clock::now() - *stop_seen > stop_grace) {
+        summary.workers_abandoned = true;
+        break;
+      }
+    }
   }
-  workers.clear();  // joins
+  for (std::thread& worker : workers) {
+    if (summary.workers_abandoned)
+      worker.detach();
+    else
+      worker.join();
+  }
 
   summary.not_started = summary.total - done;
   summary.interrupted = summary.not_started > 0;

@@ -26,7 +26,8 @@ struct IndexOptions {
   bool force = false;                  // recompute every file, unchanged or not
   bool include_partial_scans = false;  // also the "partial" entries of manifests
   // When set (e.g. by a signal handler) no new file is started; the run then ends with
-  // what was finished written.
+  // what was finished written, within about half a second (files still being described
+  // are abandoned).
   const std::atomic<bool>* stop = nullptr;
 };
 
@@ -70,6 +71,9 @@ struct IndexSummary {
   int failed = 0;
   int not_started = 0;  // left when stopped
   bool interrupted = false;
+  // Stopped while workers were still inside files: they were left running (detached), so
+  // the process should end soon after reporting (the database is consistent).
+  bool workers_abandoned = false;
   double seconds = 0;
   std::int64_t vertices_indexed = 0;
   StageSeconds stage_totals;  // summed over files (so over threads)

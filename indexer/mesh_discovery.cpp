@@ -69,11 +69,21 @@ void add_folder(Scan& scan, const fs::path& folder) {
   for (const fs::directory_entry& item : fs::directory_iterator(folder, error)) {
     const std::string file_name = item.path().filename().string();
     if (file_name.starts_with('.')) continue;
-    // Symbolic links to folders are not followed (no cycles); links to files are.
-    if (item.is_directory() && !item.is_symlink())
+    // Symbolic links to folders are not followed (no cycles); links to files are. A link
+    // that leads nowhere (dangling, or a loop of links) is reported and skipped.
+    std::error_code item_error;
+    const bool link = item.is_symlink(item_error);
+    const bool folder_item = !link && item.is_directory(item_error);
+    const bool regular = item.is_regular_file(item_error);
+    if (folder_item) {
       folders.push_back(item.path());
-    else if (item.is_regular_file() && has_mesh_extension(item.path()))
-      files.push_back(item.path());
+    } else if (has_mesh_extension(item.path())) {
+      if (regular)
+        files.push_back(item.path());
+      else if (link && item_error)
+        scan.discovery.errors.push_back(
+            fmt::format("{}: cannot follow link ({})", item.path().string(), item_error.message()));
+    }
   }
   if (error) {
     scan.discovery.errors.push_back(
