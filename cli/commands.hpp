@@ -10,7 +10,7 @@ struct ExitStatus {
 
 void add_match_command(CLI::App& app);
 void add_index_command(CLI::App& app);   // index (cli/index_command.cpp)
-void add_store_commands(CLI::App& app);  // info, list, remove (cli/store_commands.cpp)
+void add_store_commands(CLI::App& app);  // info, list, check, remove (cli/store_commands.cpp)
 void add_synth_command(CLI::App& app);   // synth (cli/synth_command.cpp)
 void add_query_command(CLI::App& app);   // query (cli/query_command.cpp)
 void add_demo_command(CLI::App& app);    // demo (cli/demo_command.cpp)

@@ -1,5 +1,5 @@
-// `isopart info DB`, `isopart list DB`, `isopart remove DB NAME...`: looking into and
-// pruning a shape database. Tables by default, JSON with --json.
+// `isopart info DB`, `isopart list DB`, `isopart check DB`, `isopart remove DB NAME...`:
+// looking into, checking and pruning a shape database. Tables by default, JSON with --json.
 #include <fmt/core.h>
 
 #include <nlohmann/json.hpp>
@@ -170,6 +170,26 @@ void run_remove(const StoreCommandOptions& options) {
   if (!missing.empty()) throw ExitStatus{1};
 }
 
+void run_check(const StoreCommandOptions& options) {
+  isopart::Store store = open_existing(options.database, true);
+  const std::vector<std::string> problems = store.check();
+  const int shapes = store.shape_count();
+  if (options.json) {
+    fmt::print("{}\n", nlohmann::json{{"database", options.database},
+                                      {"shapes", shapes},
+                                      {"ok", problems.empty()},
+                                      {"problems", problems}}
+                           .dump(2));
+  } else {
+    for (const std::string& problem : problems)
+      fmt::print(stderr, "{}\n", isopart_cli::printable(problem));
+    if (problems.empty())
+      fmt::print("{}: ok ({} shapes, every record valid)\n",
+                 isopart_cli::printable(options.database), shapes);
+  }
+  if (!problems.empty()) throw ExitStatus{1};
+}
+
 }  // namespace
 
 void add_store_commands(CLI::App& app) {
@@ -186,6 +206,12 @@ void add_store_commands(CLI::App& app) {
   list->add_flag("--json", options->json,
                  "print an array of {name, label, vertices, faces, samples, area, source}");
   list->callback([options] { run_list(*options); });
+
+  CLI::App* check = app.add_subcommand(
+      "check", "SQLite's integrity check, then every stored record read and validated");
+  check->add_option("DB", options->database, "database file")->required();
+  check->add_flag("--json", options->json, "print {database, shapes, ok, problems}");
+  check->callback([options] { run_check(*options); });
 
   CLI::App* remove = app.add_subcommand("remove", "Remove shapes by name");
   remove->add_option("DB", options->database, "database file")->required();

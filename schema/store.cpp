@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -40,12 +41,13 @@ std::string full_record_query(std::string_view tail) {
                      shape_columns, tail);
 }
 
-DescriptorParams read_params(const SqliteStatement& row, int first, int* algorithm_version) {
+DescriptorParams read_params(const SqliteStatement& row, int first, int* algorithm_version,
+                             std::string_view owner) {
   DescriptorParams params;
   try {
     params.backend = parse_geodesic_backend(row.column_text(first));
   } catch (const std::invalid_argument& e) {
-    throw StoreError(e.what());
+    throw StoreError(fmt::format("{}: {}", owner, e.what()));
   }
   params.base_vertices = static_cast<int>(row.column_integer(first + 1));
   params.max_samples = static_cast<int>(row.column_integer(first + 2));
@@ -55,7 +57,42 @@ DescriptorParams read_params(const SqliteStatement& row, int first, int* algorit
   return params;
 }
 
-StoredShape read_shape(const SqliteStatement& row) {
+constexpr std::int64_t max_stored_samples = 1 << 20;
+
+bool all_finite(const std::vector<Eigen::Vector3d>& vectors) {
+  return std::all_of(vectors.begin(), vectors.end(), [](const auto& v) { return v.allFinite(); });
+}
+
+// Empty when a decoded record is usable: counts positive, ids in range, every value
+// finite (distances and radii also non-negative), the box ordered.
+std::string record_problem(const ShapeDescriptor& d) {
+  if (d.vertex_count <= 0 || d.face_count <= 0)
+    return fmt::format("{} vertices and {} faces", d.vertex_count, d.face_count);
+  if (!(std::isfinite(d.area) && d.area > 0)) return fmt::format("area {}", d.area);
+  if (!(std::isfinite(d.samples.max_geodesic) && d.samples.max_geodesic >= 0))
+    return fmt::format("largest geodesic {}", d.samples.max_geodesic);
+  for (int k = 0; k < 3; ++k)
+    if (!(std::isfinite(d.bounding_box[k]) && std::isfinite(d.bounding_box[k + 3]) &&
+          d.bounding_box[k] <= d.bounding_box[k + 3]))
+      return "bounding box not finite or not ordered";
+  if (!(std::isfinite(d.params.dense_radius_factor) && d.params.dense_radius_factor > 0))
+    return fmt::format("radius factor {}", d.params.dense_radius_factor);
+  for (const int v : d.samples.vertices)
+    if (v < 0 || v >= d.vertex_count) return fmt::format("sample vertex {} out of range", v);
+  for (const int v : d.sample_file_vertex_ids)
+    if (v < 0) return fmt::format("sample file vertex {} out of range", v);
+  for (const double r : d.samples.insertion_radii)
+    if (!(std::isfinite(r) && r >= 0)) return fmt::format("insertion radius {}", r);
+  if (!all_finite(d.sample_positions)) return "sample position not finite";
+  if (!all_finite(d.sample_normals)) return "sample normal not finite";
+  if (!d.samples.geodesics.allFinite() || (d.samples.geodesics.array() < 0).any())
+    return "geodesic distance not finite or negative";
+  return {};
+}
+
+// Reads a full record (bit-exact: values are not judged here, see record_problem); throws
+// StoreError naming the shape and `database` when it cannot be decoded.
+StoredShape read_shape(const SqliteStatement& row, std::string_view database) {
   StoredShape shape;
   shape.name = row.column_text(0);
   shape.label = row.column_text(1);
@@ -68,9 +105,14 @@ StoredShape read_shape(const SqliteStatement& row) {
   d.area = row.column_double(7);
   d.samples.max_geodesic = row.column_double(8);
   for (int k = 0; k < 6; ++k) d.bounding_box[k] = row.column_double(9 + k);
-  d.params = read_params(row, 15, &d.algorithm_version);
-  const int u = static_cast<int>(row.column_integer(21));
-  const std::string& n = shape.name;
+  const std::string owner = fmt::format("{}: shape '{}'", database, shape.name);
+  d.params = read_params(row, 15, &d.algorithm_version, owner);
+  const std::int64_t stored_u = row.column_integer(21);
+  if (stored_u < 0 || stored_u > d.vertex_count || stored_u > max_stored_samples)
+    throw StoreError(fmt::format("{}: damaged record: {} samples for {} vertices", owner, stored_u,
+                                 d.vertex_count));
+  const int u = static_cast<int>(stored_u);
+  const std::string n = fmt::format("{}: shape '{}'", database, shape.name);
   const auto count = static_cast<std::size_t>(u);
   d.samples.vertices = decode_int32(row.column_blob(22), count, fmt::format("{}.vertex_ids", n));
   d.sample_file_vertex_ids =
@@ -107,6 +149,8 @@ struct Store::Impl {
   std::unique_ptr<SqliteStatement> insert_shape, insert_samples, delete_samples, delete_shape,
       select_by_name, select_all, select_extremities_by_name, select_all_extremities, select_matrix,
       select_summaries, select_fingerprints, update_metadata, count_shapes, insert_run;
+  // Messages for records the ranking scan skipped as damaged.
+  std::vector<std::string> damaged_records;
 
   Impl(const std::string& path, int flags,
        SqliteConnection::OpenMode mode = SqliteConnection::OpenMode::normal)
@@ -258,11 +302,18 @@ struct Store::Impl {
     block.area = row.column_double(5);
     block.max_geodesic = row.column_double(6);
     block.dense_radius_factor = row.column_double(7);
-    const int stored = static_cast<int>(row.column_integer(8));
+    const std::int64_t stored_extremities = row.column_integer(8);
+    const std::string owner = fmt::format("{}: shape '{}'", connection.path(), block.name);
+    if (block.sample_count < 0 || block.sample_count > max_stored_samples ||
+        stored_extremities < 0 || stored_extremities > block.sample_count)
+      throw StoreError(fmt::format("{}: damaged record: {} extremities of {} samples", owner,
+                                   stored_extremities, block.sample_count));
+    const int stored = static_cast<int>(stored_extremities);
     const int wanted = std::clamp(n, 0, block.sample_count);
     if (wanted <= stored) {
       block.geodesics = decode_float32_block(row.column_blob(9), stored, stored, wanted,
-                                             fmt::format("{}.extremity_geodesics", block.name));
+                                             fmt::format("{}.extremity_geodesics", owner));
+      check_block(block, owner);
       return block;
     }
     StatementUse matrix(
@@ -271,8 +322,19 @@ struct Store::Impl {
     if (!matrix->step()) fail(fmt::format("shape '{}' has no samples", block.name));
     block.geodesics =
         decode_float32_block(matrix->column_blob(0), block.sample_count, block.sample_count, wanted,
-                             fmt::format("{}.geodesics", block.name));
+                             fmt::format("{}.geodesics", owner));
+    check_block(block, owner);
     return block;
+  }
+
+  // A block with values that cannot be distances is never ranked.
+  static void check_block(const ExtremityBlock& block, std::string_view owner) {
+    if (!block.geodesics.allFinite() || (block.geodesics.array() < 0).any() ||
+        !(std::isfinite(block.area) && block.area > 0) ||
+        !(std::isfinite(block.max_geodesic) && block.max_geodesic >= 0) ||
+        !(std::isfinite(block.dense_radius_factor) && block.dense_radius_factor > 0))
+      throw StoreError(
+          fmt::format("{}: damaged record: extremity distances, area or radius not finite", owner));
   }
 };
 
@@ -388,12 +450,12 @@ std::optional<StoredShape> Store::get(std::string_view name) {
       impl_->statement(impl_->select_by_name, full_record_query("WHERE s.name = ?")));
   select->bind(name);
   if (!select->step()) return std::nullopt;
-  return read_shape(*select);
+  return read_shape(*select, impl_->connection.path());
 }
 
 void Store::for_each_shape(const std::function<void(const StoredShape&)>& visit) {
   StatementUse select(impl_->statement(impl_->select_all, full_record_query("ORDER BY s.name")));
-  while (select->step()) visit(read_shape(*select));
+  while (select->step()) visit(read_shape(*select, impl_->connection.path()));
 }
 
 std::optional<ExtremityBlock> Store::extremities(std::string_view name, int n) {
@@ -409,7 +471,58 @@ void Store::scan_extremities(int n, const std::function<void(const ExtremityBloc
   StatementUse select(
       impl_->statement(impl_->select_all_extremities,
                        fmt::format("SELECT {} FROM shapes s ORDER BY s.name", extremity_columns)));
-  while (select->step()) visit(impl_->read_extremities(*select, n));
+  while (select->step()) {
+    std::optional<ExtremityBlock> block;
+    try {
+      block = impl_->read_extremities(*select, n);
+    } catch (const StoreError& e) {
+      impl_->damaged_records.push_back(e.what());  // never ranked; `isopart check` lists it
+      continue;
+    }
+    visit(*block);
+  }
+}
+
+const std::vector<std::string>& Store::damaged_records_skipped() const {
+  return impl_->damaged_records;
+}
+
+std::vector<std::string> Store::check() {
+  std::vector<std::string> problems;
+  const std::string integrity = integrity_check();
+  if (integrity != "ok") {
+    std::size_t start = 0;
+    while (start < integrity.size()) {
+      const std::size_t end = std::min(integrity.find('\n', start), integrity.size());
+      problems.push_back(
+          fmt::format("{}: integrity: {}", path(), integrity.substr(start, end - start)));
+      start = end + 1;
+    }
+    return problems;  // records of a damaged file are not read further
+  }
+  const std::int64_t orphans = impl_->connection.query_integer(
+      "SELECT count(*) FROM shapes s WHERE NOT EXISTS "
+      "(SELECT 1 FROM shape_samples p WHERE p.shape_id = s.shape_id)");
+  if (orphans > 0)
+    problems.push_back(fmt::format("{}: {} shapes without samples", path(), orphans));
+  std::vector<std::string> names;
+  {
+    SqliteStatement select(impl_->connection, "SELECT name FROM shapes ORDER BY name");
+    while (select.step()) names.push_back(select.column_text(0));
+  }
+  for (const std::string& name : names) {
+    try {
+      const std::optional<StoredShape> shape = get(name);
+      if (!shape) continue;  // removed meanwhile
+      const std::string problem = record_problem(shape->descriptor);
+      if (!problem.empty())
+        throw StoreError(fmt::format("{}: shape '{}': damaged record: {}", path(), name, problem));
+      extremities(name, stored_extremity_count);
+    } catch (const StoreError& e) {
+      problems.push_back(e.what());
+    }
+  }
+  return problems;
 }
 
 std::vector<ShapeSummary> Store::list() {
@@ -445,7 +558,8 @@ std::vector<ShapeFingerprint> Store::fingerprints() {
     f.label = select->column_text(1);
     f.source_path = select->column_text(2);
     f.content_hash = select->column_text(3);
-    f.params = read_params(*select, 4, &f.algorithm_version);
+    f.params = read_params(*select, 4, &f.algorithm_version,
+                           fmt::format("{}: shape '{}'", path(), f.name));
   }
   return fingerprints;
 }
@@ -490,7 +604,7 @@ std::vector<ParameterSetCount> Store::parameter_sets() {
   std::vector<ParameterSetCount> result;
   while (sets.step()) {
     ParameterSetCount& set = result.emplace_back();
-    set.params = read_params(sets, 0, &set.algorithm_version);
+    set.params = read_params(sets, 0, &set.algorithm_version, path());
     set.shapes = static_cast<int>(sets.column_integer(6));
   }
   return result;

@@ -53,8 +53,11 @@ class Store {
   // The top-left n x n block of the shape's geodesic matrix (n = min(n, U)), read from
   // the extremity column when n <= the stored block, else from the full matrix.
   std::optional<ExtremityBlock> extremities(std::string_view name, int n);
-  // The same for every shape, in name order: the ranking scan.
+  // The same for every shape, in name order: the ranking scan. Damaged records (values
+  // that cannot be distances, sizes that disagree) are skipped, never visited.
   void scan_extremities(int n, const std::function<void(const ExtremityBlock&)>& visit);
+  // One message (database, shape, problem) per record skipped by scans so far.
+  const std::vector<std::string>& damaged_records_skipped() const;
 
   std::vector<ShapeSummary> list();
   std::vector<ShapeFingerprint> fingerprints();
@@ -69,6 +72,9 @@ class Store {
   StoreStats stats();
   // "ok", or SQLite's findings one per line.
   std::string integrity_check();
+  // SQLite's integrity check, then every record read and validated (sizes, finite values,
+  // ids in range); one line per problem naming the database and the shape. Empty = sound.
+  std::vector<std::string> check();
 
  private:
   struct Impl;

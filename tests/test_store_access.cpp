@@ -3,7 +3,9 @@
 // creation by two writers at once gives one database.
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <thread>
 
 #include "shape_descriptor.hpp"
@@ -155,4 +157,75 @@ TEST_CASE("store: two first-time writers on one new database both succeed", "[st
   for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
     if (entry.path().filename().string().find(".new-") != std::string::npos) ++files;
   CHECK(files == 0);
+}
+
+namespace {
+
+void execute_sql(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open(path.c_str(), &db) == SQLITE_OK);
+  CHECK(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr) == SQLITE_OK);
+  sqlite3_close(db);
+}
+
+// Overwrites the shape's extremity block with NaN floats of the same size.
+void poison_extremities(const std::string& path, const std::string& name) {
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open(path.c_str(), &db) == SQLITE_OK);
+  sqlite3_stmt* size = nullptr;
+  sqlite3_prepare_v2(db, "SELECT length(extremity_geodesics) FROM shapes WHERE name = ?", -1, &size,
+                     nullptr);
+  sqlite3_bind_text(size, 1, name.c_str(), -1, SQLITE_TRANSIENT);
+  REQUIRE(sqlite3_step(size) == SQLITE_ROW);
+  const std::vector<float> nans(sqlite3_column_int(size, 0) / 4, std::nanf(""));
+  sqlite3_finalize(size);
+  sqlite3_stmt* update = nullptr;
+  sqlite3_prepare_v2(db, "UPDATE shapes SET extremity_geodesics = ? WHERE name = ?", -1, &update,
+                     nullptr);
+  sqlite3_bind_blob(update, 1, nans.data(), static_cast<int>(nans.size() * 4), SQLITE_TRANSIENT);
+  sqlite3_bind_text(update, 2, name.c_str(), -1, SQLITE_TRANSIENT);
+  CHECK(sqlite3_step(update) == SQLITE_DONE);
+  sqlite3_finalize(update);
+  sqlite3_close(db);
+}
+
+}  // namespace
+
+TEST_CASE("store: check finds damaged records; the scan never ranks a NaN block", "[store]") {
+  TempDir dir;
+  const std::string path = dir / "shapes.db";
+  {
+    Store store = Store::open(path);
+    for (const std::string name : {"good", "nan_block", "banana", "liar"})
+      store.put(small_shape(name));
+    CHECK(store.check().empty());
+  }
+  const auto clean = run_isopart({"check", path});
+  CHECK(clean.exit_code == 0);
+  CHECK_THAT(clean.out, Catch::Contains("ok (4 shapes"));
+
+  poison_extremities(path, "nan_block");
+  execute_sql(path,
+              "UPDATE shapes SET geodesic_backend = 'banana' WHERE name = 'banana';"
+              "UPDATE shapes SET sample_count = 100000000 WHERE name = 'liar';");
+  {
+    Store store = Store::open(path, {.create_if_missing = false, .read_only = true});
+    std::vector<std::string> visited;
+    store.scan_extremities(10, [&](const ExtremityBlock& block) { visited.push_back(block.name); });
+    CHECK(std::find(visited.begin(), visited.end(), "nan_block") == visited.end());
+    CHECK(std::find(visited.begin(), visited.end(), "good") != visited.end());
+    CHECK_FALSE(store.damaged_records_skipped().empty());
+    const std::vector<std::string> problems = store.check();
+    REQUIRE(problems.size() == 3);
+    for (const std::string& problem : problems) {
+      CHECK_THAT(problem, Catch::Contains(path));
+      CHECK(problem.find("SELECT") == std::string::npos);
+    }
+    CHECK_THAT(problems[0], Catch::Contains("'banana'") && Catch::Contains("unknown geodesic"));
+    CHECK_THAT(problems[1], Catch::Contains("'liar'"));
+    CHECK_THAT(problems[2], Catch::Contains("'nan_block'"));
+  }
+  const auto damaged = run_isopart({"check", path});
+  CHECK(damaged.exit_code == 1);
+  CHECK_THAT(damaged.err, Catch::Contains("nan_block") && Catch::Contains("liar"));
 }
