@@ -47,6 +47,15 @@ void run_match(const MatchOptions& options) {
   params.measure = parse_distortion_measure(options.measure);
   params.dense_radius_factor = options.radius_factor;
   params.use_orientation = !options.paper;
+  // Too small a mesh is the file's problem: say which file.
+  if (source_shape.samples.size() < params.source_samples)
+    throw std::invalid_argument(
+        fmt::format("{}: too small, yields {} samples where M = {} are needed", options.source_path,
+                    source_shape.samples.size(), params.source_samples));
+  if (target_shape.samples.size() < params.target_extremities)
+    throw std::invalid_argument(
+        fmt::format("{}: too small, yields {} samples where N = {} are needed", options.target_path,
+                    target_shape.samples.size(), params.target_extremities));
   const MatchResult result = match_shapes(source_shape, target_shape, params);
   timings["combinatorial"] = result.seconds_combinatorial;
   timings["dense"] = result.seconds_dense;

@@ -3,6 +3,7 @@
 #include <CGAL/Heat_method_3/Surface_mesh_geodesic_distances_3.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/exceptions.h>
 
 #include <cmath>
 #include <limits>
@@ -104,16 +105,27 @@ class HeatSolver final : public GeodesicSolver {
       SurfaceMesh, CGAL::Heat_method_3::Intrinsic_Delaunay>;
 
  public:
-  explicit HeatSolver(const Mesh& mesh)
+  // CGAL reports a failed factorisation or solve (a badly conditioned mesh) with its own
+  // assertion exception; it becomes the std::invalid_argument the interface promises.
+  explicit HeatSolver(const Mesh& mesh) try
       : unit_(power_of_two_extent(mesh)),
         surface_(to_surface_mesh(mesh, 1.0 / unit_)),
         method_(surface_),
-        distance_map_(surface_.add_property_map<VertexIndex, double>("v:distance", 0).first) {}
+        distance_map_(surface_.add_property_map<VertexIndex, double>("v:distance", 0).first) {
+  } catch (const CGAL::Failure_exception& e) {
+    throw std::invalid_argument(std::string("heat method: ") + e.message() +
+                                " (badly conditioned mesh)");
+  }
 
   std::vector<double> distances_from(int source) const override {
-    method_.clear_sources();
-    method_.add_source(VertexIndex(source));
-    method_.estimate_geodesic_distances(distance_map_);
+    try {
+      method_.clear_sources();
+      method_.add_source(VertexIndex(source));
+      method_.estimate_geodesic_distances(distance_map_);
+    } catch (const CGAL::Failure_exception& e) {
+      throw std::invalid_argument(std::string("heat method: ") + e.message() +
+                                  " (badly conditioned mesh)");
+    }
     std::vector<double> distance(surface_.number_of_vertices());
     // The heat method can return tiny negative values next to the source.
     for (VertexIndex v : surface_.vertices())

@@ -7,6 +7,7 @@ target_link_libraries(isopart_tests PRIVATE isopart_cli_libs isopart_warnings Ca
   nlohmann_json::nlohmann_json fmt::fmt SQLite::SQLite3)
 target_compile_definitions(isopart_tests PRIVATE
   ISOPART_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  ISOPART_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions"
   ISOPART_BINARY="$<TARGET_FILE:isopart>")
 add_dependencies(isopart_tests isopart)
 catch_discover_tests(isopart_tests)

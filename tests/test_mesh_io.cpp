@@ -319,3 +319,27 @@ TEST_CASE("a vertex far from the rest does not reach the geodesics as a sliver",
   const auto solver = make_geodesic_solver(loaded.mesh, GeodesicBackend::heat);
   for (const double d : solver->distances_from(0)) CHECK(std::isfinite(d));
 }
+
+TEST_CASE("every fuzz finding loads cleanly or is refused with a message", "[mesh_io]") {
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(ISOPART_FUZZ_REGRESSIONS)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".off" && ext != ".obj" && ext != ".ply" && ext != ".stl") continue;
+    ++files;
+    INFO(entry.path().string());
+    try {
+      const LoadedMesh loaded = load_mesh(entry.path().string());
+      for (const GeodesicBackend backend : {GeodesicBackend::dijkstra, GeodesicBackend::heat}) {
+        try {
+          const auto distances = make_geodesic_solver(loaded.mesh, backend)->distances_from(0);
+          CHECK(distances.size() == static_cast<std::size_t>(loaded.mesh.vertex_count()));
+        } catch (const std::invalid_argument& e) {
+          CHECK(std::string(e.what()).find('\n') == std::string::npos);
+        }
+      }
+    } catch (const MeshError& e) {
+      CHECK_THAT(e.what(), Catch::Contains(entry.path().filename().string()));
+    }
+  }
+  CHECK(files >= 2);
+}
