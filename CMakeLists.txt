@@ -19,8 +19,25 @@ find_package(TBB REQUIRED)
 find_package(Threads REQUIRED)
 
 # Warnings as the brief asks: zero with -Wall -Wextra (third-party headers are SYSTEM).
+option(ISOPART_WERROR "Treat warnings in isopart's own code as errors" OFF)
 add_library(isopart_warnings INTERFACE)
 target_compile_options(isopart_warnings INTERFACE -Wall -Wextra)
+if(ISOPART_WERROR)
+  target_compile_options(isopart_warnings INTERFACE -Werror)
+endif()
+
+# AddressSanitizer + UndefinedBehaviorSanitizer for everything built here (scripts/test-sanitize).
+option(ISOPART_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(ISOPART_SANITIZE)
+  # Without the 'bool' check: CGAL 5.5's Eigen_sparse_matrix::swap loads a bool member the
+  # heat method's matrices never set (CGAL's code; suppression files do not reach it).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=bool
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# libFuzzer targets for the mesh readers (fuzz/; needs clang, see scripts/fuzz).
+option(ISOPART_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 # Every library folder adds its target to this one; the CLI and the tests link it.
 add_library(isopart_cli_libs INTERFACE)
@@ -33,6 +50,10 @@ add_subdirectory(query)
 add_subdirectory(synth)
 add_subdirectory(benchmarks)
 add_subdirectory(cli)
+
+if(ISOPART_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 enable_testing()
 add_subdirectory(tests)

@@ -100,7 +100,8 @@ TEST_CASE("the dense error curve is the fraction of correspondences within each 
   CHECK(unflipped.fraction[25] == Approx(0.75));
 }
 
-TEST_CASE("the small default benchmark writes every report section, and reuses its index") {
+TEST_CASE("the small default benchmark writes every report section, and reuses its index",
+          "[slow]") {
   TempDir scratch;
   const std::string out = scratch / "report";
   const ProcessResult run = run_isopart({"bench", "--out", out, "-j", "2", "--json"});
@@ -198,7 +199,7 @@ TEST_CASE("the small default benchmark writes every report section, and reuses i
   CHECK(second["retrieval"]["overall"] == report["retrieval"]["overall"]);
 }
 
-TEST_CASE("bench names what it left out and exits 1, keeping the rest of the report") {
+TEST_CASE("bench names what it left out and exits 1, keeping the rest of the report", "[slow]") {
   TempDir scratch;
   const std::string collection = scratch / "collection";
   const ProcessResult made = run_isopart({"synth", collection, "--classes", "human,cat", "--poses",

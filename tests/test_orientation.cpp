@@ -98,7 +98,7 @@ Collection make_collection(const fs::path& dir) {
 }  // namespace
 
 TEST_CASE("orientation: true maps preserve, mirrored maps reverse, and flips drop",
-          "[orientation]") {
+          "[orientation][slow]") {
   isopart_test::TempDir dir;
   const Collection c = make_collection(dir.path());
 

@@ -26,7 +26,7 @@ Eigen::MatrixXd random_metric(int n, std::mt19937& rng) {
 
 }  // namespace
 
-TEST_CASE("the bounded ranking equals the exhaustive ranking", "[query]") {
+TEST_CASE("the bounded ranking equals the exhaustive ranking", "[query][slow]") {
   std::mt19937 rng(5);
   std::vector<ExtremityBlock> blocks(120);
   for (std::size_t b = 0; b < blocks.size(); ++b) {
@@ -59,7 +59,8 @@ TEST_CASE("the bounded ranking equals the exhaustive ranking", "[query]") {
   for (const auto& hit : rank_shapes(query, blocks, limited)) CHECK(hit.best.distortion <= 0.05);
 }
 
-TEST_CASE("isopart query ranks a synthetic collection like --exhaustive, in full JSON", "[query]") {
+TEST_CASE("isopart query ranks a synthetic collection like --exhaustive, in full JSON",
+          "[query][slow]") {
   TempDir dir;
   synth::SynthOptions options;
   options.classes = {"human", "wolf"};
