@@ -34,8 +34,16 @@ void run_match(const MatchOptions& options) {
   descriptor_params.backend = parse_geodesic_backend(options.backend);
   descriptor_params.dense_radius_factor = options.radius_factor;
   start = std::chrono::steady_clock::now();
-  const ShapeDescriptor source_shape = describe_shape(source.mesh, descriptor_params);
-  const ShapeDescriptor target_shape = describe_shape(target.mesh, descriptor_params);
+  // A mesh the geodesics refuse is the file's problem: say which file.
+  const auto describe = [&](const Mesh& mesh, const std::string& path) {
+    try {
+      return describe_shape(mesh, descriptor_params);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("{}: {}", path, e.what()));
+    }
+  };
+  const ShapeDescriptor source_shape = describe(source.mesh, options.source_path);
+  const ShapeDescriptor target_shape = describe(target.mesh, options.target_path);
   timings["feature_selection"] = seconds_since(start);
 
   MatchParams params;

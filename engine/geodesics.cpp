@@ -49,6 +49,16 @@ std::string to_string(GeodesicBackend backend) {
 
 namespace {
 
+// Distances that cannot be geodesics (round-off on nearly degenerate triangles) would
+// make everything downstream misbehave (the assignment never converges): refused here.
+std::vector<double> checked_distances(std::vector<double> distance) {
+  for (const double d : distance)
+    if (!std::isfinite(d))
+      throw std::invalid_argument(
+          "geodesics: non-finite distance (too coarse a mesh, or nearly degenerate triangles)");
+  return distance;
+}
+
 // Shortest paths along mesh edges (an upper bound of the true geodesic).
 class DijkstraSolver final : public GeodesicSolver {
  public:
@@ -87,7 +97,7 @@ class DijkstraSolver final : public GeodesicSolver {
         }
       }
     }
-    return distance;
+    return checked_distances(std::move(distance));
   }
 
  private:
@@ -130,7 +140,7 @@ class HeatSolver final : public GeodesicSolver {
     // The heat method can return tiny negative values next to the source.
     for (VertexIndex v : surface_.vertices())
       distance[v.idx()] = std::max(0.0, distance_map_[v]) * unit_;
-    return distance;
+    return checked_distances(std::move(distance));
   }
 
  private:

@@ -9,6 +9,7 @@
 #include <bit>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -28,6 +29,10 @@ namespace fs = std::filesystem;
 // Coordinates beyond this are refused: squared lengths and areas of such a mesh would
 // overflow a double.
 constexpr double max_coordinate = 1e100;
+// A bounding box this many times the short edges (the 10th percentile of edge lengths) is
+// absurd: vertices far from the rest (a 1e8 spike on a unit mesh, garbage coordinates),
+// whose distances swamp every other in the matching. A scanned surface reaches about 1e4.
+constexpr double max_extent_in_short_edges = 1e6;
 
 [[noreturn]] void fail(const std::string& path, const std::string& problem) {
   throw MeshError(path + ": " + problem);
@@ -264,6 +269,25 @@ Mesh repaired_mesh(const PolygonSoup& soup, const std::vector<Triangle>& triangl
       });
 }
 
+// Refuses a mesh whose bounding box is absurd for its edges (see max_extent_in_short_edges).
+void check_extent(const Mesh& mesh, const std::string& path) {
+  std::vector<double> lengths;
+  lengths.reserve(3 * mesh.triangles.size());
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k)
+      lengths.push_back((mesh.positions[t[k]] - mesh.positions[t[(k + 1) % 3]]).norm());
+  const auto short_edge = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 10);
+  std::nth_element(lengths.begin(), short_edge, lengths.end());
+  const auto box = bounding_box(mesh);
+  const double extent = (box[1] - box[0]).norm();
+  if (extent > max_extent_in_short_edges * *short_edge) {
+    char ratio[32];
+    std::snprintf(ratio, sizeof ratio, "%.1e", extent / *short_edge);
+    fail(path, std::string("bounding box is ") + ratio +
+                   " times the short edge lengths (vertices far from the rest?)");
+  }
+}
+
 // Flips every face when the normals point inward on the whole: the volume of the cones
 // from the centroid to the faces is then negative (for a closed mesh, exactly its signed
 // volume; for a scanned piece of a body, the same test on the open surface).
@@ -342,6 +366,7 @@ LoadedMesh mesh_from_soup(const PolygonSoup& soup, const std::string& path, Repa
     mesh = repaired_mesh(soup, triangles, first_at_position, path, report);
   }
   if (mesh.face_count() == 0) fail(path, "no faces");
+  check_extent(mesh, path);
   report.reoriented_outward = orient_outward(mesh);
   std::vector<int> distinct = mesh.file_vertex_ids;
   std::sort(distinct.begin(), distinct.end());

@@ -343,3 +343,23 @@ TEST_CASE("every fuzz finding loads cleanly or is refused with a message", "[mes
   }
   CHECK(files >= 2);
 }
+
+TEST_CASE("a vertex far from the rest (an absurd bounding box) is refused", "[mesh_io]") {
+  // The mutation audit's hangs: one coordinate replaced by 1e8 on a unit sphere.
+  Mesh sphere = icosphere(2);
+  sphere.positions[44] = Eigen::Vector3d(-0.56, 1e8, 0.18);
+  const std::string path = (scratch_dir() / "spike.off").string();
+  write_off(sphere, path);
+  CHECK_THAT(error_of(path), Catch::Contains("spike.off") && Catch::Contains("far from the rest"));
+  // A long, finely sampled but ordinary shape passes: a 1000 x 1 strip of unit squares.
+  Mesh strip;
+  for (int i = 0; i <= 1000; ++i)
+    for (int j = 0; j <= 1; ++j) strip.positions.emplace_back(i, j, 0.01 * (i % 2));
+  for (int i = 0; i < 1000; ++i) {
+    strip.triangles.push_back({2 * i, 2 * i + 2, 2 * i + 3});
+    strip.triangles.push_back({2 * i, 2 * i + 3, 2 * i + 1});
+  }
+  const std::string strip_path = (scratch_dir() / "strip.off").string();
+  write_off(strip, strip_path);
+  CHECK(load_mesh(strip_path).mesh.vertex_count() == 2002);
+}
