@@ -34,11 +34,28 @@ void run_match(const MatchOptions& options) {
   descriptor_params.backend = parse_geodesic_backend(options.backend);
   descriptor_params.dense_radius_factor = options.radius_factor;
   start = std::chrono::steady_clock::now();
-  const ShapeDescriptor source_shape = describe_shape(source.mesh, descriptor_params);
-  const ShapeDescriptor target_shape = describe_shape(target.mesh, descriptor_params);
+  // A mesh the geodesics refuse is the file's problem: say which file.
+  const auto describe = [&](const Mesh& mesh, const std::string& path) {
+    try {
+      return describe_shape(mesh, descriptor_params);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("{}: {}", path, e.what()));
+    }
+  };
+  const ShapeDescriptor source_shape = describe(source.mesh, options.source_path);
+  const ShapeDescriptor target_shape = describe(target.mesh, options.target_path);
   timings["feature_selection"] = seconds_since(start);
 
   const MatchParams params = isopart_cli::match_params(options.match, target_shape.samples.size());
+  // Too small a mesh is the file's problem: say which file.
+  if (source_shape.samples.size() < params.source_samples)
+    throw std::invalid_argument(
+        fmt::format("{}: too small, yields {} samples where M = {} are needed", options.source_path,
+                    source_shape.samples.size(), params.source_samples));
+  if (target_shape.samples.size() < params.target_extremities)
+    throw std::invalid_argument(
+        fmt::format("{}: too small, yields {} samples where N = {} are needed", options.target_path,
+                    target_shape.samples.size(), params.target_extremities));
   const MatchResult result = match_shapes(source_shape, target_shape, params);
   timings["combinatorial"] = result.seconds_combinatorial;
   timings["dense"] = result.seconds_dense;

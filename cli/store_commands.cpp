@@ -1,5 +1,5 @@
-// `isopart info DB`, `isopart list DB`, `isopart remove DB NAME...`: looking into and
-// pruning a shape database. Tables by default, JSON with --json.
+// `isopart info DB`, `isopart list DB`, `isopart check DB`, `isopart remove DB NAME...`:
+// looking into, checking and pruning a shape database. Tables by default, JSON with --json.
 #include <fmt/core.h>
 
 #include <nlohmann/json.hpp>
@@ -17,9 +17,10 @@ struct StoreCommandOptions {
   bool json = false;
 };
 
-isopart::Store open_existing(const std::string& path) {
+isopart::Store open_existing(const std::string& path, bool read_only) {
   isopart::StoreOptions options;
   options.create_if_missing = false;
+  options.read_only = read_only;
   return isopart::Store::open(path, options);
 }
 
@@ -124,7 +125,7 @@ void print_stats(const isopart::StoreStats& stats) {
 }
 
 void run_info(const StoreCommandOptions& options) {
-  isopart::Store store = open_existing(options.database);
+  isopart::Store store = open_existing(options.database, true);
   const isopart::StoreStats stats = store.stats();
   if (options.json)
     fmt::print("{}\n", stats_json(stats).dump(2));
@@ -133,7 +134,7 @@ void run_info(const StoreCommandOptions& options) {
 }
 
 void run_list(const StoreCommandOptions& options) {
-  isopart::Store store = open_existing(options.database);
+  isopart::Store store = open_existing(options.database, true);
   std::vector<isopart::ShapeSummary> shapes = store.list();
   if (!options.label.empty())
     std::erase_if(shapes, [&](const auto& shape) { return shape.label != options.label; });
@@ -159,7 +160,7 @@ void run_list(const StoreCommandOptions& options) {
 }
 
 void run_remove(const StoreCommandOptions& options) {
-  isopart::Store store = open_existing(options.database);
+  isopart::Store store = open_existing(options.database, false);
   const std::vector<std::string> missing = store.remove(options.names);
   const std::size_t removed = options.names.size() - missing.size();
   if (options.json) {
@@ -170,6 +171,26 @@ void run_remove(const StoreCommandOptions& options) {
       fmt::print(stderr, "{}: no shape named '{}'\n", options.database, name);
   }
   if (!missing.empty()) throw ExitStatus{1};
+}
+
+void run_check(const StoreCommandOptions& options) {
+  isopart::Store store = open_existing(options.database, true);
+  const std::vector<std::string> problems = store.check();
+  const int shapes = store.shape_count();
+  if (options.json) {
+    fmt::print("{}\n", nlohmann::json{{"database", options.database},
+                                      {"shapes", shapes},
+                                      {"ok", problems.empty()},
+                                      {"problems", problems}}
+                           .dump(2));
+  } else {
+    for (const std::string& problem : problems)
+      fmt::print(stderr, "{}\n", isopart_cli::printable(problem));
+    if (problems.empty())
+      fmt::print("{}: ok ({} shapes, every record valid)\n",
+                 isopart_cli::printable(options.database), shapes);
+  }
+  if (!problems.empty()) throw ExitStatus{1};
 }
 
 }  // namespace
@@ -188,6 +209,12 @@ void add_store_commands(CLI::App& app) {
   list->add_flag("--json", options->json,
                  "print an array of {name, label, vertices, faces, samples, area, source}");
   list->callback([options] { run_list(*options); });
+
+  CLI::App* check = app.add_subcommand(
+      "check", "SQLite's integrity check, then every stored record read and validated");
+  check->add_option("DB", options->database, "database file")->required();
+  check->add_flag("--json", options->json, "print {database, shapes, ok, problems}");
+  check->callback([options] { run_check(*options); });
 
   CLI::App* remove = app.add_subcommand("remove", "Remove shapes by name");
   remove->add_option("DB", options->database, "database file")->required();

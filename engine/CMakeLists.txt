@@ -2,6 +2,7 @@ add_library(isopart_engine STATIC
   mesh.cpp
   mesh_io.cpp
   bisected_cholesky.cpp
+  polygon_soup.cpp
   geodesics.cpp
   farthest_point_sampling.cpp
   shape_descriptor.cpp

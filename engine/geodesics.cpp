@@ -9,6 +9,7 @@
 #include <CGAL/Heat_method_3/internal/Intrinsic_Delaunay_triangulation_3.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/exceptions.h>
 #include <Eigen/SparseCore>
 #include <algorithm>
 #include <cmath>
@@ -16,6 +17,31 @@
 #include <optional>
 #include <queue>
 #include <stdexcept>
+
+namespace isopart {
+namespace {
+
+using HeatKernel = CGAL::Simple_cartesian<double>;
+using HeatSurfaceMesh = CGAL::Surface_mesh<HeatKernel::Point_3>;
+
+// Edge checks left to CGAL's intrinsic Delaunay flipping on this thread. Flipping ends in
+// exact arithmetic, but round-off on nearly degenerate input can make it cycle forever;
+// the budget turns that into an error.
+thread_local long long delaunay_checks_left = 0;
+
+}  // namespace
+}  // namespace isopart
+
+// Each flip step of CGAL's intrinsic Delaunay loop asks this test once: counting it bounds
+// the loop without changing its result (the test itself is CGAL's: cotangent weight >= 0).
+template <>
+bool CGAL::Heat_method_3::Intrinsic_Delaunay_triangulation_3<
+    isopart::HeatSurfaceMesh, isopart::HeatKernel>::is_edge_locally_delaunay(edge_descriptor ed) {
+  if (--isopart::delaunay_checks_left < 0)
+    throw std::invalid_argument(
+        "heat method: intrinsic Delaunay flips do not settle (nearly degenerate triangles)");
+  return get_cotan_weight(ed) >= 0;
+}
 
 namespace isopart {
 
@@ -60,6 +86,16 @@ EdgeGraph edge_graph(const Mesh& mesh) {
 
 namespace {
 
+// Distances that cannot be geodesics (round-off on nearly degenerate triangles) would
+// make everything downstream misbehave (the assignment never converges): refused here.
+std::vector<double> checked_distances(std::vector<double> distance) {
+  for (const double d : distance)
+    if (!std::isfinite(d))
+      throw std::invalid_argument(
+          "geodesics: non-finite distance (too coarse a mesh, or nearly degenerate triangles)");
+  return distance;
+}
+
 // Shortest paths along mesh edges (an upper bound of the true geodesic), on the edge graph
 // in compressed rows.
 class DijkstraSolver final : public GeodesicSolver {
@@ -94,7 +130,7 @@ class DijkstraSolver final : public GeodesicSolver {
         }
       }
     }
-    return distance;
+    return checked_distances(std::move(distance));
   }
 
  private:
@@ -109,8 +145,8 @@ class DijkstraSolver final : public GeodesicSolver {
 // two back-substitutions, a pass over the faces and one over the vertices. Every per-face
 // constant of the gradient and divergence is precomputed at build time.
 class HeatSolver final : public GeodesicSolver {
-  using Kernel = CGAL::Simple_cartesian<double>;
-  using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
+  using Kernel = HeatKernel;
+  using SurfaceMesh = HeatSurfaceMesh;
   using VertexIndex = SurfaceMesh::Vertex_index;
   using Idt = CGAL::Heat_method_3::Intrinsic_Delaunay_triangulation_3<SurfaceMesh, Kernel>;
   using SparseMatrix = Eigen::SparseMatrix<double>;
@@ -124,10 +160,19 @@ class HeatSolver final : public GeodesicSolver {
   };
 
  public:
-  explicit HeatSolver(const Mesh& mesh) : vertex_count_(mesh.vertex_count()) {
-    const SurfaceMesh surface = to_surface_mesh(mesh);
-    const Idt idt(surface);
-    build_faces(idt, surface);
+  // The mesh is brought to unit size by a power of two (exact: distances scale back
+  // exactly). CGAL reports a failed construction (a badly conditioned mesh) with its own
+  // assertion exception; it becomes the std::invalid_argument the interface promises.
+  explicit HeatSolver(const Mesh& mesh)
+      : vertex_count_(mesh.vertex_count()), unit_(power_of_two_extent(mesh)) {
+    const SurfaceMesh surface = to_surface_mesh(mesh, 1.0 / unit_);
+    try {
+      const Idt idt(surface);
+      build_faces(idt, surface);
+    } catch (const CGAL::Failure_exception& e) {
+      throw std::invalid_argument(std::string("heat method: ") + e.message() +
+                                  " (badly conditioned mesh)");
+    }
     const int n = vertex_count_;
 
     std::vector<Eigen::Triplet<double>> cotan, mass;
@@ -197,7 +242,8 @@ class HeatSolver final : public GeodesicSolver {
     for (int c = 0; c < k; ++c) {
       const double at_source = phi(sources[c], c);
       for (int v = 0; v < vertex_count_; ++v)
-        fields[c][v] = phi(v, c) == at_source ? 0.0 : std::abs(phi(v, c) - at_source);
+        fields[c][v] = phi(v, c) == at_source ? 0.0 : std::abs(phi(v, c) - at_source) * unit_;
+      fields[c] = checked_distances(std::move(fields[c]));
     }
     return fields;
   }
@@ -252,15 +298,26 @@ class HeatSolver final : public GeodesicSolver {
     return sine != 0 ? a.dot(b) / sine : 0.0;
   }
 
-  static SurfaceMesh to_surface_mesh(const Mesh& mesh) {
+  // The power of two nearest above the largest bounding-box side.
+  static double power_of_two_extent(const Mesh& mesh) {
+    const auto box = bounding_box(mesh);
+    const double extent = (box[1] - box[0]).maxCoeff();
+    if (!(extent > 0)) return 1.0;
+    return std::ldexp(1.0, std::ilogb(extent) + 1);
+  }
+
+  static SurfaceMesh to_surface_mesh(const Mesh& mesh, double scale) {
     SurfaceMesh surface;
     surface.reserve(mesh.vertex_count(), 3 * mesh.face_count() / 2 + mesh.vertex_count(),
                     mesh.face_count());
-    for (const auto& p : mesh.positions) surface.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z()));
+    for (const auto& p : mesh.positions)
+      surface.add_vertex(Kernel::Point_3(p.x() * scale, p.y() * scale, p.z() * scale));
     for (const auto& t : mesh.triangles)
       if (surface.add_face(VertexIndex(t[0]), VertexIndex(t[1]), VertexIndex(t[2])) ==
           SurfaceMesh::null_face())
         throw std::invalid_argument("heat method: mesh is not an oriented 2-manifold");
+    // A generous bound on the Delaunay flipping that the method's constructor runs next.
+    delaunay_checks_left = 64 * static_cast<long long>(surface.number_of_edges()) + 1'000'000;
     return surface;
   }
 
@@ -339,6 +396,7 @@ class HeatSolver final : public GeodesicSolver {
   }
 
   int vertex_count_;
+  double unit_;  // positions were divided by it; distances are multiplied back
   std::vector<Face> faces_;
   std::vector<int> corner_start_, corner_face_;
   std::vector<Eigen::Vector2d> corner_weight_;
@@ -353,6 +411,8 @@ class HeatSolver final : public GeodesicSolver {
 std::unique_ptr<GeodesicSolver> make_geodesic_solver(const Mesh& mesh, GeodesicBackend backend) {
   if (mesh.vertex_count() == 0 || mesh.face_count() == 0)
     throw std::invalid_argument("geodesics: empty mesh");
+  for (const auto& p : mesh.positions)
+    if (!p.allFinite()) throw std::invalid_argument("geodesics: non-finite vertex position");
   if (backend == GeodesicBackend::dijkstra) return std::make_unique<DijkstraSolver>(mesh);
   return std::make_unique<HeatSolver>(mesh);
 }

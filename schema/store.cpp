@@ -5,7 +5,13 @@
 #include <fmt/format.h>
 #include <sqlite3.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -17,7 +23,6 @@ namespace isopart {
 namespace {
 
 constexpr std::int64_t isopart_application_id = 0x49534F50;  // 'ISOP'
-constexpr int busy_timeout_milliseconds = 10000;
 // From this version on, geodesic matrices keep one triangle (blob_codec.hpp) and a
 // file_vertex_ids equal to vertex_ids is stored empty.
 constexpr int triangle_layout_version = 3;
@@ -40,12 +45,13 @@ std::string full_record_query(std::string_view tail) {
                      shape_columns, tail);
 }
 
-DescriptorParams read_params(const SqliteStatement& row, int first, int* algorithm_version) {
+DescriptorParams read_params(const SqliteStatement& row, int first, int* algorithm_version,
+                             std::string_view owner) {
   DescriptorParams params;
   try {
     params.backend = parse_geodesic_backend(row.column_text(first));
   } catch (const std::invalid_argument& e) {
-    throw StoreError(e.what());
+    throw StoreError(fmt::format("{}: {}", owner, e.what()));
   }
   params.base_vertices = static_cast<int>(row.column_integer(first + 1));
   params.max_samples = static_cast<int>(row.column_integer(first + 2));
@@ -64,7 +70,42 @@ Eigen::MatrixXd decode_geodesics(std::span<const std::byte> bytes, int stored, i
   return decode_float32_block(bytes, stored, stored, block, what);
 }
 
-StoredShape read_shape(const SqliteStatement& row, int schema_version) {
+constexpr std::int64_t max_stored_samples = 1 << 20;
+
+bool all_finite(const std::vector<Eigen::Vector3d>& vectors) {
+  return std::all_of(vectors.begin(), vectors.end(), [](const auto& v) { return v.allFinite(); });
+}
+
+// Empty when a decoded record is usable: counts positive, ids in range, every value
+// finite (distances and radii also non-negative), the box ordered.
+std::string record_problem(const ShapeDescriptor& d) {
+  if (d.vertex_count <= 0 || d.face_count <= 0)
+    return fmt::format("{} vertices and {} faces", d.vertex_count, d.face_count);
+  if (!(std::isfinite(d.area) && d.area > 0)) return fmt::format("area {}", d.area);
+  if (!(std::isfinite(d.samples.max_geodesic) && d.samples.max_geodesic >= 0))
+    return fmt::format("largest geodesic {}", d.samples.max_geodesic);
+  for (int k = 0; k < 3; ++k)
+    if (!(std::isfinite(d.bounding_box[k]) && std::isfinite(d.bounding_box[k + 3]) &&
+          d.bounding_box[k] <= d.bounding_box[k + 3]))
+      return "bounding box not finite or not ordered";
+  if (!(std::isfinite(d.params.dense_radius_factor) && d.params.dense_radius_factor > 0))
+    return fmt::format("radius factor {}", d.params.dense_radius_factor);
+  for (const int v : d.samples.vertices)
+    if (v < 0 || v >= d.vertex_count) return fmt::format("sample vertex {} out of range", v);
+  for (const int v : d.sample_file_vertex_ids)
+    if (v < 0) return fmt::format("sample file vertex {} out of range", v);
+  for (const double r : d.samples.insertion_radii)
+    if (!(std::isfinite(r) && r >= 0)) return fmt::format("insertion radius {}", r);
+  if (!all_finite(d.sample_positions)) return "sample position not finite";
+  if (!all_finite(d.sample_normals)) return "sample normal not finite";
+  if (!d.samples.geodesics.allFinite() || (d.samples.geodesics.array() < 0).any())
+    return "geodesic distance not finite or negative";
+  return {};
+}
+
+// Reads a full record (bit-exact: values are not judged here, see record_problem); throws
+// StoreError naming the shape and `database` when it cannot be decoded.
+StoredShape read_shape(const SqliteStatement& row, int schema_version, std::string_view database) {
   StoredShape shape;
   shape.name = row.column_text(0);
   shape.label = row.column_text(1);
@@ -77,9 +118,14 @@ StoredShape read_shape(const SqliteStatement& row, int schema_version) {
   d.area = row.column_double(7);
   d.samples.max_geodesic = row.column_double(8);
   for (int k = 0; k < 6; ++k) d.bounding_box[k] = row.column_double(9 + k);
-  d.params = read_params(row, 15, &d.algorithm_version);
-  const int u = static_cast<int>(row.column_integer(21));
-  const std::string& n = shape.name;
+  const std::string owner = fmt::format("{}: shape '{}'", database, shape.name);
+  d.params = read_params(row, 15, &d.algorithm_version, owner);
+  const std::int64_t stored_u = row.column_integer(21);
+  if (stored_u < 0 || stored_u > d.vertex_count || stored_u > max_stored_samples)
+    throw StoreError(fmt::format("{}: damaged record: {} samples for {} vertices", owner, stored_u,
+                                 d.vertex_count));
+  const int u = static_cast<int>(stored_u);
+  const std::string n = fmt::format("{}: shape '{}'", database, shape.name);
   const auto count = static_cast<std::size_t>(u);
   d.samples.vertices = decode_int32(row.column_blob(22), count, fmt::format("{}.vertex_ids", n));
   const auto file_vertex_ids = row.column_blob(23);
@@ -119,8 +165,12 @@ struct Store::Impl {
   std::unique_ptr<SqliteStatement> insert_shape, insert_samples, delete_samples, delete_shape,
       select_by_name, select_all, select_extremities_by_name, select_all_extremities, select_matrix,
       select_summaries, select_fingerprints, update_metadata, count_shapes, insert_run;
+  // Messages for records the ranking scan skipped as damaged.
+  std::vector<std::string> damaged_records;
 
-  Impl(const std::string& path, int flags) : connection(path, flags) {}
+  Impl(const std::string& path, int flags,
+       SqliteConnection::OpenMode mode = SqliteConnection::OpenMode::normal)
+      : connection(path, flags, mode) {}
 
   SqliteStatement& statement(std::unique_ptr<SqliteStatement>& slot, std::string_view sql) {
     if (!slot) slot = std::make_unique<SqliteStatement>(connection, sql);
@@ -131,21 +181,24 @@ struct Store::Impl {
     throw StoreError(fmt::format("{}: {}", connection.path(), problem));
   }
 
+  // Refuses anything that is not an isopart database, reading only: a foreign SQLite file,
+  // a non-SQLite file or an empty file is never written.
   void check_identity() {
-    std::int64_t version = 0;
+    std::int64_t version = 0, application_id = 0;
     try {
       version = connection.query_integer("PRAGMA user_version");
+      application_id = connection.query_integer("PRAGMA application_id");
     } catch (const StoreError&) {
       if (sqlite3_errcode(connection.handle()) == SQLITE_NOTADB)
         fail("not an isopart database (not an SQLite file)");
       throw;
     }
-    const std::int64_t application_id = connection.query_integer("PRAGMA application_id");
-    const std::int64_t objects = connection.query_integer("SELECT count(*) FROM sqlite_schema");
-    if (version == 0 && objects > 0)
-      fail("not an isopart database (it has tables but no isopart schema version)");
-    if (version > 0 && application_id != isopart_application_id)
-      fail(fmt::format("not an isopart database (application id {:#x})", application_id));
+    if (application_id != isopart_application_id) {
+      if (connection.query_integer("SELECT count(*) FROM sqlite_schema") == 0 && version == 0)
+        fail("not an isopart database (an empty SQLite database); isopart creates its own");
+      fail(fmt::format("not an isopart database (an SQLite database with application id {:#x})",
+                       application_id));
+    }
     if (version > latest_schema_version())
       fail(fmt::format(
           "schema version {} is newer than this isopart supports (version {}); use a newer "
@@ -155,7 +208,6 @@ struct Store::Impl {
   }
 
   void configure() {
-    sqlite3_busy_timeout(connection.handle(), busy_timeout_milliseconds);
     connection.query_text("PRAGMA journal_mode = WAL");
     connection.execute("PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON;");
   }
@@ -278,11 +330,18 @@ struct Store::Impl {
     block.area = row.column_double(5);
     block.max_geodesic = row.column_double(6);
     block.dense_radius_factor = row.column_double(7);
-    const int stored = static_cast<int>(row.column_integer(8));
+    const std::int64_t stored_extremities = row.column_integer(8);
+    const std::string owner = fmt::format("{}: shape '{}'", connection.path(), block.name);
+    if (block.sample_count < 0 || block.sample_count > max_stored_samples ||
+        stored_extremities < 0 || stored_extremities > block.sample_count)
+      throw StoreError(fmt::format("{}: damaged record: {} extremities of {} samples", owner,
+                                   stored_extremities, block.sample_count));
+    const int stored = static_cast<int>(stored_extremities);
     const int wanted = std::clamp(n, 0, block.sample_count);
     if (wanted <= stored) {
       block.geodesics = decode_geodesics(row.column_blob(9), stored, wanted, schema_version,
-                                         fmt::format("{}.extremity_geodesics", block.name));
+                                         fmt::format("{}.extremity_geodesics", owner));
+      check_block(block, owner);
       return block;
     }
     StatementUse matrix(
@@ -290,8 +349,19 @@ struct Store::Impl {
     matrix->bind(shape_id);
     if (!matrix->step()) fail(fmt::format("shape '{}' has no samples", block.name));
     block.geodesics = decode_geodesics(matrix->column_blob(0), block.sample_count, wanted,
-                                       schema_version, fmt::format("{}.geodesics", block.name));
+                                       schema_version, fmt::format("{}.geodesics", owner));
+    check_block(block, owner);
     return block;
+  }
+
+  // A block with values that cannot be distances is never ranked.
+  static void check_block(const ExtremityBlock& block, std::string_view owner) {
+    if (!block.geodesics.allFinite() || (block.geodesics.array() < 0).any() ||
+        !(std::isfinite(block.area) && block.area > 0) ||
+        !(std::isfinite(block.max_geodesic) && block.max_geodesic >= 0) ||
+        !(std::isfinite(block.dense_radius_factor) && block.dense_radius_factor > 0))
+      throw StoreError(
+          fmt::format("{}: damaged record: extremity distances, area or radius not finite", owner));
   }
 };
 
@@ -300,15 +370,80 @@ Store::Store(Store&&) noexcept = default;
 Store& Store::operator=(Store&&) noexcept = default;
 Store::~Store() = default;
 
+namespace {
+
+[[noreturn]] void fail_open(const std::string& path, std::string_view problem) {
+  throw StoreError(fmt::format("{}: {}", path, problem));
+}
+
+}  // namespace
+
+// Creates a new database at `path` without ever writing a file that is there: the schema
+// is built in a private file next to it, which is then linked into place (link() fails
+// when `path` exists, so of two first-time writers one links and the other opens the
+// winner's database).
+void Store::create_database(const std::string& path, int target_version) {
+  static std::atomic<int> serial = 0;
+  const std::string temporary = fmt::format("{}.new-{}-{}", path, ::getpid(), serial++);
+  try {
+    Impl impl(temporary, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX);
+    impl.configure();
+    impl.migrate(target_version);
+  } catch (...) {
+    std::filesystem::remove(temporary);
+    throw;
+  }  // closed: the WAL is checkpointed into the file and removed
+  const int linked = ::link(temporary.c_str(), path.c_str());
+  const int link_error = errno;
+  std::filesystem::remove(temporary);
+  if (linked != 0 && link_error != EEXIST)
+    fail_open(path, fmt::format("cannot create database: {}", std::strerror(link_error)));
+}
+
 Store Store::open(const std::string& path, const StoreOptions& options) {
-  if (!options.create_if_missing && !std::filesystem::exists(path))
-    throw StoreError(fmt::format("{}: no such database", path));
-  const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX |
-                    (options.create_if_missing ? SQLITE_OPEN_CREATE : 0);
-  auto impl = std::make_unique<Impl>(path, flags);
+  const int target = options.schema_version > 0 ? options.schema_version : latest_schema_version();
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (!std::filesystem::exists(status)) {
+    if (!options.create_if_missing || options.read_only) fail_open(path, "no such database");
+    create_database(path, target);
+  } else if (std::filesystem::is_directory(status)) {
+    fail_open(path, "is a folder, not a database");
+  } else if (std::filesystem::is_regular_file(status) &&
+             std::filesystem::file_size(path, error) == 0) {
+    fail_open(path, "is an empty file, not an isopart database");
+  }
+
+  if (options.read_only) {
+    // In a folder SQLite cannot write, a WAL database cannot make its -shm file: then the
+    // file is read as it is (immutable).
+    auto impl = std::make_unique<Impl>(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
+    try {
+      impl->check_identity();
+    } catch (const StoreError&) {
+      const int code = sqlite3_errcode(impl->connection.handle()) & 0xff;
+      if (code != SQLITE_CANTOPEN && code != SQLITE_READONLY) throw;
+      impl = std::make_unique<Impl>(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX,
+                                    SqliteConnection::OpenMode::immutable);
+      impl->check_identity();
+    }
+    if (impl->schema_version < target)
+      impl->fail(fmt::format(
+          "schema version {} is older than this isopart's ({}); run 'isopart index' on it once "
+          "to migrate",
+          impl->schema_version, target));
+    impl->connection.execute("PRAGMA query_only = ON");
+    return Store(std::move(impl));
+  }
+  // The identity is checked on a read-only connection before anything can write.
+  {
+    Impl probe(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
+    probe.check_identity();
+  }
+  auto impl = std::make_unique<Impl>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX);
   impl->check_identity();
   impl->configure();
-  impl->migrate(options.schema_version > 0 ? options.schema_version : latest_schema_version());
+  impl->migrate(target);
   return Store(std::move(impl));
 }
 
@@ -342,12 +477,13 @@ std::optional<StoredShape> Store::get(std::string_view name) {
       impl_->statement(impl_->select_by_name, full_record_query("WHERE s.name = ?")));
   select->bind(name);
   if (!select->step()) return std::nullopt;
-  return read_shape(*select, impl_->schema_version);
+  return read_shape(*select, impl_->schema_version, impl_->connection.path());
 }
 
 void Store::for_each_shape(const std::function<void(const StoredShape&)>& visit) {
   StatementUse select(impl_->statement(impl_->select_all, full_record_query("ORDER BY s.name")));
-  while (select->step()) visit(read_shape(*select, impl_->schema_version));
+  while (select->step())
+    visit(read_shape(*select, impl_->schema_version, impl_->connection.path()));
 }
 
 std::optional<ExtremityBlock> Store::extremities(std::string_view name, int n) {
@@ -363,7 +499,58 @@ void Store::scan_extremities(int n, const std::function<void(const ExtremityBloc
   StatementUse select(
       impl_->statement(impl_->select_all_extremities,
                        fmt::format("SELECT {} FROM shapes s ORDER BY s.name", extremity_columns)));
-  while (select->step()) visit(impl_->read_extremities(*select, n));
+  while (select->step()) {
+    std::optional<ExtremityBlock> block;
+    try {
+      block = impl_->read_extremities(*select, n);
+    } catch (const StoreError& e) {
+      impl_->damaged_records.push_back(e.what());  // never ranked; `isopart check` lists it
+      continue;
+    }
+    visit(*block);
+  }
+}
+
+const std::vector<std::string>& Store::damaged_records_skipped() const {
+  return impl_->damaged_records;
+}
+
+std::vector<std::string> Store::check() {
+  std::vector<std::string> problems;
+  const std::string integrity = integrity_check();
+  if (integrity != "ok") {
+    std::size_t start = 0;
+    while (start < integrity.size()) {
+      const std::size_t end = std::min(integrity.find('\n', start), integrity.size());
+      problems.push_back(
+          fmt::format("{}: integrity: {}", path(), integrity.substr(start, end - start)));
+      start = end + 1;
+    }
+    return problems;  // records of a damaged file are not read further
+  }
+  const std::int64_t orphans = impl_->connection.query_integer(
+      "SELECT count(*) FROM shapes s WHERE NOT EXISTS "
+      "(SELECT 1 FROM shape_samples p WHERE p.shape_id = s.shape_id)");
+  if (orphans > 0)
+    problems.push_back(fmt::format("{}: {} shapes without samples", path(), orphans));
+  std::vector<std::string> names;
+  {
+    SqliteStatement select(impl_->connection, "SELECT name FROM shapes ORDER BY name");
+    while (select.step()) names.push_back(select.column_text(0));
+  }
+  for (const std::string& name : names) {
+    try {
+      const std::optional<StoredShape> shape = get(name);
+      if (!shape) continue;  // removed meanwhile
+      const std::string problem = record_problem(shape->descriptor);
+      if (!problem.empty())
+        throw StoreError(fmt::format("{}: shape '{}': damaged record: {}", path(), name, problem));
+      extremities(name, stored_extremity_count);
+    } catch (const StoreError& e) {
+      problems.push_back(e.what());
+    }
+  }
+  return problems;
 }
 
 std::vector<ShapeSummary> Store::list() {
@@ -399,7 +586,8 @@ std::vector<ShapeFingerprint> Store::fingerprints() {
     f.label = select->column_text(1);
     f.source_path = select->column_text(2);
     f.content_hash = select->column_text(3);
-    f.params = read_params(*select, 4, &f.algorithm_version);
+    f.params = read_params(*select, 4, &f.algorithm_version,
+                           fmt::format("{}: shape '{}'", path(), f.name));
   }
   return fingerprints;
 }
@@ -444,7 +632,7 @@ std::vector<ParameterSetCount> Store::parameter_sets() {
   std::vector<ParameterSetCount> result;
   while (sets.step()) {
     ParameterSetCount& set = result.emplace_back();
-    set.params = read_params(sets, 0, &set.algorithm_version);
+    set.params = read_params(sets, 0, &set.algorithm_version, path());
     set.shapes = static_cast<int>(sets.column_integer(6));
   }
   return result;

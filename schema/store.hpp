@@ -17,7 +17,12 @@
 namespace isopart {
 
 struct StoreOptions {
+  // Only isopart's own databases are ever opened; a new one is created only where no file
+  // exists (never over an empty or foreign file).
   bool create_if_missing = true;
+  // Never writes, nor creates, nor migrates (info, list, query); works on a read-only file
+  // in a read-only folder.
+  bool read_only = false;
   // Migrate up to this version (tests build older databases with it); 0 = latest.
   int schema_version = 0;
 };
@@ -48,8 +53,11 @@ class Store {
   // The top-left n x n block of the shape's geodesic matrix (n = min(n, U)), read from
   // the extremity column when n <= the stored block, else from the full matrix.
   std::optional<ExtremityBlock> extremities(std::string_view name, int n);
-  // The same for every shape, in name order: the ranking scan.
+  // The same for every shape, in name order: the ranking scan. Damaged records (values
+  // that cannot be distances, sizes that disagree) are skipped, never visited.
   void scan_extremities(int n, const std::function<void(const ExtremityBlock&)>& visit);
+  // One message (database, shape, problem) per record skipped by scans so far.
+  const std::vector<std::string>& damaged_records_skipped() const;
 
   std::vector<ShapeSummary> list();
   std::vector<ShapeFingerprint> fingerprints();
@@ -64,10 +72,14 @@ class Store {
   StoreStats stats();
   // "ok", or SQLite's findings one per line.
   std::string integrity_check();
+  // SQLite's integrity check, then every record read and validated (sizes, finite values,
+  // ids in range); one line per problem naming the database and the shape. Empty = sound.
+  std::vector<std::string> check();
 
  private:
   struct Impl;
   explicit Store(std::unique_ptr<Impl> impl);
+  static void create_database(const std::string& path, int target_version);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -4,9 +4,10 @@ include(Catch)
 file(GLOB isopart_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(isopart_tests main.cpp ${isopart_test_sources})
 target_link_libraries(isopart_tests PRIVATE isopart_cli_libs isopart_warnings Catch2::Catch2
-  nlohmann_json::nlohmann_json fmt::fmt CGAL::CGAL)
+  nlohmann_json::nlohmann_json fmt::fmt CGAL::CGAL SQLite::SQLite3)
 target_compile_definitions(isopart_tests PRIVATE
   ISOPART_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  ISOPART_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions"
   ISOPART_BINARY="$<TARGET_FILE:isopart>")
 add_dependencies(isopart_tests isopart)
 catch_discover_tests(isopart_tests)

@@ -151,7 +151,8 @@ TEST_CASE("isopart beside the paper: per group retrieval, stage-1 recall and map
   CHECK(rows[2].isopart.kappa_error_median == Approx(0.1));  // of 0 and 0.2
 }
 
-TEST_CASE("the small default benchmark writes every report section, and reuses its index") {
+TEST_CASE("the small default benchmark writes every report section, and reuses its index",
+          "[slow]") {
   TempDir scratch;
   const std::string out = scratch / "report";
   const ProcessResult run = run_isopart({"bench", "--out", out, "-j", "2", "--json"});
@@ -258,7 +259,7 @@ TEST_CASE("the small default benchmark writes every report section, and reuses i
   CHECK(second["retrieval"]["overall"] == report["retrieval"]["overall"]);
 }
 
-TEST_CASE("bench names what it left out and exits 1, keeping the rest of the report") {
+TEST_CASE("bench names what it left out and exits 1, keeping the rest of the report", "[slow]") {
   TempDir scratch;
   const std::string collection = scratch / "collection";
   const ProcessResult made = run_isopart({"synth", collection, "--classes", "human,cat", "--poses",

@@ -144,9 +144,12 @@ TEST_CASE(
     "refinement: from five true pairs of a rescaled ellipsoid the dense map and kappa "
     "are recovered",
     "[verification]") {
-  // An ellipsoid, not a sphere: its farthest-point sequence does not hinge on round-off.
+  // A lopsided ellipsoid, without the sphere's or the ellipsoid's symmetries: its
+  // farthest-point sequence does not hinge on round-off between tied vertices.
   Mesh ball = icosphere(3);
-  for (auto& p : ball.positions) p = p.cwiseProduct(Eigen::Vector3d(1.0, 0.7, 0.45));
+  for (auto& p : ball.positions)
+    p = Eigen::Vector3d(p.x() * (1 + 0.3 * p.z()),
+                        0.7 * p.y() * (1 + 0.2 * p.x()) + 0.2 * p.y() * p.y(), 0.45 * p.z());
   const ShapeDescriptor target = describe_shape(ball, DescriptorParams{});
   Mesh small = ball;
   for (auto& p : small.positions) p *= 0.37;
