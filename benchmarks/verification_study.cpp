@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Verification score against ground truth, per candidate"};
   std::string collection_path, database;
   int k = MatchParams{}.candidates, max_pairs = -1, threads = 2;
-  bool verbose = false, scans_only = false;
+  bool verbose = false;
   std::string kind;
   app.add_option("COLLECTION", collection_path)->required();
   app.add_option("DB", database, "index of the collection's complete shapes")->required();
@@ -66,7 +66,6 @@ int main(int argc, char** argv) {
   app.add_flag("--retrieval", retrieval, "rank the store for every partial instead");
   app.add_option("-R", refine, "stage-1 survivors verified");
   CLI11_PARSE(app, argc, argv);
-  (void)scans_only;
 
   const synth::Collection collection = synth::read_collection(collection_path);
   Store store = Store::open(database, {.create_if_missing = false});
