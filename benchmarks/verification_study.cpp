@@ -60,6 +60,8 @@ int main(int argc, char** argv) {
   app.add_option("--max", max_pairs);
   app.add_option("-j", threads);
   app.add_option("--kind", kind, "only partials whose cut text contains this");
+  bool complete = false;
+  app.add_flag("--complete", complete, "complete pairs (each pose to the next) instead");
   app.add_flag("-v", verbose, "one line per refined candidate");
   bool retrieval = false;
   int refine = QueryParams{}.refine;
@@ -72,7 +74,9 @@ int main(int argc, char** argv) {
   const DescriptorParams indexing = indexing_params(store);
   std::vector<bench::CorrespondencePair> pairs;
   for (const auto& p : bench::plan_correspondence_pairs(collection.manifest, {}))
-    if (p.type == bench::PairType::partial && p.source->cut.find(kind) != std::string::npos)
+    if (complete
+            ? p.type == bench::PairType::complete
+            : p.type == bench::PairType::partial && p.source->cut.find(kind) != std::string::npos)
       pairs.push_back(p);
   if (max_pairs >= 0 && static_cast<int>(pairs.size()) > max_pairs) pairs.resize(max_pairs);
 
@@ -155,7 +159,7 @@ int main(int argc, char** argv) {
     tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t i) {
       const auto& p = pairs[i];
       const Mesh scan = load_mesh(collection.path_of(p.source->file).string()).mesh;
-      const ShapeDescriptor source = describe_shape(scan, indexing);
+      ShapeDescriptor source = describe_shape(scan, indexing);
       std::optional<StoredShape> stored;
       {
         const std::lock_guard lock(store_mutex);
@@ -275,7 +279,7 @@ int main(int argc, char** argv) {
   }
   std::sort(kappa_errors.begin(), kappa_errors.end());
   fmt::print(
-      "\n{} partial pairs: right sparse candidate exists {}, chosen dense map right {}, paper's "
+      "\n{} pairs: right sparse candidate exists {}, chosen dense map right {}, paper's "
       "dense map right {}; kappa error median {:.3f}\n",
       n, exists, chosen, paper, kappa_errors.empty() ? NAN : kappa_errors[kappa_errors.size() / 2]);
 }
