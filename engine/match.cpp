@@ -123,19 +123,16 @@ bool better_verified(const MatchCandidate& a, const MatchCandidate& b) {
   return a.verification.pair_consistency > b.verification.pair_consistency;
 }
 
-// `c` with every target sample replaced by its mirror image; nullopt when the mirror of
-// a sparse target is unknown. Dense pairs without a known mirror are dropped.
+// `c`'s sparse map with every target sample replaced by its mirror image (its dense map is
+// made afresh from it); nullopt when the mirror of a sparse target is unknown.
 std::optional<MatchCandidate> mirror_composed(const MatchCandidate& c,
                                               const MirrorSelfMap& mirror) {
-  const auto mirror_of = [&](int t) {
-    return t < static_cast<int>(mirror.mirror_of.size()) ? mirror.mirror_of[t] : -1;
-  };
-  MatchCandidate composed = c;
-  for (int& t : composed.sparse.target_of)
-    if ((t = mirror_of(t)) < 0) return std::nullopt;
-  composed.dense.pairs.clear();
-  for (const auto& [s, t] : c.dense.pairs)
-    if (mirror_of(t) >= 0) composed.dense.pairs.emplace_back(s, mirror_of(t));
+  MatchCandidate composed;
+  composed.sparse = c.sparse;
+  for (int& t : composed.sparse.target_of) {
+    t = t < static_cast<int>(mirror.mirror_of.size()) ? mirror.mirror_of[t] : -1;
+    if (t < 0) return std::nullopt;
+  }
   composed.mirror_composed = true;
   return composed;
 }
