@@ -1,6 +1,7 @@
 add_library(isopart_engine STATIC
   mesh.cpp
   mesh_io.cpp
+  outward_orientation.cpp
   bisected_cholesky.cpp
   polygon_soup.cpp
   geodesics.cpp

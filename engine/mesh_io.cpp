@@ -16,6 +16,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "outward_orientation.hpp"
+
 namespace isopart {
 namespace {
 
@@ -286,22 +288,6 @@ void check_extent(const Mesh& mesh, const std::string& path) {
     fail(path, std::string("bounding box is ") + ratio +
                    " times the short edge lengths (vertices far from the rest?)");
   }
-}
-
-// Flips every face when the normals point inward on the whole: the volume of the cones
-// from the centroid to the faces is then negative (for a closed mesh, exactly its signed
-// volume; for a scanned piece of a body, the same test on the open surface).
-bool orient_outward(Mesh& mesh) {
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (const auto& p : mesh.positions) centroid += p;
-  centroid /= mesh.vertex_count();
-  double volume = 0;
-  for (const auto& t : mesh.triangles)
-    volume += (mesh.positions[t[0]] - centroid)
-                  .dot((mesh.positions[t[1]] - centroid).cross(mesh.positions[t[2]] - centroid));
-  if (volume >= 0) return false;
-  for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
-  return true;
 }
 
 }  // namespace

@@ -10,7 +10,8 @@
 namespace isopart {
 
 // Bumped whenever a change alters the descriptor computed from the same mesh.
-inline constexpr int descriptor_algorithm_version = 2;  // 2: outward normals
+inline constexpr int descriptor_algorithm_version =
+    3;  // 2: outward normals, 3: open meshes by local convexity
 
 struct DescriptorParams {
   GeodesicBackend backend = GeodesicBackend::heat;
