@@ -11,12 +11,14 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <numeric>
 
 #include "collection_reader.hpp"
 #include "correspondence_evaluation.hpp"
 #include "evaluation.hpp"
 #include "match.hpp"
 #include "mesh_io.hpp"
+#include "mirror_symmetry.hpp"
 #include "orientation.hpp"
 #include "query_run.hpp"
 #include "store.hpp"
@@ -250,6 +252,32 @@ int main(int argc, char** argv) {
         }
         return out;
       };
+      if (verbose && complete && !truth.mirrored.empty()) {
+        // The target's symmetric self-maps against its own truth: the identity, and the
+        // left-right mirror (truth.mirrored read on a shared connectivity).
+        const SelfSymmetries symmetries = self_symmetries(target);
+        const auto self_error = [&](const std::vector<int>& self, const std::vector<int>& map) {
+          SampleCorrespondence c;
+          for (int j = 0; j < static_cast<int>(self.size()); ++j)
+            if (self[j] >= 0) c.emplace_back(j, self[j]);
+          return ground_truth_distortion(to_file_vertices(c, target, target), map, target_mesh,
+                                         cached, diameter);
+        };
+        std::vector<int> identity(truth.truth.size());
+        std::iota(identity.begin(), identity.end(), 0);
+        std::vector<int> mirror(truth.truth.size(), -1);
+        for (std::size_t v = 0; v < truth.truth.size(); ++v)
+          mirror[truth.truth[v]] = truth.mirrored[v];
+        line.text += "    self-maps:";
+        for (const auto& [name, map] : {std::pair{"left-right", &symmetries.left_right},
+                                        std::pair{"front-back", &symmetries.front_back}})
+          line.text += map->mirror_of.empty()
+                           ? fmt::format(" {} none;", name)
+                           : fmt::format(" {} D_grd id {:.3f} mirror {:.3f} orient {:+.2f};", name,
+                                         self_error(map->mirror_of, identity),
+                                         self_error(map->mirror_of, mirror), map->orientation);
+        line.text += "\n";
+      }
       if (verbose)
         for (int c = 0; c < static_cast<int>(result.candidates.size()); ++c) {
           const MatchCandidate& m = result.candidates[c];

@@ -53,19 +53,22 @@ struct PairContext {
   double radius;  // the target's dense radius; kappa times it on the source
 };
 
-// The target's mirror self-map, found the first time it is needed; null when the target
-// shows none.
-class LazyMirror {
+// The target's symmetric self-maps, found the first time they are needed.
+class LazySymmetries {
  public:
-  explicit LazyMirror(const ShapeDescriptor& target) : target_(target) {}
-  const MirrorSelfMap* get() {
-    if (!mirror_) mirror_ = mirror_self_map(target_);
-    return mirror_->mirror_of.empty() ? nullptr : &*mirror_;
+  explicit LazySymmetries(const ShapeDescriptor& target) : target_(target) {}
+  const SelfSymmetries& get() {
+    if (!symmetries_) symmetries_ = self_symmetries(target_);
+    return *symmetries_;
+  }
+  // The left-right mirror; null when the target shows none.
+  const MirrorSelfMap* left_right() {
+    return get().left_right.mirror_of.empty() ? nullptr : &get().left_right;
   }
 
  private:
   const ShapeDescriptor& target_;
-  std::optional<MirrorSelfMap> mirror_;
+  std::optional<SelfSymmetries> symmetries_;
 };
 
 void set_dense(MatchCandidate& c, const PairContext& pair, SampleCorrespondence pairs,
@@ -139,12 +142,13 @@ std::optional<MatchCandidate> mirror_composed(const MatchCandidate& c,
 
 // The paper's rule (eq. 7), with isopart's orientation step when asked for.
 int choose_by_dhat(std::vector<MatchCandidate>& candidates, const PairContext& pair,
-                   const Eigen::MatrixXd& search_source, LazyMirror& lazy_mirror) {
+                   const Eigen::MatrixXd& search_source, LazySymmetries& symmetries) {
   const auto any = [](const MatchCandidate&) { return true; };
   const auto preserving = [](const MatchCandidate& c) { return c.orientation > 0; };
   int chosen = best_candidate(candidates, less_dhat, any);  // eq. 7
   if (!pair.params.use_orientation) return chosen;
-  const MirrorSelfMap* mirror = candidates[chosen].orientation <= 0 ? lazy_mirror.get() : nullptr;
+  const MirrorSelfMap* mirror =
+      candidates[chosen].orientation <= 0 ? symmetries.left_right() : nullptr;
   if (mirror) {
     if (auto composed = mirror_composed(candidates[chosen], *mirror)) {
       const SampleCorrespondence sparse = sample_pairs(composed->sparse);
@@ -207,7 +211,7 @@ std::optional<SampleCorrespondence> orientation_repaired(const MatchCandidate& c
 // fully, repair the mirrored regions of each, and choose the best verified among the
 // orientation-preserving maps.
 int choose_by_verification(std::vector<MatchCandidate>& candidates, const PairContext& pair,
-                           LazyMirror& lazy_mirror) {
+                           LazySymmetries& symmetries) {
   const MatchParams& params = pair.params;
   for (MatchCandidate& c : candidates)
     densify_refined(c, pair, sample_pairs(c.sparse), params.screening_rounds);
@@ -231,15 +235,18 @@ int choose_by_verification(std::vector<MatchCandidate>& candidates, const PairCo
   }
   if (params.use_orientation)
     for (const int c : refined_ids) {
-      const MirrorSelfMap* mirror = candidates[c].orientation < 1 ? lazy_mirror.get() : nullptr;
-      if (!mirror) continue;
-      const std::optional<SampleCorrespondence> seed =
-          orientation_repaired(candidates[c], pair, *mirror);
-      if (!seed) continue;
-      MatchCandidate repaired = candidates[c];
-      densify_refined(repaired, pair, *seed, params.refinement.rounds);
-      repaired.mirror_composed = true;
-      candidates.push_back(std::move(repaired));
+      if (candidates[c].orientation >= 1) continue;
+      // Each reversing self-map repairs a different flip: the left-right mirror a map that
+      // swapped the sides, the front-back mirror one that swapped front and back.
+      for (const MirrorSelfMap* mirror : symmetries.get().reversing()) {
+        const std::optional<SampleCorrespondence> seed =
+            orientation_repaired(candidates[c], pair, *mirror);
+        if (!seed) continue;
+        MatchCandidate repaired = candidates[c];
+        densify_refined(repaired, pair, *seed, params.refinement.rounds);
+        repaired.mirror_composed = true;
+        candidates.push_back(std::move(repaired));
+      }
     }
   const auto refined = [](const MatchCandidate& c) { return c.refined; };
   int chosen = best_candidate(candidates, better_verified, refined);
@@ -281,12 +288,12 @@ MatchResult match_shapes(const ShapeDescriptor& source, const ShapeDescriptor& t
 
   start = std::chrono::steady_clock::now();
   const PairContext pair{source, target, params, target.dense_radius()};
-  LazyMirror mirror(target);
+  LazySymmetries symmetries(target);
   if (params.verify) {
-    result.chosen = choose_by_verification(result.candidates, pair, mirror);
+    result.chosen = choose_by_verification(result.candidates, pair, symmetries);
   } else {
     for (MatchCandidate& c : result.candidates) densify_once(c, pair);
-    result.chosen = choose_by_dhat(result.candidates, pair, problem.source_geodesics, mirror);
+    result.chosen = choose_by_dhat(result.candidates, pair, problem.source_geodesics, symmetries);
   }
   result.seconds_dense = seconds_since(start);
   return result;
