@@ -59,6 +59,9 @@ int main(int argc, char** argv) {
   app.add_option("COLLECTION", collection_path)->required();
   app.add_option("DB", database, "index of the collection's complete shapes")->required();
   app.add_option("-K", k);
+  int shortlist = MatchParams{}.shortlist, screening = MatchParams{}.screening_rounds;
+  app.add_option("--shortlist", shortlist, "candidates refined fully");
+  app.add_option("--screening-rounds", screening, "refinement rounds of every candidate");
   app.add_option("--max", max_pairs);
   app.add_option("-j", threads);
   app.add_option("--kind", kind, "only partials whose cut text contains this");
@@ -186,6 +189,8 @@ int main(int argc, char** argv) {
 
       MatchParams params;
       params.candidates = k;
+      params.shortlist = shortlist;
+      params.screening_rounds = screening;
       params.target_extremities = std::min(params.target_extremities, target.samples.size());
       const MatchResult result = match_shapes(source, target, params);
       MatchParams paper = paper_match_params();
