@@ -68,11 +68,7 @@ int main(int argc, char** argv) {
                      repeats;
       brute_maps += brute_stats.complete_maps_scored / repeats;
       bound_maps += bound_stats.complete_maps_scored / repeats;
-      bool same = brute.size() == bound.size();
-      for (std::size_t i = 0; same && i < brute.size(); ++i)
-        same =
-            brute[i].target_of == bound[i].target_of && brute[i].distortion == bound[i].distortion;
-      identical += same;
+      identical += brute == bound;
       ++pairs;
     }
   fmt::print(
@@ -118,8 +114,7 @@ int main(int argc, char** argv) {
         const double t_slow = seconds_of([&] { slow = rank_shapes(query, blocks, params); });
         bool same = fast.size() == slow.size();
         for (std::size_t r = 0; same && r < fast.size(); ++r)
-          same =
-              fast[r].block == slow[r].block && fast[r].best.distortion == slow[r].best.distortion;
+          same = fast[r].block == slow[r].block && fast[r].best == slow[r].best;
         check = fmt::format("exhaustive {:.3f} s ({:.0f} shapes/s/core), same ranking: {}", t_slow,
                             count / t_slow / threads, same ? "yes" : "NO");
       }

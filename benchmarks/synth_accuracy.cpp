@@ -103,7 +103,9 @@ int main(int argc, char** argv) {
   app.add_option("--geodesics", options.backend, "heat or dijkstra")->capture_default_str();
   app.add_option("--measure", options.measure, "d1 or d2")->capture_default_str();
   app.add_option("-M", options.m, "Source samples")->capture_default_str();
-  app.add_option("-N", options.n, "Target extremities (default 16, 10 with --paper-rule)");
+  app.add_option("-N", options.n,
+                 fmt::format("Target extremities (default {}, {} with --paper-rule)",
+                             stored_extremity_count, paper_target_extremities));
   app.add_option("-K", options.k, "Sparse candidates")->capture_default_str();
   app.add_option("--partials", options.max_partials, "At most this many partial matches (-1: all)")
       ->capture_default_str();

@@ -1,6 +1,7 @@
 #include "match_options.hpp"
 
 #include <algorithm>
+#include <string>
 
 namespace isopart_cli {
 
@@ -10,8 +11,10 @@ void add_match_options(CLI::App& command, MatchOptions& options) {
       ->capture_default_str();
   command
       .add_option("-N,--extremities", options.n,
-                  "stored extremities matched into (N; default 16, the paper's 10 with --paper)")
-      ->check(CLI::Range(3, 16));
+                  "stored extremities matched into (N; default " +
+                      std::to_string(isopart::stored_extremity_count) + ", the paper's " +
+                      std::to_string(isopart::paper_target_extremities) + " with --paper)")
+      ->check(CLI::Range(3, isopart::stored_extremity_count));
   command
       .add_option("-K,--candidates", options.k,
                   "sparse candidates densified (K; default 40, the paper's 5 with --paper)")

@@ -14,6 +14,8 @@ namespace isopart {
 struct SparseMap {
   std::vector<int> target_of;  // target_of[i] = target sample matched to source sample i
   double distortion = 0;       // D_iso^(1) (eq. 1) or D_iso^(2) (eq. 4)
+
+  bool operator==(const SparseMap&) const = default;  // exact: the searches are bit-identical
 };
 
 // Strict total order used by both searches: distortion, then target_of lexicographically.

@@ -29,7 +29,7 @@ struct MatchParams {
   // N: first N samples of the target sequence. The paper uses 10 and suggests more for
   // partial queries (§8); 16, the stored extremity block, was better on every synthetic
   // benchmark preset (partial flips and D_grd, P@1 and mAP; complete pairs unchanged).
-  int target_extremities = 16;
+  int target_extremities = stored_extremity_count;
   // K best sparse maps kept. The paper keeps 5; a right map is far more often among the
   // best few dozen, and the verification finds it there.
   int candidates = 40;

@@ -13,6 +13,11 @@ namespace isopart {
 inline constexpr int descriptor_algorithm_version =
     3;  // 2: outward normals, 3: open meshes by local convexity
 
+// The extremities are a shape's first samples; the store keeps the geodesics among the
+// first min(U, stored_extremity_count) of them for the ranking scan, and the matcher maps
+// into that many by default.
+inline constexpr int stored_extremity_count = 16;
+
 struct DescriptorParams {
   GeodesicBackend backend = GeodesicBackend::heat;
   int base_vertices = 32;
@@ -22,6 +27,10 @@ struct DescriptorParams {
   // any larger shape it is part of, are prefixes of it.
   double dense_radius_factor = 0.17;
   double sampling_margin = 0.8;
+
+  // Exact, field by field (doubles too): incremental indexing reindexes a shape whose
+  // stored parameters differ in any bit from the ones asked for.
+  bool operator==(const DescriptorParams&) const = default;
 };
 
 struct ShapeDescriptor {

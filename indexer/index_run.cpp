@@ -32,12 +32,6 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-bool same_params(const DescriptorParams& a, const DescriptorParams& b) {
-  return a.backend == b.backend && a.base_vertices == b.base_vertices &&
-         a.max_samples == b.max_samples && a.dense_radius_factor == b.dense_radius_factor &&
-         a.sampling_margin == b.sampling_margin;
-}
-
 // What a worker hands to the writer for one file.
 struct WorkResult {
   FileOutcome outcome;
@@ -78,8 +72,7 @@ WorkResult process_entry(const IndexEntry& entry, const FingerprintMap& stored,
     const auto previous = stored.find(entry.name);
     if (previous != stored.end()) {
       const ShapeFingerprint& old = previous->second;
-      const bool unchanged = old.content_hash == hash.hash &&
-                             same_params(old.params, options.params) &&
+      const bool unchanged = old.content_hash == hash.hash && old.params == options.params &&
                              old.algorithm_version == descriptor_algorithm_version;
       if (unchanged && !options.force) {
         outcome.status = FileStatus::skipped;

@@ -12,9 +12,6 @@
 
 namespace isopart {
 
-// Extremity blocks are stored for the first min(U, stored_extremity_count) samples.
-inline constexpr int stored_extremity_count = 16;
-
 // One stored shape: where it came from, and everything a query needs about it.
 struct StoredShape {
   std::string name;          // unique in the database

@@ -3,6 +3,7 @@
 // equal to the file's descriptor, and the index/list/info/remove commands.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "collection_manifest.hpp"
@@ -143,6 +144,14 @@ TEST_CASE("indexer: unchanged files are skipped, changed ones re-indexed, --forc
   CHECK(run.indexed == 4);
   for (const ShapeSummary& shape : store.list()) CHECK(shape.label == "ball");
   CHECK(store.stats().last_run->indexed == 4);
+
+  // A descriptor parameter that differs in the last bit of a double makes the records stale.
+  IndexOptions nudged;
+  nudged.params.sampling_margin = std::nextafter(nudged.params.sampling_margin, 1.0);
+  run = index_folder(store, folder.string(), nudged);
+  CHECK(run.indexed == 4);
+  run = index_folder(store, folder.string(), nudged);
+  CHECK(run.skipped == 4);
 }
 
 TEST_CASE("indexer: corrupt, empty and non-mesh files are reported, the others stored",
