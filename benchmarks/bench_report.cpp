@@ -14,7 +14,38 @@
 #include "summary_statistics.hpp"
 #include "svg_plot.hpp"
 
+// report.json's records whose keys are their fields' names (the macros define to_json and
+// from_json; ADL finds them in the types' own namespaces). MatchEvaluation, PairRecord,
+// CorrespondenceRow and the report's top level are written by hand below: they leave out
+// fields, derive values (dense_flip) or rename keys.
+namespace isopart {
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(QueryTimings, preparation, ranking_read, ranking_search,
+                                   refinement)
+}  // namespace isopart
+
 namespace isopart::bench {
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RetrievalScores, queries, nearest_neighbour, first_tier,
+                                   second_tier, dcg, mean_average_precision, recall_levels,
+                                   precision)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MeasureSummary, pairs, with_truth, flips_known, sparse_flips,
+                                   dense_flips, dense_within_0_1, search_distortion, dhat_iso,
+                                   sparse_d_grd, dense_d_grd, unflipped,
+                                   search_distortion_unflipped, dhat_iso_unflipped,
+                                   sparse_d_grd_unflipped, dense_d_grd_unflipped,
+                                   kappa_error_median)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PipelineFigures, queries, nearest_neighbour,
+                                   mean_average_precision, stage1_recall, pairs, with_truth,
+                                   right_candidate, chosen_right, flips_known, dense_flips,
+                                   kappa_error_median)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PipelineRow, group, isopart, paper)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ErrorCurve::Series, name, correspondences, fraction)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ErrorCurve, thresholds, series)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SpeedReport::RankingComparison, top, queries, bounded_seconds,
+                                   exhaustive_seconds, bounded_maps, bounded_partial_maps,
+                                   exhaustive_maps, identical)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SpeedProbe, vertices, feature_selection, combinatorial, dense,
+                                   dense_size)
 
 namespace {
 
@@ -73,17 +104,6 @@ std::string utc_now() {
   return text;
 }
 
-nlohmann::json scores_json(const RetrievalScores& s) {
-  return {{"queries", s.queries},
-          {"nearest_neighbour", s.nearest_neighbour},
-          {"first_tier", s.first_tier},
-          {"second_tier", s.second_tier},
-          {"dcg", s.dcg},
-          {"mean_average_precision", s.mean_average_precision},
-          {"recall_levels", s.recall_levels},
-          {"precision", s.precision}};
-}
-
 nlohmann::json evaluation_json(const MatchEvaluation& e) {
   return {{"search_distortion", e.search_distortion},
           {"dhat_iso", e.dhat_iso},
@@ -98,39 +118,6 @@ nlohmann::json evaluation_json(const MatchEvaluation& e) {
           {"dense_flip", e.flip_known() ? nlohmann::json(e.dense_flip()) : nlohmann::json()},
           {"seconds_combinatorial", e.seconds_combinatorial},
           {"seconds_dense", e.seconds_dense}};
-}
-
-nlohmann::json summary_json(const MeasureSummary& s) {
-  return {{"pairs", s.pairs},
-          {"with_truth", s.with_truth},
-          {"flips_known", s.flips_known},
-          {"sparse_flips", s.sparse_flips},
-          {"dense_flips", s.dense_flips},
-          {"dense_within_0_1", s.dense_within_0_1},
-          {"search_distortion", s.search_distortion},
-          {"dhat_iso", s.dhat_iso},
-          {"sparse_d_grd", s.sparse_d_grd},
-          {"dense_d_grd", s.dense_d_grd},
-          {"unflipped", s.unflipped},
-          {"search_distortion_unflipped", s.search_distortion_unflipped},
-          {"dhat_iso_unflipped", s.dhat_iso_unflipped},
-          {"sparse_d_grd_unflipped", s.sparse_d_grd_unflipped},
-          {"dense_d_grd_unflipped", s.dense_d_grd_unflipped},
-          {"kappa_error_median", s.kappa_error_median}};
-}
-
-nlohmann::json pipeline_json(const PipelineFigures& f) {
-  return {{"queries", f.queries},
-          {"nearest_neighbour", f.nearest_neighbour},
-          {"mean_average_precision", f.mean_average_precision},
-          {"stage1_recall", f.stage1_recall},
-          {"pairs", f.pairs},
-          {"with_truth", f.with_truth},
-          {"right_candidate", f.right_candidate},
-          {"chosen_right", f.chosen_right},
-          {"flips_known", f.flips_known},
-          {"dense_flips", f.dense_flips},
-          {"kappa_error_median", f.kappa_error_median}};
 }
 
 std::string row_name(const CorrespondenceRow& row) {
@@ -164,15 +151,11 @@ nlohmann::json report_json(const BenchResults& r) {
                      {"geodesics", to_string(r.indexing.backend)}};
   j["total_seconds"] = r.total_seconds;
   j["failures"] = r.failures;
-  j["pipelines"] = nlohmann::json::array();
-  for (const PipelineRow& row : r.pipelines)
-    j["pipelines"].push_back({{"group", row.group},
-                              {"isopart", pipeline_json(row.isopart)},
-                              {"paper", pipeline_json(row.paper)}});
+  j["pipelines"] = nlohmann::json(r.pipelines);
 
   nlohmann::json retrieval;
-  retrieval["overall"] = scores_json(r.retrieval.overall);
-  for (const auto& [label, s] : r.retrieval.by_class) retrieval["by_class"][label] = scores_json(s);
+  retrieval["overall"] = r.retrieval.overall;
+  for (const auto& [label, s] : r.retrieval.by_class) retrieval["by_class"][label] = s;
   retrieval["queries"] = nlohmann::json::array();
   for (const QueryOutcome& q : r.retrieval.queries) {
     const RankedRelevance rel = q.relevance();
@@ -185,21 +168,15 @@ nlohmann::json report_json(const BenchResults& r) {
                                     {"kappa", q.kappa},
                                     {"kappa_true", q.kappa_true},
                                     {"seconds", q.seconds},
-                                    {"timings",
-                                     {{"preparation", q.timings.preparation},
-                                      {"ranking_read", q.timings.ranking_read},
-                                      {"ranking_search", q.timings.ranking_search},
-                                      {"refinement", q.timings.refinement}}}});
+                                    {"timings", q.timings}});
   }
   j["retrieval"] = retrieval;
 
   nlohmann::json correspondence;
   correspondence["rows"] = nlohmann::json::array();
   for (const CorrespondenceRow& row : r.correspondence.rows)
-    correspondence["rows"].push_back({{"group", row.group},
-                                      {"type", to_string(row.type)},
-                                      {"d1", summary_json(row.d1)},
-                                      {"d2", summary_json(row.d2)}});
+    correspondence["rows"].push_back(
+        {{"group", row.group}, {"type", to_string(row.type)}, {"d1", row.d1}, {"d2", row.d2}});
   correspondence["pairs"] = nlohmann::json::array();
   for (const PairRecord& p : r.correspondence.pairs)
     correspondence["pairs"].push_back({{"source", p.source},
@@ -208,12 +185,7 @@ nlohmann::json report_json(const BenchResults& r) {
                                        {"type", to_string(p.type)},
                                        {"d1", evaluation_json(p.d1)},
                                        {"d2", evaluation_json(p.d2)}});
-  nlohmann::json curve = {{"thresholds", r.correspondence.error_curve.thresholds},
-                          {"series", nlohmann::json::array()}};
-  for (const auto& s : r.correspondence.error_curve.series)
-    curve["series"].push_back(
-        {{"name", s.name}, {"correspondences", s.correspondences}, {"fraction", s.fraction}});
-  correspondence["error_curve"] = curve;
+  correspondence["error_curve"] = r.correspondence.error_curve;
   j["correspondence"] = correspondence;
 
   const SpeedReport& s = r.speed;
@@ -230,32 +202,13 @@ nlohmann::json report_json(const BenchResults& r) {
                       {"latency_mean", mean_of(s.query_seconds)},
                       {"latency_median", percentile_of(s.query_seconds, 0.5)},
                       {"latency_p95", percentile_of(s.query_seconds, 0.95)},
-                      {"stage_means",
-                       {{"preparation", s.query_stage_means.preparation},
-                        {"ranking_read", s.query_stage_means.ranking_read},
-                        {"ranking_search", s.query_stage_means.ranking_search},
-                        {"refinement", s.query_stage_means.refinement}}}};
-  speed["ranking"] = nlohmann::json::array();
-  for (const auto& c : s.ranking)
-    speed["ranking"].push_back({{"top", c.top},
-                                {"queries", c.queries},
-                                {"bounded_seconds", c.bounded_seconds},
-                                {"exhaustive_seconds", c.exhaustive_seconds},
-                                {"bounded_maps", c.bounded_maps},
-                                {"bounded_partial_maps", c.bounded_partial_maps},
-                                {"exhaustive_maps", c.exhaustive_maps},
-                                {"identical", c.identical}});
+                      {"stage_means", s.query_stage_means}};
+  speed["ranking"] = nlohmann::json(s.ranking);
   speed["pairs"] = {{"combinatorial_mean", s.combinatorial_mean},
                     {"dense_mean", s.dense_mean},
                     {"dense_size_mean", s.dense_size_mean},
                     {"mean_vertices", s.pair_mean_vertices}};
-  speed["probes"] = nlohmann::json::array();
-  for (const SpeedProbe& p : s.probes)
-    speed["probes"].push_back({{"vertices", p.vertices},
-                               {"feature_selection", p.feature_selection},
-                               {"combinatorial", p.combinatorial},
-                               {"dense", p.dense},
-                               {"dense_size", p.dense_size}});
+  speed["probes"] = nlohmann::json(s.probes);
   speed["paper"] = nlohmann::json::array();
   for (const PaperTiming& p : paper_timings)
     speed["paper"].push_back({{"dataset", p.dataset},
@@ -297,13 +250,11 @@ std::string pipelines_markdown(const BenchResults& r) {
   return md + table.text();
 }
 
-}  // namespace
-
-std::string report_markdown(const BenchResults& r) {
-  std::string md = "# isopart benchmark report\n\n";
+// The line under the title: what ran, on what, with which parameters.
+std::string header_markdown(const BenchResults& r) {
   std::set<std::string> classes;
   for (const auto& e : r.manifest.shapes) classes.insert(e.label);
-  md += fmt::format(
+  return fmt::format(
       "{} · collection `{}` · {} stored shapes, {} partial queries, {} classes  \n"
       "Search M={}, N={}, K={}; retrieval measure {}; top R={} refined; geodesics {}; "
       "orientation step {}; {} threads (this machine has {}); {:.1f} s in all; {}.\n\n",
@@ -313,88 +264,67 @@ std::string report_markdown(const BenchResults& r) {
       measure_name(r.match.measure), r.refine, to_string(r.indexing.backend),
       r.match.use_orientation ? "on" : "off (the paper's rule)", r.threads,
       std::thread::hardware_concurrency(), r.total_seconds, utc_now());
+}
 
-  md += pipelines_markdown(r);
-
-  // 1. Retrieval.
-  md += "## 1. Retrieval\n\n";
-  md +=
-      "Every partial scan queries the whole store; a stored shape is relevant when it has "
-      "the query's class. Nearest neighbour (P@1), first and second tier, normalised DCG "
-      "and mean average precision, as in the Princeton Shape Benchmark.\n\n";
-  if (r.retrieval.queries.empty()) {
-    md += "Not measured: the collection has no partial scan that ran as a query.\n\n";
-  } else {
-    MarkdownTable retrieval({"class", "queries", "P@1", "first tier", "second tier", "DCG", "mAP"});
-    auto scores_row = [](const std::string& name, const RetrievalScores& s) {
-      return std::vector<std::string>{name,
-                                      std::to_string(s.queries),
-                                      figure_text(s.nearest_neighbour),
-                                      figure_text(s.first_tier),
-                                      figure_text(s.second_tier),
-                                      figure_text(s.dcg),
-                                      figure_text(s.mean_average_precision)};
-    };
-    for (const auto& [label, s] : r.retrieval.by_class)
-      retrieval.rows.push_back(scores_row(label, s));
-    retrieval.rows.push_back(scores_row("**all**", r.retrieval.overall));
-    md += retrieval.text();
-    md += "![Precision-recall](precision_recall.svg)\n\n";
-    MarkdownTable queries(
-        {"query", "class", "top hit", "first relevant rank", "AP", "κ top hit / true", "seconds"});
-    for (const QueryOutcome& q : r.retrieval.queries) {
-      const auto first = std::find(q.ranked_labels.begin(), q.ranked_labels.end(), q.label);
-      queries.rows.push_back(
-          {q.name, q.label, q.ranked_names.empty() ? "-" : q.ranked_names.front(),
-           first == q.ranked_labels.end() ? "-"
-                                          : std::to_string(first - q.ranked_labels.begin() + 1),
-           figure_text(average_precision(q.relevance())),
-           fmt::format("{:.3f} / {:.3f}", q.kappa, q.kappa_true),
-           fmt::format("{:.2f}", q.seconds)});
-    }
-    md += "<details><summary>Per query</summary>\n\n" + queries.text() + "</details>\n\n";
-  }
-
-  // 2. Correspondence.
-  md += "## 2. Correspondence (the paper's Table 1)\n\n";
-  md +=
-      "Partial pairs: each partial scan to a stored pose of its class other than the one it "
-      "was cut from. Complete pairs: each pose to the next pose of its class. Hybrid pairs: "
-      "classes of one family (no ground truth). Each cell is the search measure's value "
-      "(extremity map) or D̂_iso (dense map, eq. 7), then D_grd (eq. 8, target's maximal "
-      "geodesic = 1). A *flip* is a map the mirrored ground truth fits better.\n\n";
-  auto table1 = [&](bool unflipped) {
-    MarkdownTable t({"pairs", "n (D2 / D1)", "extremity, D2 search: D_iso^(2), D_grd",
-                     "extremity, D1 search: D_iso^(1), D_grd", "dense, D2 search: D̂_iso, D_grd",
-                     "dense, D1 search: D̂_iso, D_grd"});
-    for (const CorrespondenceRow& row : r.correspondence.rows) {
-      const MeasureSummary &d1 = row.d1, &d2 = row.d2;
-      if (unflipped && row.type == PairType::hybrid) continue;
-      auto cell = [&](const MeasureSummary& s, bool dense) {
-        if (unflipped)
-          return dense ? pair_text(s.dhat_iso_unflipped, s.dense_d_grd_unflipped)
-                       : pair_text(s.search_distortion_unflipped, s.sparse_d_grd_unflipped);
-        return dense ? pair_text(s.dhat_iso, s.dense_d_grd)
-                     : pair_text(s.search_distortion, s.sparse_d_grd);
-      };
-      t.rows.push_back({row_name(row),
-                        unflipped ? fmt::format("{} / {}", d2.unflipped, d1.unflipped)
-                                  : fmt::format("{} / {}", d2.pairs, d1.pairs),
-                        cell(d2, false), cell(d1, false), cell(d2, true), cell(d1, true)});
-    }
-    return t.text();
+// Retrieval scores per class and overall, the precision-recall plot, one line per query.
+std::string retrieval_markdown(const RetrievalReport& retrieval) {
+  MarkdownTable scores({"class", "queries", "P@1", "first tier", "second tier", "DCG", "mAP"});
+  auto scores_row = [](const std::string& name, const RetrievalScores& s) {
+    return std::vector<std::string>{name,
+                                    std::to_string(s.queries),
+                                    figure_text(s.nearest_neighbour),
+                                    figure_text(s.first_tier),
+                                    figure_text(s.second_tier),
+                                    figure_text(s.dcg),
+                                    figure_text(s.mean_average_precision)};
   };
-  md += "### All pairs, flips included\n\n" + table1(false);
-  md +=
-      "### Without flips (the paper's convention: pairs whose dense map is a flip are left "
-      "out)\n\n" +
-      table1(true);
-  md += std::string("Paper, Table 1 (extremity / dense D_grd with D_iso^(1)): ") + paper_table1 +
-        ".\n\n";
+  for (const auto& [label, s] : retrieval.by_class) scores.rows.push_back(scores_row(label, s));
+  scores.rows.push_back(scores_row("**all**", retrieval.overall));
+  std::string md = scores.text();
+  md += "![Precision-recall](precision_recall.svg)\n\n";
+  MarkdownTable queries(
+      {"query", "class", "top hit", "first relevant rank", "AP", "κ top hit / true", "seconds"});
+  for (const QueryOutcome& q : retrieval.queries) {
+    const auto first = std::find(q.ranked_labels.begin(), q.ranked_labels.end(), q.label);
+    queries.rows.push_back(
+        {q.name, q.label, q.ranked_names.empty() ? "-" : q.ranked_names.front(),
+         first == q.ranked_labels.end() ? "-" : std::to_string(first - q.ranked_labels.begin() + 1),
+         figure_text(average_precision(q.relevance())),
+         fmt::format("{:.3f} / {:.3f}", q.kappa, q.kappa_true), fmt::format("{:.2f}", q.seconds)});
+  }
+  return md + "<details><summary>Per query</summary>\n\n" + queries.text() + "</details>\n\n";
+}
+
+// The paper's Table 1 over every row, or without flips (and without hybrid rows, which
+// have no ground truth to tell a flip).
+std::string table1_markdown(const CorrespondenceReport& correspondence, bool unflipped) {
+  MarkdownTable t({"pairs", "n (D2 / D1)", "extremity, D2 search: D_iso^(2), D_grd",
+                   "extremity, D1 search: D_iso^(1), D_grd", "dense, D2 search: D̂_iso, D_grd",
+                   "dense, D1 search: D̂_iso, D_grd"});
+  auto cell = [&](const MeasureSummary& s, bool dense) {
+    if (unflipped)
+      return dense ? pair_text(s.dhat_iso_unflipped, s.dense_d_grd_unflipped)
+                   : pair_text(s.search_distortion_unflipped, s.sparse_d_grd_unflipped);
+    return dense ? pair_text(s.dhat_iso, s.dense_d_grd)
+                 : pair_text(s.search_distortion, s.sparse_d_grd);
+  };
+  for (const CorrespondenceRow& row : correspondence.rows) {
+    const MeasureSummary &d1 = row.d1, &d2 = row.d2;
+    if (unflipped && row.type == PairType::hybrid) continue;
+    t.rows.push_back({row_name(row),
+                      unflipped ? fmt::format("{} / {}", d2.unflipped, d1.unflipped)
+                                : fmt::format("{} / {}", d2.pairs, d1.pairs),
+                      cell(d2, false), cell(d1, false), cell(d2, true), cell(d1, true)});
+  }
+  return t.text();
+}
+
+// Flips of the sparse and dense maps, right dense maps and the scale error, per row.
+std::string flips_markdown(const CorrespondenceReport& correspondence) {
   MarkdownTable flips({"pairs", "sparse flips D2", "dense flips D2", "sparse flips D1",
                        "dense flips D1", "dense D_grd ≤ 0.1 (D2 / D1)",
                        "median abs(κ/true − 1) (D2 / D1)"});
-  for (const CorrespondenceRow& row : r.correspondence.rows) {
+  for (const CorrespondenceRow& row : correspondence.rows) {
     if (row.type == PairType::hybrid) continue;
     flips.rows.push_back(
         {row_name(row), fraction_text(row.d2.sparse_flips, row.d2.flips_known),
@@ -406,16 +336,34 @@ std::string report_markdown(const BenchResults& r) {
          fmt::format("{} / {}", figure_text(row.d2.kappa_error_median, 4),
                      figure_text(row.d1.kappa_error_median, 4))});
   }
-  md += "### Flips and scale\n\n" + flips.text();
+  return flips.text();
+}
 
-  // 3. Error curve.
-  md += "## 3. Dense error curve\n\n";
+std::string correspondence_markdown(const CorrespondenceReport& correspondence) {
+  std::string md = "## 2. Correspondence (the paper's Table 1)\n\n";
+  md +=
+      "Partial pairs: each partial scan to a stored pose of its class other than the one it "
+      "was cut from. Complete pairs: each pose to the next pose of its class. Hybrid pairs: "
+      "classes of one family (no ground truth). Each cell is the search measure's value "
+      "(extremity map) or D̂_iso (dense map, eq. 7), then D_grd (eq. 8, target's maximal "
+      "geodesic = 1). A *flip* is a map the mirrored ground truth fits better.\n\n";
+  md += "### All pairs, flips included\n\n" + table1_markdown(correspondence, false);
+  md +=
+      "### Without flips (the paper's convention: pairs whose dense map is a flip are left "
+      "out)\n\n" +
+      table1_markdown(correspondence, true);
+  md += std::string("Paper, Table 1 (extremity / dense D_grd with D_iso^(1)): ") + paper_table1 +
+        ".\n\n";
+  return md + "### Flips and scale\n\n" + flips_markdown(correspondence);
+}
+
+std::string error_curve_markdown(const ErrorCurve& ec) {
+  std::string md = "## 3. Dense error curve\n\n";
   md +=
       "Fraction of dense correspondences whose geodesic error (target's maximal geodesic = 1) "
       "is at most e, pooled over the pairs of a type.\n\n";
   md += "![Dense error curve](error_curve.svg)\n\n";
   MarkdownTable curve({"series", "correspondences", "e ≤ 0.05", "e ≤ 0.10", "e ≤ 0.25"});
-  const ErrorCurve& ec = r.correspondence.error_curve;
   auto at = [&](const ErrorCurve::Series& s, double e) {
     for (std::size_t i = 0; i < ec.thresholds.size(); ++i)
       if (std::abs(ec.thresholds[i] - e) < 1e-9) return figure_text(s.fraction[i]);
@@ -424,12 +372,17 @@ std::string report_markdown(const BenchResults& r) {
   for (const auto& s : ec.series)
     curve.rows.push_back(
         {s.name, std::to_string(s.correspondences), at(s, 0.05), at(s, 0.10), at(s, 0.25)});
-  md += curve.text();
+  return md + curve.text();
+}
 
-  // 4. Speed.
-  const SpeedReport& s = r.speed;
-  md += "## 4. Speed\n\n";
-  md += "### Stages next to the paper's figures\n\n";
+// Describe time per indexed shape, summed over threads; NaN when the index was reused.
+double describe_seconds_per_shape(const SpeedReport& s) {
+  return s.shapes_indexed ? s.index_describe_seconds / s.shapes_indexed : NAN;
+}
+
+// The paper's stage timings, the speed probes and this collection's means in one table.
+std::string stages_markdown(const SpeedReport& s) {
+  std::string md = "### Stages next to the paper's figures\n\n";
   MarkdownTable stages({"run", "vertices", "feature selection (one shape)",
                         "combinatorial (M=5, K candidates)", "dense (samples)"});
   for (const PaperTiming& p : paper_timings)
@@ -440,36 +393,37 @@ std::string report_markdown(const BenchResults& r) {
     stages.rows.push_back({"isopart, synthetic human probe", std::to_string(p.vertices),
                            seconds_text(p.feature_selection), seconds_text(p.combinatorial),
                            fmt::format("{} (U={})", seconds_text(p.dense), p.dense_size)});
-  const double describe_per_shape =
-      s.shapes_indexed ? s.index_describe_seconds / s.shapes_indexed : NAN;
   stages.rows.push_back(
       {"isopart, this collection (means)", fmt::format("{:.0f}", s.pair_mean_vertices),
-       s.shapes_indexed ? seconds_text(describe_per_shape) : "n/a (reused)",
+       s.shapes_indexed ? seconds_text(describe_seconds_per_shape(s)) : "n/a (reused)",
        seconds_text(s.combinatorial_mean),
        fmt::format("{} (U={:.0f})", seconds_text(s.dense_mean), s.dense_size_mean)});
   md += stages.text();
-  md +=
-      "Combinatorial here is the K-best branch-and-bound of one pair; dense includes one "
-      "dense map per candidate and the orientation step.\n\n";
+  return md +
+         "Combinatorial here is the K-best branch-and-bound of one pair; dense includes one "
+         "dense map per candidate and the orientation step.\n\n";
+}
 
-  md += "### Indexing\n\n";
-  if (s.shapes_indexed == 0) {
-    md += fmt::format(
-        "The index was reused: {} shapes unchanged, none indexed in this run (run with "
-        "`--force-index` to measure indexing).\n\n",
-        s.shapes_reused);
-  } else {
-    MarkdownTable indexing({"shapes indexed", "reused", "wall", "shapes/s", "vertices/s",
-                            "describe per shape (summed over threads)"});
-    indexing.rows.push_back(
-        {std::to_string(s.shapes_indexed), std::to_string(s.shapes_reused),
-         seconds_text(s.index_seconds), fmt::format("{:.2f}", s.shapes_indexed / s.index_seconds),
-         fmt::format("{:.0f}", static_cast<double>(s.index_vertices) / s.index_seconds),
-         seconds_text(describe_per_shape)});
-    md += indexing.text();
-  }
+std::string indexing_markdown(const SpeedReport& s) {
+  std::string md = "### Indexing\n\n";
+  if (s.shapes_indexed == 0)
+    return md + fmt::format(
+                    "The index was reused: {} shapes unchanged, none indexed in this run (run "
+                    "with `--force-index` to measure indexing).\n\n",
+                    s.shapes_reused);
+  MarkdownTable indexing({"shapes indexed", "reused", "wall", "shapes/s", "vertices/s",
+                          "describe per shape (summed over threads)"});
+  indexing.rows.push_back(
+      {std::to_string(s.shapes_indexed), std::to_string(s.shapes_reused),
+       seconds_text(s.index_seconds), fmt::format("{:.2f}", s.shapes_indexed / s.index_seconds),
+       fmt::format("{:.0f}", static_cast<double>(s.index_vertices) / s.index_seconds),
+       seconds_text(describe_seconds_per_shape(s))});
+  return md + indexing.text();
+}
 
-  md += "### Queries\n\n";
+std::string query_latency_markdown(const BenchResults& r) {
+  const SpeedReport& s = r.speed;
+  std::string md = "### Queries\n\n";
   MarkdownTable latency({"queries", "mean scan vertices", "latency mean", "median", "p95",
                          "preparation", "ranking read", "ranking search", "refinement"});
   latency.rows.push_back(
@@ -481,12 +435,16 @@ std::string report_markdown(const BenchResults& r) {
        seconds_text(s.query_stage_means.ranking_search),
        seconds_text(s.query_stage_means.refinement)});
   md += latency.text();
-  md += fmt::format(
-      "One thread per query; the ranking covers all {} stored shapes and the top {} are "
-      "refined (preparation = loading and sampling the scan; stage columns are means).\n\n",
-      r.stored_shapes, r.refine);
+  return md + fmt::format(
+                  "One thread per query; the ranking covers all {} stored shapes and the top {} "
+                  "are refined (preparation = loading and sampling the scan; stage columns are "
+                  "means).\n\n",
+                  r.stored_shapes, r.refine);
+}
 
-  md += "### Bounded against exhaustive ranking\n\n";
+std::string ranking_comparison_markdown(const BenchResults& r) {
+  const SpeedReport& s = r.speed;
+  std::string md = "### Bounded against exhaustive ranking\n\n";
   MarkdownTable ranking({"top", "complete maps scored, bounded", "exhaustive", "ratio",
                          "tree nodes visited, bounded", "seconds, bounded", "exhaustive",
                          "speed-up", "same hits"});
@@ -503,18 +461,42 @@ std::string report_markdown(const BenchResults& r) {
          c.identical ? "yes" : "**no**"});
   md += ranking.text();
   const SpeedReport::RankingComparison* first = s.ranking.empty() ? nullptr : &s.ranking.front();
-  md += fmt::format(
-      "Summed over the first {} queries, on the same stored extremity blocks (N = {}: the "
-      "exhaustive scan scores {} maps per stored shape).\n\n",
-      first ? first->queries : 0, r.match.target_extremities,
-      first && first->queries > 0 && r.stored_shapes > 0
-          ? first->exhaustive_maps / first->queries / r.stored_shapes
-          : 0);
+  return md + fmt::format(
+                  "Summed over the first {} queries, on the same stored extremity blocks (N = "
+                  "{}: the exhaustive scan scores {} maps per stored shape).\n\n",
+                  first ? first->queries : 0, r.match.target_extremities,
+                  first && first->queries > 0 && r.stored_shapes > 0
+                      ? first->exhaustive_maps / first->queries / r.stored_shapes
+                      : 0);
+}
 
-  md += "## Left out\n\n";
-  if (r.failures.empty()) md += "Nothing: every shape indexed, every query and pair ran.\n";
-  for (const std::string& f : r.failures) md += "- " + f + "\n";
+std::string speed_markdown(const BenchResults& r) {
+  return "## 4. Speed\n\n" + stages_markdown(r.speed) + indexing_markdown(r.speed) +
+         query_latency_markdown(r) + ranking_comparison_markdown(r);
+}
+
+std::string left_out_markdown(const std::vector<std::string>& failures) {
+  std::string md = "## Left out\n\n";
+  if (failures.empty()) md += "Nothing: every shape indexed, every query and pair ran.\n";
+  for (const std::string& f : failures) md += "- " + f + "\n";
   return md;
+}
+
+}  // namespace
+
+std::string report_markdown(const BenchResults& r) {
+  std::string md = "# isopart benchmark report\n\n" + header_markdown(r) + pipelines_markdown(r);
+  md += "## 1. Retrieval\n\n";
+  md +=
+      "Every partial scan queries the whole store; a stored shape is relevant when it has "
+      "the query's class. Nearest neighbour (P@1), first and second tier, normalised DCG "
+      "and mean average precision, as in the Princeton Shape Benchmark.\n\n";
+  md += r.retrieval.queries.empty()
+            ? "Not measured: the collection has no partial scan that ran as a query.\n\n"
+            : retrieval_markdown(r.retrieval);
+  return md + correspondence_markdown(r.correspondence) +
+         error_curve_markdown(r.correspondence.error_curve) + speed_markdown(r) +
+         left_out_markdown(r.failures);
 }
 
 std::string precision_recall_svg(const BenchResults& r) {

@@ -114,6 +114,99 @@ int stage1_rank_of(const std::vector<QueryHit>& hits, const std::string& label) 
   return -1;
 }
 
+// The query parameters of a bench query: the full ranking of the store, the top R
+// refined, one thread (the latency of one query on one core).
+QueryParams bench_query_params(Store& store, const BenchOptions& options,
+                               const MatchParams& match) {
+  QueryParams params;
+  params.match = match;
+  params.top = store.shape_count();
+  params.refine = options.refine;
+  params.threads = 1;
+  return params;
+}
+
+std::vector<const ManifestEntry*> partial_scans(const synth::Collection& collection) {
+  std::vector<const ManifestEntry*> partials;
+  for (const ManifestEntry& e : collection.manifest.shapes)
+    if (e.kind == "partial") partials.push_back(&e);
+  return partials;
+}
+
+// What the report keeps of one query: its ranking, stage-1 rank, scale and timings.
+QueryOutcome query_outcome(const ManifestEntry& scan, const QueryResult& result, double seconds,
+                           int relevant_total) {
+  QueryOutcome outcome;
+  outcome.seconds = seconds;
+  outcome.name = scan.name;
+  outcome.label = scan.label;
+  outcome.scan = scan.scan;
+  outcome.stage1_rank = stage1_rank_of(result.hits, scan.label);
+  outcome.relevant_total = relevant_total;
+  outcome.timings = result.timings;
+  for (const QueryHit& hit : result.hits) {
+    outcome.ranked_names.push_back(hit.name);
+    outcome.ranked_labels.push_back(hit.label);
+  }
+  if (!result.hits.empty()) outcome.kappa = result.hits.front().kappa;
+  outcome.kappa_true = scan.scale;  // completes are stored at scale 1
+  return outcome;
+}
+
+// One query's ranking scan run bounded and exhaustively on the same blocks, for each
+// comparison (top 10, top all): maps scored, time, and whether the hits are the same.
+void compare_rankings(const Eigen::MatrixXd& query_geodesics,
+                      const std::vector<ExtremityBlock>& blocks, const MatchParams& match,
+                      std::vector<SpeedReport::RankingComparison>& comparisons) {
+  for (SpeedReport::RankingComparison& c : comparisons) {
+    ++c.queries;
+    RankingParams ranking;
+    ranking.extremities = match.target_extremities;
+    ranking.measure = match.measure;
+    ranking.top = c.top;
+    std::vector<RankedShape> hits[2];
+    for (const bool exhaustive : {false, true}) {
+      ranking.exhaustive = exhaustive;
+      RankingStats stats;
+      const auto ranking_start = std::chrono::steady_clock::now();
+      hits[exhaustive] = rank_shapes(query_geodesics, blocks, ranking, &stats);
+      (exhaustive ? c.exhaustive_seconds : c.bounded_seconds) += seconds_since(ranking_start);
+      (exhaustive ? c.exhaustive_maps : c.bounded_maps) += stats.complete_maps_scored;
+      if (!exhaustive) c.bounded_partial_maps += stats.partial_maps_visited;
+    }
+    c.identical = c.identical && hits[0].size() == hits[1].size() &&
+                  std::equal(hits[0].begin(), hits[0].end(), hits[1].begin(),
+                             [](const RankedShape& a, const RankedShape& b) {
+                               return a.block == b.block && a.best == b.best;
+                             });
+  }
+}
+
+// Stage by stage, the mean of the queries' timings (summed in query order).
+QueryTimings mean_stage_timings(const std::vector<QueryTimings>& timings) {
+  QueryTimings mean;
+  for (const QueryTimings& t : timings) {
+    mean.preparation += t.preparation;
+    mean.ranking_read += t.ranking_read;
+    mean.ranking_search += t.ranking_search;
+    mean.refinement += t.refinement;
+  }
+  const double n = static_cast<double>(timings.size());
+  for (double* stage :
+       {&mean.preparation, &mean.ranking_read, &mean.ranking_search, &mean.refinement})
+    *stage /= n;
+  return mean;
+}
+
+// The retrieval measures over all queries and per class.
+void score_retrieval(RetrievalReport& retrieval) {
+  retrieval.overall = scores_of(retrieval.queries, nullptr);
+  std::set<std::string> labels;
+  for (const QueryOutcome& q : retrieval.queries) labels.insert(q.label);
+  for (const std::string& label : labels)
+    retrieval.by_class[label] = scores_of(retrieval.queries, &label);
+}
+
 // Every partial scan as a query: a full ranking of the store, the top R refined. With
 // `speed` (the default pipeline's run), also the stage timings, the bounded-vs-exhaustive
 // comparison and the scans' descriptors for the correspondence stage.
@@ -123,15 +216,8 @@ RetrievalReport run_queries(Store& store, const synth::Collection& collection,
                             SpeedReport* speed, std::vector<std::string>& failures) {
   std::map<std::string, int> stored_of_label;
   for (const ShapeSummary& s : store.list()) ++stored_of_label[s.label];
-  QueryParams params;
-  params.match = match;
-  params.top = store.shape_count();
-  params.refine = options.refine;
-  params.threads = 1;  // latency of one query on one core
-
-  std::vector<const ManifestEntry*> partials;
-  for (const ManifestEntry& e : collection.manifest.shapes)
-    if (e.kind == "partial") partials.push_back(&e);
+  const QueryParams params = bench_query_params(store, options, match);
+  const std::vector<const ManifestEntry*> partials = partial_scans(collection);
 
   // Stored blocks once, for the bounded-vs-exhaustive comparison.
   std::vector<ExtremityBlock> blocks;
@@ -144,6 +230,7 @@ RetrievalReport run_queries(Store& store, const synth::Collection& collection,
 
   RetrievalReport retrieval;
   std::vector<double> vertices;
+  std::vector<QueryTimings> stage_timings;
   for (std::size_t q = 0; q < partials.size(); ++q) {
     const ManifestEntry& e = *partials[q];
     const auto start = std::chrono::steady_clock::now();
@@ -155,60 +242,18 @@ RetrievalReport run_queries(Store& store, const synth::Collection& collection,
       report(options, stage, static_cast<int>(q + 1), static_cast<int>(partials.size()));
       continue;
     }
-    QueryOutcome outcome;
-    outcome.seconds = seconds_since(start);
-    outcome.name = e.name;
-    outcome.label = e.label;
-    outcome.scan = e.scan;
-    outcome.stage1_rank = stage1_rank_of(result.hits, e.label);
-    outcome.relevant_total = stored_of_label[e.label];
-    outcome.timings = result.timings;
-    for (const QueryHit& hit : result.hits) {
-      outcome.ranked_names.push_back(hit.name);
-      outcome.ranked_labels.push_back(hit.label);
-    }
-    if (!result.hits.empty()) outcome.kappa = result.hits.front().kappa;
-    outcome.kappa_true = e.scale;  // completes are stored at scale 1
+    QueryOutcome outcome = query_outcome(e, result, seconds_since(start), stored_of_label[e.label]);
     vertices.push_back(result.scan.mesh.vertex_count());
-    if (!speed) {
-      retrieval.queries.push_back(std::move(outcome));
-      report(options, stage, static_cast<int>(q + 1), static_cast<int>(partials.size()));
-      continue;
-    }
-
-    const int m = match.source_samples;
-    const Eigen::MatrixXd query_geodesics = result.scan_shape.samples.geodesics.topLeftCorner(m, m);
-    for (SpeedReport::RankingComparison& c : speed->ranking) {
-      if (static_cast<int>(q) >= ranking_comparison_queries) break;
-      ++c.queries;
-      RankingParams ranking;
-      ranking.extremities = match.target_extremities;
-      ranking.measure = match.measure;
-      ranking.top = c.top;
-      std::vector<RankedShape> hits[2];
-      for (const bool exhaustive : {false, true}) {
-        ranking.exhaustive = exhaustive;
-        RankingStats stats;
-        const auto ranking_start = std::chrono::steady_clock::now();
-        hits[exhaustive] = rank_shapes(query_geodesics, blocks, ranking, &stats);
-        (exhaustive ? c.exhaustive_seconds : c.bounded_seconds) += seconds_since(ranking_start);
-        (exhaustive ? c.exhaustive_maps : c.bounded_maps) += stats.complete_maps_scored;
-        if (!exhaustive) c.bounded_partial_maps += stats.partial_maps_visited;
+    if (speed) {
+      if (static_cast<int>(q) < ranking_comparison_queries) {
+        const int m = match.source_samples;
+        compare_rankings(result.scan_shape.samples.geodesics.topLeftCorner(m, m), blocks, match,
+                         speed->ranking);
       }
-      c.identical = c.identical && hits[0].size() == hits[1].size() &&
-                    std::equal(hits[0].begin(), hits[0].end(), hits[1].begin(),
-                               [](const RankedShape& a, const RankedShape& b) {
-                                 return a.block == b.block &&
-                                        a.best.target_of == b.best.target_of &&
-                                        a.best.distortion == b.best.distortion;
-                               });
+      (*query_shapes)[e.name] = std::move(result.scan_shape);
+      speed->query_seconds.push_back(outcome.seconds);
+      stage_timings.push_back(result.timings);
     }
-    (*query_shapes)[e.name] = std::move(result.scan_shape);
-    speed->query_seconds.push_back(outcome.seconds);
-    speed->query_stage_means.preparation += result.timings.preparation;
-    speed->query_stage_means.ranking_read += result.timings.ranking_read;
-    speed->query_stage_means.ranking_search += result.timings.ranking_search;
-    speed->query_stage_means.refinement += result.timings.refinement;
     retrieval.queries.push_back(std::move(outcome));
     report(options, stage, static_cast<int>(q + 1), static_cast<int>(partials.size()));
   }
@@ -217,30 +262,19 @@ RetrievalReport run_queries(Store& store, const synth::Collection& collection,
   if (retrieval.queries.empty()) return retrieval;
   if (speed) {
     speed->query_mean_vertices = mean_of(vertices);
-    const double n = static_cast<double>(retrieval.queries.size());
-    for (double* mean :
-         {&speed->query_stage_means.preparation, &speed->query_stage_means.ranking_read,
-          &speed->query_stage_means.ranking_search, &speed->query_stage_means.refinement})
-      *mean /= n;
+    speed->query_stage_means = mean_stage_timings(stage_timings);
   }
-  retrieval.overall = scores_of(retrieval.queries, nullptr);
-  std::set<std::string> labels;
-  for (const QueryOutcome& q : retrieval.queries) labels.insert(q.label);
-  for (const std::string& label : labels)
-    retrieval.by_class[label] = scores_of(retrieval.queries, &label);
+  score_retrieval(retrieval);
   return retrieval;
 }
 
-// The correspondence pairs, each matched with both search measures; descriptors from
-// the store (completes) and from the queries (partials), target meshes for eq. 8.
-std::vector<PairRecord> run_correspondences(Store& store, const synth::Collection& collection,
-                                            const BenchOptions& options,
-                                            const std::map<std::string, ShapeDescriptor>& queries,
-                                            const DescriptorParams& indexing, SpeedReport& speed,
-                                            std::vector<std::string>& failures) {
+// The planned correspondence pairs whose two shapes are available: stored (complete) or
+// queried (partial); the others are named in `failures`.
+std::vector<CorrespondencePair> available_pairs(
+    Store& store, const synth::Collection& collection,
+    const std::map<std::string, ShapeDescriptor>& queries, std::vector<std::string>& failures) {
   PairPlanOptions plan;
   plan.hybrids = true;
-  // Pairs whose shapes are available: stored (complete) or queried (partial).
   std::set<std::string> available;
   for (const ShapeSummary& s : store.list()) available.insert(s.name);
   for (const auto& [name, shape] : queries) available.insert(name);
@@ -254,23 +288,24 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
       failures.push_back(fmt::format("pair {} -> {}: left out, {} failed above", p.source->name,
                                      p.target->name, source ? p.target->name : p.source->name));
   }
+  return pairs;
+}
 
-  // Every shape involved, loaded once: descriptor, and for targets mesh and solver.
-  struct Involved {
-    const ManifestEntry* entry = nullptr;
-    ShapeDescriptor descriptor;
-    int vertex_count = 0;
-    Mesh mesh;  // targets only
-    std::unique_ptr<GeodesicSolver> solver;
-    std::mutex solver_mutex;  // a solver serves one thread at a time (geodesics.hpp)
-  };
-  std::map<std::string, Involved> involved;
-  std::set<std::string> targets;
-  for (const CorrespondencePair& p : pairs) {
-    involved[p.source->name].entry = p.source;
-    involved[p.target->name].entry = p.target;
-    targets.insert(p.target->name);
-  }
+// A shape of the correspondence pairs: its descriptor, and for a target its mesh and
+// geodesic solver (for eq. 8).
+struct InvolvedShape {
+  const ManifestEntry* entry = nullptr;
+  ShapeDescriptor descriptor;
+  int vertex_count = 0;
+  Mesh mesh;  // targets only
+  std::unique_ptr<GeodesicSolver> solver;
+  std::mutex solver_mutex;  // a solver serves one thread at a time (geodesics.hpp)
+};
+using InvolvedShapes = std::map<std::string, InvolvedShape>;
+
+// Every shape of the pairs once, its descriptor from the queries (partials) or the store.
+void describe_involved(Store& store, const std::map<std::string, ShapeDescriptor>& queries,
+                       InvolvedShapes& involved) {
   for (auto& [name, shape] : involved) {
     if (const auto q = queries.find(name); q != queries.end()) {
       shape.descriptor = q->second;
@@ -281,60 +316,62 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
     }
     shape.vertex_count = shape.descriptor.vertex_count;
   }
-  std::vector<Involved*> target_list;
-  for (const std::string& t : targets) target_list.push_back(&involved[t]);
-  tbb::task_arena workers(std::max(1, options.threads));  // -j: at most this many threads
+}
+
+// The targets' meshes and geodesic solvers, loaded in parallel.
+void load_targets(const std::vector<InvolvedShape*>& targets, const synth::Collection& collection,
+                  GeodesicBackend backend, tbb::task_arena& workers) {
   workers.execute([&] {
-    tbb::parallel_for(std::size_t{0}, target_list.size(), [&](std::size_t i) {
-      Involved& t = *target_list[i];
+    tbb::parallel_for(std::size_t{0}, targets.size(), [&](std::size_t i) {
+      InvolvedShape& t = *targets[i];
       t.mesh = load_mesh(collection.path_of(t.entry->file).string()).mesh;
-      t.solver = make_geodesic_solver(t.mesh, indexing.backend);
+      t.solver = make_geodesic_solver(t.mesh, backend);
     });
   });
+}
 
-  std::vector<PairRecord> records(pairs.size());
-  std::mutex progress_mutex;
-  int done = 0;
-  auto evaluate = [&](std::size_t i) {
-    const CorrespondencePair& p = pairs[i];
-    const Involved& source = involved.at(p.source->name);
-    Involved& target = involved.at(p.target->name);
-    const PairTruth truth = pair_truth(collection, p, source.vertex_count, target.vertex_count);
-    PairRecord& record = records[i];
-    record.source = p.source->name;
-    record.target = p.target->name;
-    record.label = p.source->label;
-    record.type = p.type;
-    record.scan = p.type == PairType::partial ? p.source->scan : "";
-    for (const DistortionMeasure measure :
-         {DistortionMeasure::scale_invariant, DistortionMeasure::normalized_geodesic}) {
-      MatchParams params = options.match;
-      params.measure = measure;
-      params.target_extremities =
-          std::min(params.target_extremities, target.descriptor.samples.size());
-      const MatchResult result = match_shapes(source.descriptor, target.descriptor, params);
-      const std::lock_guard solver_lock(target.solver_mutex);
-      MatchEvaluation e = evaluate_match(result, source.descriptor, target.descriptor, target.mesh,
-                                         *target.solver, truth);
-      e.kappa_true = p.source->scale / p.target->scale;
-      (measure == DistortionMeasure::scale_invariant ? record.d1 : record.d2) = std::move(e);
-    }
-    if (options.compare_paper) {
-      MatchParams params = paper_match_params();
-      params.source_samples = options.match.source_samples;
-      params.target_extremities =
-          std::min(params.target_extremities, target.descriptor.samples.size());
-      const MatchResult result = match_shapes(source.descriptor, target.descriptor, params);
-      const std::lock_guard solver_lock(target.solver_mutex);
-      record.paper = evaluate_match(result, source.descriptor, target.descriptor, target.mesh,
-                                    *target.solver, truth);
-      record.paper.kappa_true = p.source->scale / p.target->scale;
-    }
-    const std::lock_guard lock(progress_mutex);
-    report(options, "correspondences", ++done, static_cast<int>(pairs.size()));
-  };
-  workers.execute([&] { tbb::parallel_for(std::size_t{0}, pairs.size(), evaluate); });
+// One match of the pair with `params` (N capped at the target's samples), evaluated
+// against the truth.
+MatchEvaluation evaluate_pair(const CorrespondencePair& p, const InvolvedShape& source,
+                              InvolvedShape& target, MatchParams params, const PairTruth& truth) {
+  params.target_extremities = std::min(params.target_extremities, target.descriptor.samples.size());
+  const MatchResult result = match_shapes(source.descriptor, target.descriptor, params);
+  const std::lock_guard solver_lock(target.solver_mutex);
+  MatchEvaluation e = evaluate_match(result, source.descriptor, target.descriptor, target.mesh,
+                                     *target.solver, truth);
+  e.kappa_true = p.source->scale / p.target->scale;
+  return e;
+}
 
+// The pair matched with both search measures, and by the paper's pipeline when compared.
+PairRecord match_pair(const CorrespondencePair& p, const InvolvedShape& source,
+                      InvolvedShape& target, const synth::Collection& collection,
+                      const BenchOptions& options) {
+  const PairTruth truth = pair_truth(collection, p, source.vertex_count, target.vertex_count);
+  PairRecord record;
+  record.source = p.source->name;
+  record.target = p.target->name;
+  record.label = p.source->label;
+  record.type = p.type;
+  record.scan = p.type == PairType::partial ? p.source->scan : "";
+  for (const DistortionMeasure measure :
+       {DistortionMeasure::scale_invariant, DistortionMeasure::normalized_geodesic}) {
+    MatchParams params = options.match;
+    params.measure = measure;
+    (measure == DistortionMeasure::scale_invariant ? record.d1 : record.d2) =
+        evaluate_pair(p, source, target, params, truth);
+  }
+  if (options.compare_paper) {
+    MatchParams params = paper_match_params();
+    params.source_samples = options.match.source_samples;
+    record.paper = evaluate_pair(p, source, target, params, truth);
+  }
+  return record;
+}
+
+// Mean stage times, dense sizes and target sizes over the pairs (the D_iso^(1) search).
+void add_pair_speed(const std::vector<PairRecord>& records, const InvolvedShapes& involved,
+                    SpeedReport& speed) {
   std::vector<double> combinatorial, dense, dense_size, vertices;
   for (const PairRecord& r : records) {
     combinatorial.push_back(r.d1.seconds_combinatorial);
@@ -346,6 +383,43 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
   speed.dense_mean = mean_of(dense);
   speed.dense_size_mean = mean_of(dense_size);
   speed.pair_mean_vertices = mean_of(vertices);
+}
+
+// The correspondence pairs, each matched with both search measures; descriptors from
+// the store (completes) and from the queries (partials), target meshes for eq. 8.
+std::vector<PairRecord> run_correspondences(Store& store, const synth::Collection& collection,
+                                            const BenchOptions& options,
+                                            const std::map<std::string, ShapeDescriptor>& queries,
+                                            const DescriptorParams& indexing, SpeedReport& speed,
+                                            std::vector<std::string>& failures) {
+  const std::vector<CorrespondencePair> pairs =
+      available_pairs(store, collection, queries, failures);
+  InvolvedShapes involved;
+  std::set<std::string> targets;
+  for (const CorrespondencePair& p : pairs) {
+    involved[p.source->name].entry = p.source;
+    involved[p.target->name].entry = p.target;
+    targets.insert(p.target->name);
+  }
+  describe_involved(store, queries, involved);
+  std::vector<InvolvedShape*> target_list;
+  for (const std::string& t : targets) target_list.push_back(&involved[t]);
+  tbb::task_arena workers(std::max(1, options.threads));  // -j: at most this many threads
+  load_targets(target_list, collection, indexing.backend, workers);
+
+  std::vector<PairRecord> records(pairs.size());
+  std::mutex progress_mutex;
+  int done = 0;
+  workers.execute([&] {
+    tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t i) {
+      const CorrespondencePair& p = pairs[i];
+      records[i] = match_pair(p, involved.at(p.source->name), involved.at(p.target->name),
+                              collection, options);
+      const std::lock_guard lock(progress_mutex);
+      report(options, "correspondences", ++done, static_cast<int>(pairs.size()));
+    });
+  });
+  add_pair_speed(records, involved, speed);
   return records;
 }
 

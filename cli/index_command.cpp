@@ -17,6 +17,11 @@
 #include "progress_line.hpp"
 #include "store.hpp"
 
+namespace isopart {
+// A file's stage times in the summary JSON: {hash, load, describe, write}.
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(StageSeconds, hash, load, describe, write)
+}  // namespace isopart
+
 namespace {
 
 using isopart::FileOutcome;
@@ -116,10 +121,6 @@ double per_second(double count, double seconds) {
   return seconds > 0 ? count / seconds : 0.0;
 }
 
-nlohmann::json stage_json(const isopart::StageSeconds& s) {
-  return {{"hash", s.hash}, {"load", s.load}, {"describe", s.describe}, {"write", s.write}};
-}
-
 nlohmann::json summary_json(const IndexSummary& summary, const IndexCommandOptions& options) {
   nlohmann::json files = nlohmann::json::array(), failures = nlohmann::json::array();
   for (const FileOutcome& file : summary.files) {
@@ -133,7 +134,7 @@ nlohmann::json summary_json(const IndexSummary& summary, const IndexCommandOptio
     if (file.status == FileStatus::indexed) {
       entry["vertices"] = file.vertices;
       entry["samples"] = file.samples;
-      entry["seconds"] = stage_json(file.seconds);
+      entry["seconds"] = file.seconds;
     }
     files.push_back(std::move(entry));
   }
@@ -148,7 +149,7 @@ nlohmann::json summary_json(const IndexSummary& summary, const IndexCommandOptio
           {"seconds", summary.seconds},
           {"shapes_per_second", per_second(summary.indexed, summary.seconds)},
           {"vertices_per_second", per_second(double(summary.vertices_indexed), summary.seconds)},
-          {"stage_seconds", stage_json(summary.stage_totals)},
+          {"stage_seconds", summary.stage_totals},
           {"failures", failures},
           {"files", files}};
 }
