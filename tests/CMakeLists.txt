@@ -10,4 +10,11 @@ target_compile_definitions(isopart_tests PRIVATE
   ISOPART_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions"
   ISOPART_BINARY="$<TARGET_FILE:isopart>")
 add_dependencies(isopart_tests isopart)
-catch_discover_tests(isopart_tests)
+# Test cases tagged [slow] get the label `slow` (`ctest -L slow`; `ctest -LE slow` runs the
+# others, labelled `fast`). Every test has a timeout far above the longest of its set seen
+# on a loaded 2-core machine (fast: 11 s against 300 s; slow: the small benchmark, 126 s
+# against 1200 s), so that a hang fails one test instead of stalling CI.
+catch_discover_tests(isopart_tests TEST_SPEC "~[slow]" TEST_LIST isopart_fast_tests
+  PROPERTIES LABELS fast TIMEOUT 300)
+catch_discover_tests(isopart_tests TEST_SPEC "[slow]" TEST_LIST isopart_slow_tests
+  PROPERTIES LABELS slow TIMEOUT 1200)
