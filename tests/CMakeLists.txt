@@ -11,8 +11,8 @@ target_compile_definitions(isopart_tests PRIVATE
   ISOPART_BINARY="$<TARGET_FILE:isopart>")
 add_dependencies(isopart_tests isopart)
 # Test cases tagged [slow] get the label `slow` (`ctest -L slow`; `ctest -LE slow` runs the
-# others, labelled `fast`). Every test has a timeout far above the longest of its set seen
-# on a loaded 2-core machine (fast: 11 s against 300 s; slow: the small benchmark, 126 s
+# others, labelled `fast`). Every test has a timeout well above the longest of its set seen
+# on a loaded 2-core machine (fast: 18 s against 300 s; slow: the small benchmark, 218 s
 # against 1200 s), so that a hang fails one test instead of stalling CI.
 catch_discover_tests(isopart_tests TEST_SPEC "~[slow]" TEST_LIST isopart_fast_tests
   PROPERTIES LABELS fast TIMEOUT 300)
