@@ -57,7 +57,7 @@ SelfSymmetries self_symmetries(const ShapeDescriptor& shape) {
   // distorted reversing one. (The front-back mirror fixes the extremities: its sparse map
   // is the identity, which densifies to the identity, so it is found from twins instead.)
   constexpr int sources = 5, candidates = 24;
-  const int targets = std::min(16, shape.samples.size());
+  const int targets = std::min(stored_extremity_count, shape.samples.size());
   SelfSymmetries symmetries;
   if (targets < sources) return symmetries;
   SearchProblem problem;
