@@ -1,12 +1,17 @@
 #include "assignment.hpp"
 
+#include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace isopart {
 namespace {
 
-// rows <= columns. Classic potentials formulation: 1-based arrays, column 0 is the
-// virtual start of each augmenting path.
+// rows <= columns, every cost finite and at most about 1 in magnitude (so that no potential
+// overflows). Classic potentials formulation: 1-based arrays, column 0 is the virtual start
+// of each augmenting path. Each step of the path search visits a column it has not visited
+// before, so the search ends within m steps; a step that finds no column (only possible
+// if round-off left no finite reduced cost) is an error, never a loop.
 std::vector<int> assign_rows_to_columns(const Eigen::MatrixXd& cost) {
   const int n = static_cast<int>(cost.rows()), m = static_cast<int>(cost.cols());
   constexpr double infinity = std::numeric_limits<double>::infinity();
@@ -28,6 +33,8 @@ std::vector<int> assign_rows_to_columns(const Eigen::MatrixXd& cost) {
         if (reduced < min_reduced[j]) min_reduced[j] = reduced, way[j] = j0;
         if (min_reduced[j] < delta) delta = min_reduced[j], j1 = j;
       }
+      if (j1 == 0)
+        throw std::invalid_argument("assignment: no augmenting path (non-finite reduced costs)");
       for (int j = 0; j <= m; ++j) {
         if (visited[j]) {
           u[row_of_column[j]] += delta;
@@ -54,8 +61,16 @@ std::vector<int> assign_rows_to_columns(const Eigen::MatrixXd& cost) {
 
 std::vector<int> min_cost_assignment(const Eigen::MatrixXd& cost) {
   if (cost.rows() == 0 || cost.cols() == 0) return std::vector<int>(cost.rows(), -1);
-  if (cost.rows() <= cost.cols()) return assign_rows_to_columns(cost);
-  const std::vector<int> row_of_column = assign_rows_to_columns(cost.transpose());
+  // NaN compares false and infinity never shrinks: either would leave the path search with
+  // no column to take.
+  if (!cost.allFinite()) throw std::invalid_argument("assignment: non-finite cost (NaN or inf)");
+  // Scaling every cost by one positive factor keeps the optimal assignment; a power of two
+  // keeps the costs exact, and bounds them by 1 so that the potentials cannot overflow.
+  const double largest = cost.cwiseAbs().maxCoeff();
+  const Eigen::MatrixXd scaled =
+      largest > 1 ? Eigen::MatrixXd(std::ldexp(1.0, -(std::ilogb(largest) + 1)) * cost) : cost;
+  if (scaled.rows() <= scaled.cols()) return assign_rows_to_columns(scaled);
+  const std::vector<int> row_of_column = assign_rows_to_columns(scaled.transpose());
   std::vector<int> column_of_row(cost.rows(), -1);
   for (int j = 0; j < static_cast<int>(row_of_column.size()); ++j)
     column_of_row[row_of_column[j]] = j;

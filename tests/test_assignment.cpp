@@ -48,3 +48,38 @@ TEST_CASE("assignment is optimal on small square and rectangular matrices", "[as
     CHECK(assignment_cost(cost, column_of_row) == Approx(brute_force_cost(cost)));
   }
 }
+
+// Before the costs were checked, a NaN or infinite entry left the augmenting-path search
+// with no column to take, and it looped for ever (a hang here, not a failure).
+TEST_CASE("assignment refuses non-finite costs instead of looping", "[assignment]") {
+  for (const double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
+    for (const auto& [rows, cols] : {std::pair{3, 3}, std::pair{2, 4}, std::pair{4, 2}}) {
+      Eigen::MatrixXd cost = Eigen::MatrixXd::Constant(rows, cols, 1.0);
+      cost(rows - 1, 0) = bad;
+      CHECK_THROWS_AS(min_cost_assignment(cost), std::invalid_argument);
+      cost.row(rows - 1).setConstant(bad);  // a whole row with nothing to take
+      CHECK_THROWS_AS(min_cost_assignment(cost), std::invalid_argument);
+    }
+  }
+}
+
+// Costs near the largest double: the potentials of the unscaled method overflowed to
+// infinity and the search looped for ever on some of these matrices.
+TEST_CASE("assignment is optimal on costs near the largest double", "[assignment]") {
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> level(-8, 8);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int rows = 2 + trial % 4, cols = 2 + (trial / 4) % 4;
+    Eigen::MatrixXd units(rows, cols);
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < cols; ++j) units(i, j) = level(rng);
+    const Eigen::MatrixXd cost = 2.2e307 * units;  // |entries| up to 1.76e308
+    const std::vector<int> column_of_row = min_cost_assignment(cost);
+    REQUIRE(static_cast<int>(column_of_row.size()) == rows);
+    // Against brute force on the unit matrix: the same assignment must be optimal there.
+    INFO("rows " << rows << " cols " << cols);
+    CHECK(assignment_cost(units, column_of_row) == brute_force_cost(units));
+  }
+}
