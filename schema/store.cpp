@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <sqlite3.h>
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -376,6 +377,32 @@ namespace {
   throw StoreError(fmt::format("{}: {}", path, problem));
 }
 
+// Removes what a creation killed before its link left next to `path`: the private files
+// `path.new-PID-N` (and their journals) of processes that no longer exist. A live PID's
+// files are left alone, whoever it is.
+void remove_abandoned_creations(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path folder = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string prefix = target.filename().string() + ".new-";
+  const auto is_digit = [](char c) { return c >= '0' && c <= '9'; };
+  std::error_code error;
+  for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size());  // PID-N, then -journal, -wal, ...
+    const std::size_t dash = rest.find('-');
+    if (dash == 0 || dash > 9 || dash + 1 >= rest.size() || !is_digit(rest[dash + 1]) ||
+        !std::all_of(rest.begin(), rest.begin() + static_cast<long>(dash), is_digit))
+      continue;
+    const auto pid = static_cast<pid_t>(std::stol(rest.substr(0, dash)));
+    if (pid > 0 && ::kill(pid, 0) != 0 && errno == ESRCH) {
+      std::error_code ignored;
+      fs::remove(it->path(), ignored);
+    }
+  }
+}
+
 }  // namespace
 
 // Creates a new database at `path` without ever writing a file that is there: the schema
@@ -383,6 +410,7 @@ namespace {
 // when `path` exists, so of two first-time writers one links and the other opens the
 // winner's database).
 void Store::create_database(const std::string& path, int target_version) {
+  remove_abandoned_creations(path);
   static std::atomic<int> serial = 0;
   const std::string temporary = fmt::format("{}.new-{}-{}", path, ::getpid(), serial++);
   try {

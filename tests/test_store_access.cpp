@@ -2,6 +2,8 @@
 // written, foreign and empty files are refused and left byte-identical, and first-time
 // creation by two writers at once gives one database.
 #include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <catch2/catch.hpp>
@@ -157,6 +159,29 @@ TEST_CASE("store: two first-time writers on one new database both succeed", "[st
   for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
     if (entry.path().filename().string().find(".new-") != std::string::npos) ++files;
   CHECK(files == 0);
+}
+
+// A creation killed before it linked its private file into place (SIGKILL, power loss)
+// leaves DB.new-PID-N behind; the next creation removes those of dead processes only.
+TEST_CASE("store: creation files of a killed creator are removed, others left", "[store]") {
+  TempDir dir;
+  const std::string path = dir / "new.db";
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) _exit(0);
+  REQUIRE(waitpid(child, nullptr, 0) == child);  // a PID that no longer runs
+  const std::string dead = path + ".new-" + std::to_string(child) + "-0";
+  const std::string alive = path + ".new-" + std::to_string(::getpid()) + "-999999";
+  const std::vector<std::string> kept = {alive, path + ".new-abc-0", path + ".newer",
+                                         dir / "other.db.new-" + std::to_string(child) + "-0"};
+  for (const std::string& file : {dead, dead + "-journal", dead + "-wal"})
+    isopart_test::write_text(file, "left by a killed run");
+  for (const std::string& file : kept) isopart_test::write_text(file, "not to be touched");
+  Store::open(path);
+  CHECK_FALSE(std::filesystem::exists(dead));
+  CHECK_FALSE(std::filesystem::exists(dead + "-journal"));
+  CHECK_FALSE(std::filesystem::exists(dead + "-wal"));
+  for (const std::string& file : kept) CHECK(read_text(file) == "not to be touched");
 }
 
 namespace {
