@@ -24,9 +24,14 @@ using Clock = std::chrono::steady_clock;
 // Shapes per write transaction at most: batching amortises commits, the cap bounds
 // what an interruption can roll back.
 constexpr std::size_t max_batch = 32;
+// How often the writer wakes without a result, to see a stop request (set by a signal
+// handler, which cannot wake it); progress without a result is reported less often.
+constexpr auto poll_interval = std::chrono::milliseconds(25);
 constexpr auto progress_interval = std::chrono::milliseconds(200);
-// After a stop request, how long files already being described may take to finish.
-constexpr auto stop_grace = std::chrono::milliseconds(500);
+// After a stop request, how long files already being described may take to finish. With
+// the poll, the writes of those files and closing the database, a stop stays well within a
+// second on a loaded machine (measured by scripts/kill-audit).
+constexpr auto stop_grace = std::chrono::milliseconds(250);
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
@@ -272,12 +277,13 @@ IndexSummary index_entries(Store& store, std::span<const IndexEntry> entries,
   BatchWriter writer(store, callbacks, summary);
   int done = 0;
   std::optional<Clock::time_point> stop_seen;
+  Clock::time_point last_progress = start;
   while (true) {
     std::vector<WorkResult> batch;
     bool finished = false;
     {
       std::unique_lock lock(queue.mutex);
-      queue.ready.wait_for(lock, progress_interval,
+      queue.ready.wait_for(lock, poll_interval,
                            [&] { return !queue.results.empty() || queue.running_workers == 0; });
       while (!queue.results.empty() && batch.size() < max_batch) {
         batch.push_back(std::move(queue.results.front()));
@@ -288,7 +294,11 @@ IndexSummary index_entries(Store& store, std::span<const IndexEntry> entries,
     if (finished) break;
     if (!batch.empty()) writer.write(batch);
     done += static_cast<int>(batch.size());
-    if (callbacks.on_progress) callbacks.on_progress({done, summary.total, seconds_since(start)});
+    if (callbacks.on_progress &&
+        (!batch.empty() || Clock::now() - last_progress >= progress_interval)) {
+      last_progress = Clock::now();
+      callbacks.on_progress({done, summary.total, seconds_since(start)});
+    }
     if (stopped() && batch.empty()) {
       if (!stop_seen) stop_seen = Clock::now();
       if (Clock::now() - *stop_seen > stop_grace) {
