@@ -39,6 +39,14 @@ endif()
 # libFuzzer targets for the mesh readers (fuzz/; needs clang, see scripts/fuzz).
 option(ISOPART_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
+# MPI (Open MPI: libopenmpi-dev) for sharded indexing and queries across ranks (mpi/); on
+# when found. Without it, sharded collections are indexed and queried by one process.
+option(ISOPART_MPI "Build the MPI communicator for sharded collections when MPI is found" ON)
+if(ISOPART_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API only, not the deprecated C++ bindings
+  find_package(MPI COMPONENTS CXX)
+endif()
+
 # Every library folder adds its target to this one; the CLI and the tests link it.
 add_library(isopart_cli_libs INTERFACE)
 
@@ -48,6 +56,9 @@ add_subdirectory(schema)
 add_subdirectory(indexer)
 add_subdirectory(query)
 add_subdirectory(synth)
+if(ISOPART_MPI AND MPI_CXX_FOUND)
+  add_subdirectory(mpi)
+endif()
 add_subdirectory(benchmarks)
 add_subdirectory(cli)
 

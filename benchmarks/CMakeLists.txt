@@ -38,3 +38,7 @@ target_link_libraries(micro_benchmarks PRIVATE isopart_synth isopart_engine isop
 add_executable(verification_study verification_study.cpp)
 target_link_libraries(verification_study PRIVATE isopart_bench_measures isopart_query
   isopart_warnings fmt::fmt CLI11::CLI11 TBB::tbb)
+
+# A large collection fast to index, for the sharded scaling runs (scripts/shard-scaling).
+add_executable(shard_collection shard_collection.cpp)
+target_link_libraries(shard_collection PRIVATE isopart_engine isopart_warnings fmt::fmt CLI11::CLI11)

@@ -15,6 +15,9 @@
 #include "commands.hpp"
 #include "index_run.hpp"
 #include "progress_line.hpp"
+#include "rank_world.hpp"
+#include "sharded_index.hpp"
+#include "sharded_wire.hpp"
 #include "store.hpp"
 
 namespace {
@@ -36,6 +39,9 @@ struct IndexCommandOptions {
   bool quiet = false;
   std::string backend = isopart::to_string(isopart::DescriptorParams{}.backend);
   isopart::DescriptorParams params;
+  std::string shards;   // a sharded collection's folder instead of DB
+  int shard_count = 8;  // when the sharded collection is created
+  int ranks = 1;        // processes that indexed it (mpirun's ranks)
 };
 
 // Set by SIGINT/SIGTERM: no new file is started, finished ones are written. A second
@@ -145,6 +151,7 @@ nlohmann::json summary_json(const IndexSummary& summary, const IndexCommandOptio
           {"not_started", summary.not_started},
           {"interrupted", summary.interrupted},
           {"threads", options.jobs},
+          {"ranks", options.ranks},
           {"seconds", summary.seconds},
           {"shapes_per_second", per_second(summary.indexed, summary.seconds)},
           {"vertices_per_second", per_second(double(summary.vertices_indexed), summary.seconds)},
@@ -216,15 +223,159 @@ void run_index(IndexCommandOptions& options) {
   if (summary.failed > 0) throw ExitStatus{1};
 }
 
+// Every rank's summary summed at rank 0 (seconds: the slowest rank's), then known to all.
+IndexSummary combined_summary(isopart::RankGroup& group, const IndexSummary& mine) {
+  isopart::WireWriter out;
+  for (long long v : {mine.total, mine.indexed, mine.skipped, mine.failed, mine.not_started})
+    out.put_int(v);
+  out.put_int(mine.vertices_indexed);
+  out.put_int(mine.workers_abandoned ? 1 : 0);
+  for (double v : {mine.seconds, mine.stage_totals.hash, mine.stage_totals.load,
+                   mine.stage_totals.describe, mine.stage_totals.write})
+    out.put_double(v);
+  out.put_int(static_cast<std::int64_t>(mine.files.size()));
+  for (const FileOutcome& file : mine.files) {
+    out.put_string(file.path);
+    out.put_string(file.name);
+    out.put_int(static_cast<int>(file.status));
+    out.put_string(file.error);
+    out.put_int(file.vertices);
+    out.put_int(file.samples);
+    for (double v :
+         {file.seconds.hash, file.seconds.load, file.seconds.describe, file.seconds.write})
+      out.put_double(v);
+  }
+  IndexSummary all;
+  isopart::WireWriter sum;
+  for (const isopart::Message& message : group.gather(out.message(), 0)) {
+    isopart::WireReader in(message);
+    all.total += static_cast<int>(in.get_int());
+    all.indexed += static_cast<int>(in.get_int());
+    all.skipped += static_cast<int>(in.get_int());
+    all.failed += static_cast<int>(in.get_int());
+    all.not_started += static_cast<int>(in.get_int());
+    all.vertices_indexed += in.get_int();
+    all.workers_abandoned = all.workers_abandoned || in.get_int() != 0;
+    all.seconds = std::max(all.seconds, in.get_double());
+    all.stage_totals.hash += in.get_double();
+    all.stage_totals.load += in.get_double();
+    all.stage_totals.describe += in.get_double();
+    all.stage_totals.write += in.get_double();
+    const std::int64_t files = in.get_int();
+    for (std::int64_t f = 0; f < files; ++f) {
+      FileOutcome& file = all.files.emplace_back();
+      file.path = in.get_string();
+      file.name = in.get_string();
+      file.status = static_cast<FileStatus>(in.get_int());
+      file.error = in.get_string();
+      file.vertices = static_cast<int>(in.get_int());
+      file.samples = static_cast<int>(in.get_int());
+      file.seconds = {in.get_double(), in.get_double(), in.get_double(), in.get_double()};
+    }
+  }
+  // Only what every rank needs to end alike travels back.
+  for (long long v : {all.total, all.failed, all.not_started}) sum.put_int(v);
+  sum.put_int(all.workers_abandoned ? 1 : 0);
+  group.broadcast(sum.message(), 0);
+  if (group.rank() != 0) {
+    isopart::WireReader in(sum.message());
+    all.total = static_cast<int>(in.get_int());
+    all.failed = static_cast<int>(in.get_int());
+    all.not_started = static_cast<int>(in.get_int());
+    all.workers_abandoned = in.get_int() != 0;
+  }
+  all.interrupted = all.not_started > 0;
+  return all;
+}
+
+// `isopart index --shards DIR PATH...`: this rank's share of the shards (all of them when
+// alone); rank 0 creates or checks the collection first.
+void sharded_index_on_rank(IndexCommandOptions& options, isopart::RankGroup& group) {
+  std::optional<std::string> failure;
+  isopart::ShardManifest manifest;
+  if (group.rank() == 0) {
+    try {
+      manifest = isopart::create_or_open_sharded_collection(options.shards, options.params,
+                                                            options.shard_count);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  }
+  isopart::agree(group, failure);
+  if (group.rank() != 0) {
+    try {
+      manifest = isopart::read_shard_manifest(options.shards);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+  }
+  isopart::agree(group, failure);
+
+  const bool terminal = isatty(STDERR_FILENO) == 1;
+  const bool alone = group.size() == 1;
+  Reporter reporter(terminal && alone && !options.json && !options.quiet,
+                    !options.json && !options.quiet);
+  isopart::IndexCallbacks callbacks;
+  callbacks.on_file = [&](const FileOutcome& outcome) { reporter.failure(outcome); };
+  callbacks.on_note = [&](std::string_view text) { reporter.note(text); };
+  callbacks.on_progress = [&](const IndexProgress& progress) { reporter.progress(progress); };
+  isopart::IndexOptions index_options;
+  index_options.params = options.params;
+  index_options.threads = options.jobs;
+  index_options.force = options.force;
+  index_options.include_partial_scans = options.include_partial_scans;
+  index_options.stop = &stop_requested;
+  std::optional<std::string> label;
+  if (options.has_label) label = options.label;
+
+  IndexSummary mine;
+  {
+    StopOnSignal stop_on_signal;
+    mine = isopart::index_sharded(options.shards, manifest, options.paths, label, index_options,
+                                  {group.rank(), group.size()}, callbacks);
+  }
+  reporter.finish();
+  const IndexSummary summary = alone ? mine : combined_summary(group, mine);
+  options.database = options.shards;
+  options.ranks = group.size();
+  if (group.rank() == 0) {
+    if (summary.total == 0) fmt::print(stderr, "isopart: no mesh files found in the given paths\n");
+    if (options.json)
+      fmt::print("{}\n", summary_json(summary, options).dump(2));
+    else
+      print_summary(summary, options);
+  }
+  if (summary.workers_abandoned) {
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(130);
+  }
+  if (summary.interrupted) throw ExitStatus{130};
+  if (summary.failed > 0) throw ExitStatus{1};
+}
+
+void run_sharded_index(IndexCommandOptions& options) {
+  options.params.backend = isopart::parse_geodesic_backend(options.backend);
+  const std::unique_ptr<isopart::RankGroup> group = isopart_cli::join_rank_world();
+  isopart_cli::run_on_ranks(*group, [&] { sharded_index_on_rank(options, *group); });
+}
+
 }  // namespace
 
 void add_index_command(CLI::App& app) {
   auto options = std::make_shared<IndexCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "index", "Index mesh files and folders (recursively) into a shape database");
-  cmd->add_option("DB", options->database, "database file (created if missing)")->required();
-  cmd->add_option("PATH", options->paths, "mesh files (.off .obj .ply .stl) and folders")
-      ->required();
+  // Both positionals are checked in the callback: with --shards there is no DB.
+  cmd->add_option("DB", options->database, "database file (created if missing)");
+  cmd->add_option("PATH", options->paths, "mesh files (.off .obj .ply .stl) and folders");
+  cmd->add_option("--shards", options->shards,
+                  "index into this sharded collection's folder instead of DB (created if "
+                  "missing; under mpirun each rank indexes its share of the shards)");
+  cmd->add_option("--shard-count", options->shard_count,
+                  "shards of a sharded collection created by this run")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
   cmd->add_option("-j,--jobs", options->jobs, "files described in parallel")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -255,6 +406,15 @@ void add_index_command(CLI::App& app) {
       ->capture_default_str();
   cmd->callback([options, label] {
     options->has_label = label->count() > 0;
+    if (!options->shards.empty()) {
+      if (!options->database.empty())
+        options->paths.insert(options->paths.begin(), options->database);
+      if (options->paths.empty()) throw CLI::RequiredError("PATH");
+      run_sharded_index(*options);
+      return;
+    }
+    if (options->database.empty()) throw CLI::RequiredError("DB");
+    if (options->paths.empty()) throw CLI::RequiredError("PATH");
     run_index(*options);
   });
 }

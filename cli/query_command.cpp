@@ -10,12 +10,15 @@
 #include "correspondence_export.hpp"
 #include "match_options.hpp"
 #include "query_run.hpp"
+#include "rank_world.hpp"
 #include "report_format.hpp"
+#include "sharded_query.hpp"
 
 namespace {
 
 struct QueryOptions {
   std::string database, scan, label, export_dir;
+  std::string shards;  // a sharded collection's folder instead of DB
   isopart_cli::MatchOptions match;
   int top = isopart::QueryParams{}.top, refine = isopart::QueryParams{}.refine;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -67,11 +70,11 @@ int export_hits(const QueryOptions& options, const isopart::QueryResult& result)
   return failures;
 }
 
-void print_result(const QueryOptions& options, const isopart::QueryResult& result);
+void print_result(const QueryOptions& options, const isopart::QueryResult& result,
+                  const nlohmann::json& sharded = nullptr);
 
-void run(const QueryOptions& options) {
+isopart::QueryParams query_params(const QueryOptions& options) {
   using namespace isopart;
-  Store store = Store::open(options.database, {.create_if_missing = false, .read_only = true});
   QueryParams params;
   params.match = isopart_cli::match_params(options.match);
   params.top = options.top;
@@ -80,6 +83,13 @@ void run(const QueryOptions& options) {
   params.max_score = options.max_score;
   params.threads = options.threads;
   params.exhaustive = options.exhaustive;
+  return params;
+}
+
+void run(const QueryOptions& options) {
+  using namespace isopart;
+  Store store = Store::open(options.database, {.create_if_missing = false, .read_only = true});
+  const QueryParams params = query_params(options);
   const QueryResult result = run_query(store, options.scan, params);
   const int export_failures = options.export_dir.empty() ? 0 : export_hits(options, result);
   print_result(options, result);
@@ -87,7 +97,39 @@ void run(const QueryOptions& options) {
   if (export_failures > 0) throw ExitStatus{1};
 }
 
-void print_result(const QueryOptions& options, const isopart::QueryResult& result) {
+nlohmann::json sharded_json(const isopart::ShardedQueryStats& s) {
+  return {{"ranks", s.ranks},
+          {"shards", s.shards},
+          {"shards_on_rank_0", s.shards_scanned_here},
+          {"bound_exchanges", s.bound_exchanges},
+          {"seconds",
+           {{"scan_rank_0", s.scan_seconds},
+            {"exchange_wait", s.exchange_wait_seconds},
+            {"hits_gather", s.gather_seconds},
+            {"records_gather", s.records_seconds}}},
+          {"message_bytes",
+           {{"scan", s.scan_message_bytes},
+            {"hits", s.hits_message_bytes},
+            {"records", s.records_message_bytes}}}};
+}
+
+// `isopart query --shards DIR SCAN`: every rank takes part; rank 0 reports.
+void run_sharded(const QueryOptions& options) {
+  using namespace isopart;
+  const std::unique_ptr<RankGroup> group = isopart_cli::join_rank_world();
+  isopart_cli::run_on_ranks(*group, [&] {
+    const ShardedQueryResult sharded =
+        run_sharded_query(options.shards, options.scan, query_params(options), *group);
+    if (group->rank() != 0) return;
+    const int export_failures =
+        options.export_dir.empty() ? 0 : export_hits(options, sharded.result);
+    print_result(options, sharded.result, sharded_json(sharded.stats));
+    if (export_failures > 0) throw ExitStatus{1};
+  });
+}
+
+void print_result(const QueryOptions& options, const isopart::QueryResult& result,
+                  const nlohmann::json& sharded) {
   using namespace isopart;
   const QueryTimings& t = result.timings;
   nlohmann::json timings = {{"preparation", t.preparation},
@@ -109,6 +151,7 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
                       {"shapes_abandoned", result.ranking_stats.shapes_abandoned},
                       {"maps_scored", result.ranking_stats.complete_maps_scored}};
     out["timings"] = timings;
+    if (!sharded.is_null()) out["sharded"] = sharded;
     fmt::print("{}\n", out.dump(2));
     return;
   }
@@ -147,8 +190,12 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
 void add_query_command(CLI::App& app) {
   auto options = std::make_shared<QueryOptions>();
   CLI::App* cmd = app.add_subcommand("query", "Rank stored shapes against a (partial) scan");
-  cmd->add_option("DB", options->database, "database written by isopart index")->required();
-  cmd->add_option("SCAN", options->scan, "query mesh")->required();
+  // Both positionals are checked in the callback: with --shards there is no DB.
+  cmd->add_option("DB", options->database, "database written by isopart index");
+  cmd->add_option("SCAN", options->scan, "query mesh");
+  cmd->add_option("--shards", options->shards,
+                  "query this sharded collection's folder instead of DB (under mpirun the "
+                  "ranks scan its shards together)");
   cmd->add_option("--top", options->top, "hits reported")->check(CLI::PositiveNumber);
   cmd->add_option("--refine", options->refine, "top hits refined with dense matching (R)")
       ->check(CLI::NonNegativeNumber);
@@ -161,5 +208,16 @@ void add_query_command(CLI::App& app) {
   cmd->add_flag("--exhaustive", options->exhaustive, "brute-force every map (for checking)");
   cmd->add_option("--export", options->export_dir, "write colored PLY pairs of refined hits here");
   cmd->add_flag("--json", options->json, "print one JSON object");
-  cmd->callback([options] { run(*options); });
+  cmd->callback([options] {
+    if (!options->shards.empty()) {
+      if (options->scan.empty()) options->scan = options->database;
+      options->database = options->shards;
+      if (options->scan.empty()) throw CLI::RequiredError("SCAN");
+      run_sharded(*options);
+      return;
+    }
+    if (options->database.empty()) throw CLI::RequiredError("DB");
+    if (options->scan.empty()) throw CLI::RequiredError("SCAN");
+    run(*options);
+  });
 }

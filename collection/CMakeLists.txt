@@ -5,6 +5,7 @@ add_library(isopart_collection STATIC
   collection_manifest.cpp
   collection_reader.cpp
   integer_map_file.cpp
+  shard_manifest.cpp
 )
 target_include_directories(isopart_collection PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_collection

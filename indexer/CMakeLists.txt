@@ -6,6 +6,7 @@ add_library(isopart_indexer STATIC
   shape_naming.cpp
   index_run.cpp
   progress_line.cpp
+  sharded_index.cpp
 )
 target_include_directories(isopart_indexer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_indexer

@@ -2,8 +2,11 @@ add_library(isopart_query STATIC
   ranking.cpp
   query_run.cpp
   correspondence_export.cpp
+  rank_group.cpp
+  sharded_wire.cpp
+  sharded_query.cpp
 )
 target_include_directories(isopart_query PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(isopart_query PUBLIC isopart_engine isopart_schema Threads::Threads
+target_link_libraries(isopart_query PUBLIC isopart_engine isopart_schema isopart_indexer Threads::Threads
   PRIVATE isopart_warnings fmt::fmt TBB::tbb)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_query)

@@ -116,4 +116,19 @@ QueryResult run_query(Store& store, const std::string& scan_path, const QueryPar
   return result;
 }
 
+void refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
+                 const QueryParams& params) {
+  const auto refined_end =
+      std::partition_point(hits.begin(), hits.end(), [](const QueryHit& h) { return h.refined; });
+  const auto refined_count = static_cast<std::size_t>(refined_end - hits.begin());
+  tbb::task_arena workers(std::max(1, params.threads));
+  workers.execute([&] {
+    tbb::parallel_for(std::size_t{0}, refined_count,
+                      [&](std::size_t r) { refine_hit(hits[r], scan_shape, params.match); });
+  });
+  std::stable_sort(hits.begin(), refined_end, [&](const QueryHit& a, const QueryHit& b) {
+    return a.stage2_score < b.stage2_score;
+  });
+}
+
 }  // namespace isopart

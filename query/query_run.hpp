@@ -65,6 +65,12 @@ struct QueryResult {
 // or an empty database (messages name the file).
 QueryResult run_query(Store& store, const std::string& scan_path, const QueryParams& params);
 
+// Stage 2 as run_query runs it, for hits gathered elsewhere (a sharded query): the hits
+// with `refined` set, which come first and carry their stored `shape`, are matched on
+// params.threads workers and re-ranked by their stage-2 score (stable).
+void refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
+                 const QueryParams& params);
+
 // The descriptor parameters the store's shapes were indexed with (the most common set),
 // so that a scan is sampled the same way; defaults for an empty store.
 DescriptorParams indexing_params(Store& store);

@@ -11,9 +11,13 @@ namespace {
 // The best `top` shape scores so far; its worst is the bound every later shape must meet.
 class SharedBound {
  public:
-  SharedBound(int top, double max_score) : top_(top), bound_(max_score) {}
+  SharedBound(int top, double max_score, ExternalBound* external)
+      : top_(top), bound_(max_score), external_(external) {}
 
-  double bound() const { return bound_.load(std::memory_order_relaxed); }
+  double bound() const {
+    const double own = bound_.load(std::memory_order_relaxed);
+    return external_ ? std::min(own, external_->outside.load(std::memory_order_relaxed)) : own;
+  }
 
   void offer(double score) {
     std::lock_guard lock(mutex_);
@@ -21,13 +25,16 @@ class SharedBound {
     if (static_cast<int>(scores_.size()) > top_) scores_.pop_back();
     // Ties with the k-th score must still be scored (names break them), so the bound is
     // the k-th score itself: only strictly worse shapes are abandoned.
-    if (static_cast<int>(scores_.size()) == top_ && scores_.back() < bound_.load())
+    if (static_cast<int>(scores_.size()) == top_ && scores_.back() < bound_.load()) {
       bound_.store(scores_.back());
+      if (external_) external_->own.store(scores_.back());
+    }
   }
 
  private:
   int top_;
   std::atomic<double> bound_;
+  ExternalBound* external_;
   std::mutex mutex_;
   std::vector<double> scores_;
 };
@@ -38,7 +45,7 @@ std::vector<RankedShape> rank_shapes(const Eigen::MatrixXd& query_geodesics,
                                      const std::vector<ExtremityBlock>& blocks,
                                      const RankingParams& params, RankingStats* stats) {
   const int m = static_cast<int>(query_geodesics.rows());
-  SharedBound shared(params.top, params.max_score);
+  SharedBound shared(params.top, params.max_score, params.exhaustive ? nullptr : params.external);
   std::vector<std::optional<SparseMap>> best(blocks.size());
   std::atomic<int> next{0};
   std::mutex stats_mutex;

@@ -4,6 +4,7 @@
 // cannot enter the top k is abandoned early; the exhaustive scan scores every map.
 #pragma once
 
+#include <atomic>
 #include <limits>
 #include <optional>
 #include <string>
@@ -15,6 +16,14 @@
 
 namespace isopart {
 
+// A bound shared with scans running elsewhere (other processes scanning other shards for
+// the same query): the scan abandons shapes worse than `outside`, and publishes its own
+// k-th best score to `own` whenever that tightens. Both start at +infinity.
+struct ExternalBound {
+  std::atomic<double> outside{std::numeric_limits<double>::infinity()};
+  std::atomic<double> own{std::numeric_limits<double>::infinity()};
+};
+
 struct RankingParams {
   int extremities = MatchParams{}.target_extremities;  // N (at most what each shape stores)
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
@@ -22,6 +31,10 @@ struct RankingParams {
   double max_score = std::numeric_limits<double>::infinity();
   int threads = 1;
   bool exhaustive = false;  // brute force every map of every shape, no shared bound
+  // Optional (bounded scan only): a scan over other shapes whose k-th best also bounds
+  // this one. Hits are then this scan's own top k among shapes that could still enter the
+  // combined top k; merged with the other scans' hits they give the combined top k.
+  ExternalBound* external = nullptr;
 };
 
 struct RankedShape {

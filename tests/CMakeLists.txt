@@ -11,3 +11,7 @@ target_compile_definitions(isopart_tests PRIVATE
   ISOPART_BINARY="$<TARGET_FILE:isopart>")
 add_dependencies(isopart_tests isopart)
 catch_discover_tests(isopart_tests)
+if(TARGET isopart_mpi)
+  # The sharding tests run the isopart executable under mpirun.
+  target_compile_definitions(isopart_tests PRIVATE ISOPART_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

@@ -1,0 +1,305 @@
+#include "sharded_query.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <map>
+#include <thread>
+
+#include "shard_manifest.hpp"
+#include "sharded_index.hpp"
+#include "sharded_wire.hpp"
+#include "stopwatch.hpp"
+
+namespace isopart {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Pause between polls of a pending bound exchange: long enough not to steal a core from
+// the scans on a shared machine, short against a scan of thousands of shapes.
+constexpr auto exchange_poll = std::chrono::microseconds(250);
+
+std::string failure_text(const std::exception& e) {
+  return e.what();
+}
+
+// The shards of this rank, opened read-only, with their shapes' extremity blocks.
+struct LocalShards {
+  std::vector<Store> stores;
+  std::vector<ExtremityBlock> blocks;
+  std::vector<int> store_of_block;
+  long long shapes = 0;
+  double read_seconds = 0;
+};
+
+LocalShards open_local_shards(const std::filesystem::path& directory, const ShardManifest& manifest,
+                              const QueryParams& params, const RankGroup& group) {
+  LocalShards local;
+  for (int s = group.rank(); s < manifest.shard_count(); s += group.size()) {
+    local.stores.push_back(Store::open((directory / manifest.shards[s]).string(),
+                                       {.create_if_missing = false, .read_only = true}));
+    local.shapes += local.stores.back().shape_count();
+  }
+  const auto start = Clock::now();
+  for (std::size_t i = 0; i < local.stores.size(); ++i)
+    local.stores[i].scan_extremities(params.match.target_extremities,
+                                     [&](const ExtremityBlock& block) {
+                                       if (params.label && block.label != *params.label) return;
+                                       local.blocks.push_back(block);
+                                       local.store_of_block.push_back(static_cast<int>(i));
+                                     });
+  local.read_seconds = seconds_since(start);
+  return local;
+}
+
+long long sum_over_ranks(RankGroup& group, long long value) {
+  WireWriter out;
+  out.put_int(value);
+  long long total = 0;
+  for (const Message& m : group.gather(out.message(), 0)) total += WireReader(m).get_int();
+  WireWriter sum;
+  sum.put_int(total);
+  group.broadcast(sum.message(), 0);
+  return WireReader(sum.message()).get_int();
+}
+
+// Stage 1 on this rank's blocks; with other ranks, the bound is exchanged while the scan
+// runs (this thread exchanges, a second one scans).
+std::vector<RankedShape> scan_with_shared_bound(const Eigen::MatrixXd& query_geodesics,
+                                                const std::vector<ExtremityBlock>& blocks,
+                                                RankingParams ranking, RankGroup& group,
+                                                RankingStats& stats, ShardedQueryStats& report,
+                                                std::optional<std::string>& failure) {
+  if (group.size() == 1 || ranking.exhaustive) {
+    const auto start = Clock::now();
+    try {
+      std::vector<RankedShape> ranked = rank_shapes(query_geodesics, blocks, ranking, &stats);
+      report.scan_seconds = seconds_since(start);
+      return ranked;
+    } catch (const std::exception& e) {
+      failure = failure_text(e);
+      return {};
+    }
+  }
+  ExternalBound external;
+  ranking.external = &external;
+  std::atomic<bool> scanning{true};
+  std::vector<RankedShape> ranked;
+  std::optional<std::string> scan_failure;
+  const auto start = Clock::now();
+  Clock::time_point scan_end;
+  std::thread scanner([&] {
+    try {
+      ranked = rank_shapes(query_geodesics, blocks, ranking, &stats);
+    } catch (const std::exception& e) {
+      scan_failure = failure_text(e);
+    }
+    scan_end = Clock::now();
+    scanning.store(false);
+  });
+  // Each round: every rank offers its own k-th best and whether it still scans; the
+  // minimum is the bound for all, and a round in which no rank scans ends the exchange.
+  while (true) {
+    const bool done_here = !scanning.load();
+    const double own = external.own.load();
+    std::unique_ptr<PendingMinimum> pending = group.start_minimum({own, done_here ? 0.0 : -1.0});
+    while (!pending->test()) std::this_thread::sleep_for(exchange_poll);
+    const std::vector<double>& minimum = pending->values();
+    if (minimum[0] < external.outside.load()) external.outside.store(minimum[0]);
+    ++report.bound_exchanges;
+    if (minimum[1] == 0.0) break;
+  }
+  scanner.join();
+  report.scan_seconds = std::chrono::duration<double>(scan_end - start).count();
+  report.exchange_wait_seconds = seconds_since(scan_end);
+  failure = scan_failure;
+  return ranked;
+}
+
+}  // namespace
+
+ShardedQueryResult run_sharded_query(const std::filesystem::path& directory,
+                                     const std::string& scan_path, const QueryParams& params,
+                                     RankGroup& group) {
+  ShardedQueryResult out;
+  QueryResult& result = out.result;
+  ShardedQueryStats& report = out.stats;
+  report.ranks = group.size();
+  const bool root = group.rank() == 0;
+
+  // The manifest and this rank's shards.
+  std::optional<std::string> failure;
+  ShardManifest manifest;
+  LocalShards local;
+  try {
+    manifest = read_shard_manifest(directory);
+    local = open_local_shards(directory, manifest, params, group);
+  } catch (const std::exception& e) {
+    failure = failure_text(e);
+  }
+  agree(group, failure);
+  report.shards = manifest.shard_count();
+  report.shards_scanned_here = static_cast<int>(local.stores.size());
+  result.stored_shapes = static_cast<int>(sum_over_ranks(group, local.shapes));
+  if (result.stored_shapes == 0)
+    throw GroupFailure(root ? fmt::format("{}: no shapes stored in its {} shards (run `isopart "
+                                          "index --shards` first)",
+                                          directory.string(), manifest.shard_count())
+                            : std::string(),
+                       root);
+
+  // Rank 0 prepares the scan once; every rank receives its M x M geodesics.
+  const int m = params.match.source_samples;
+  Eigen::MatrixXd query_geodesics;
+  Message scan_message;
+  if (root) {
+    const auto start = Clock::now();
+    try {
+      result.scan = load_mesh(scan_path);
+      result.scan_shape = describe_shape(result.scan.mesh, descriptor_params(manifest.parameters));
+      if (result.scan_shape.samples.size() < m)
+        throw std::runtime_error(scan_path + ": too small, yields " +
+                                 std::to_string(result.scan_shape.samples.size()) +
+                                 " samples where M = " + std::to_string(m) + " are needed");
+      query_geodesics = result.scan_shape.samples.geodesics.topLeftCorner(m, m);
+      WireWriter writer;
+      writer.put_matrix(query_geodesics);
+      scan_message = std::move(writer.message());
+    } catch (const std::exception& e) {
+      failure = failure_text(e);
+    }
+    result.timings.preparation = seconds_since(start);
+  }
+  agree(group, failure);
+  group.broadcast(scan_message, 0);
+  report.scan_message_bytes = scan_message.size();
+  if (!root) query_geodesics = WireReader(scan_message).get_matrix();
+
+  // Stage 1 on every rank, the bound shared.
+  const auto ranking_start = Clock::now();
+  result.timings.ranking_read = local.read_seconds;
+  RankingParams ranking;
+  ranking.extremities = params.match.target_extremities;
+  ranking.measure = params.match.measure;
+  ranking.top = params.top;
+  ranking.max_score = params.max_score;
+  ranking.threads = params.threads;
+  ranking.exhaustive = params.exhaustive;
+  RankingStats stats;
+  const std::vector<RankedShape> ranked =
+      scan_with_shared_bound(query_geodesics, local.blocks, ranking, group, stats, report, failure);
+  agree(group, failure);
+
+  // Every rank's hits to rank 0, merged there as one scan would order them.
+  auto start = Clock::now();
+  WireWriter hits_out;
+  hits_out.put_int(stats.shapes_scanned);
+  hits_out.put_int(stats.shapes_abandoned);
+  hits_out.put_int(stats.complete_maps_scored);
+  hits_out.put_int(stats.partial_maps_visited);
+  hits_out.put_int(static_cast<std::int64_t>(ranked.size()));
+  for (const RankedShape& hit : ranked) {
+    const ExtremityBlock& block = local.blocks[hit.block];
+    const int n = static_cast<int>(block.geodesics.rows());
+    hits_out.put_string(block.name);
+    hits_out.put_string(block.label);
+    hits_out.put_double(hit.best.distortion);
+    hits_out.put_ints(hit.best.target_of);
+    hits_out.put_double(
+        scale_factor(query_geodesics, block.geodesics.topLeftCorner(n, n), sample_pairs(hit.best)));
+  }
+  const std::vector<Message> all_hits = group.gather(hits_out.message(), 0);
+  std::vector<int> owner_of_hit;
+  Message wanted;  // names of the hits to refine, each after its owner's rank
+  if (root) {
+    std::vector<std::pair<QueryHit, int>> merged;
+    for (int r = 0; r < group.size(); ++r) {
+      report.hits_message_bytes += all_hits[r].size();
+      WireReader in(all_hits[r]);
+      result.ranking_stats.shapes_scanned += static_cast<int>(in.get_int());
+      result.ranking_stats.shapes_abandoned += static_cast<int>(in.get_int());
+      result.ranking_stats.complete_maps_scored += in.get_int();
+      result.ranking_stats.partial_maps_visited += in.get_int();
+      const std::int64_t count = in.get_int();
+      for (std::int64_t i = 0; i < count; ++i) {
+        QueryHit hit;
+        hit.name = in.get_string();
+        hit.label = in.get_string();
+        hit.search_distortion = in.get_double();
+        hit.best.target_of = in.get_ints();
+        hit.best.distortion = hit.search_distortion;
+        hit.kappa = in.get_double();
+        merged.emplace_back(std::move(hit), r);
+      }
+    }
+    std::sort(merged.begin(), merged.end(), [](const auto& x, const auto& y) {
+      if (x.first.search_distortion != y.first.search_distortion)
+        return x.first.search_distortion < y.first.search_distortion;
+      return x.first.name < y.first.name;
+    });
+    if (static_cast<int>(merged.size()) > params.top) merged.resize(params.top);
+    WireWriter request;
+    for (std::size_t r = 0; r < merged.size(); ++r) {
+      if (static_cast<int>(r) < params.refine) {
+        merged[r].first.refined = true;
+        request.put_int(merged[r].second);
+        request.put_string(merged[r].first.name);
+      }
+      result.hits.push_back(std::move(merged[r].first));
+    }
+    wanted = std::move(request.message());
+  }
+  result.timings.ranking_search = seconds_since(ranking_start) - local.read_seconds;
+  report.gather_seconds = seconds_since(start);
+
+  // The records of the hits to refine, from the ranks holding them.
+  start = Clock::now();
+  group.broadcast(wanted, 0);
+  WireWriter records_out;
+  try {
+    std::map<std::string, int, std::less<>> store_of_name;
+    for (std::size_t b = 0; b < local.blocks.size(); ++b)
+      store_of_name.emplace(local.blocks[b].name, local.store_of_block[b]);
+    WireReader request(wanted);
+    while (!request.at_end()) {
+      const int owner = static_cast<int>(request.get_int());
+      const std::string name = request.get_string();
+      if (owner != group.rank()) continue;
+      std::optional<StoredShape> shape = local.stores[store_of_name.at(name)].get(name);
+      if (!shape) throw std::runtime_error(name + ": removed during the query");
+      put_stored_shape(records_out, *shape);
+    }
+  } catch (const std::exception& e) {
+    failure = failure_text(e);
+  }
+  agree(group, failure);
+  const std::vector<Message> records = group.gather(records_out.message(), 0);
+  if (root) {
+    std::map<std::string, StoredShape, std::less<>> by_name;
+    for (const Message& m : records) {
+      report.records_message_bytes += m.size();
+      WireReader in(m);
+      while (!in.at_end()) {
+        StoredShape shape = get_stored_shape(in);
+        std::string name = shape.name;
+        by_name.emplace(std::move(name), std::move(shape));
+      }
+    }
+    for (QueryHit& hit : result.hits) {
+      if (!hit.refined) continue;
+      hit.shape = std::move(by_name.at(hit.name));
+      hit.source_path = hit.shape.source_path;
+    }
+    report.records_seconds = seconds_since(start);
+    // Stage 2 on rank 0, as run_query runs it.
+    refine_hits(result.hits, result.scan_shape, params);
+    result.timings.refinement = seconds_since(start);
+  }
+  return out;
+}
+
+}  // namespace isopart
