@@ -253,7 +253,7 @@ ShardedQueryResult run_sharded_query(const std::filesystem::path& directory,
     }
     wanted = std::move(request.message());
   }
-  result.timings.ranking_search = seconds_since(ranking_start) - local.read_seconds;
+  result.timings.ranking_search = seconds_since(ranking_start);
   report.gather_seconds = seconds_since(start);
 
   // The records of the hits to refine, from the ranks holding them.
