@@ -138,7 +138,7 @@ TEST_CASE("stage 1 with an external bound: two halves merged equal one scan", "[
   CHECK(merged == expected);
 }
 
-TEST_CASE("sharded index: each shape in the shard its name hashes to; reruns skip; ranks agree",
+TEST_CASE("sharded index: each shape in the shard its name hashes to, reruns skip, ranks agree",
           "[sharding][indexer]") {
   TempDir dir;
   const std::string folder = dir / "collection";
@@ -336,7 +336,7 @@ TEST_CASE("mpirun: 2 and 4 ranks index and query shards as one database would", 
   CHECK_THAT(bad.err, Catch::Contains("missing.off"));
 }
 
-TEST_CASE("mpirun: a rank killed mid-index loses nothing committed; a rerun completes",
+TEST_CASE("mpirun: a rank killed mid-index loses nothing committed, a rerun completes",
           "[sharding][mpi][kill]") {
   constexpr int total = 120;
   TempDir dir;
