@@ -222,24 +222,22 @@ TEST_CASE("sharded query in one process: the hits of one database holding every 
 namespace {
 
 // mpirun with the flags this machine needs: root allowed, traffic on loopback and shared
-// memory only, more ranks than cores allowed.
+// memory only, more ranks than cores allowed. In a sanitizer build the ranks run without
+// leak checking: Open MPI's components, unloaded by MPI_Finalize, leave allocations that
+// LeakSanitizer reports and cannot name (so no suppression reaches them); the address
+// and undefined-behaviour checks stay on.
 std::vector<std::string> mpirun(int ranks, std::vector<std::string> arguments) {
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-  std::vector<std::string> command = {ISOPART_MPIEXEC,
-                                      "-np",
-                                      std::to_string(ranks),
-                                      "--oversubscribe",
-                                      "--mca",
-                                      "btl",
-                                      "self,vader",
-                                      "--mca",
-                                      "oob_tcp_if_include",
-                                      "lo",
-                                      "--mca",
-                                      "btl_vader_single_copy_mechanism",
-                                      "none",
-                                      ISOPART_BINARY};
+  std::vector<std::string> command = {
+      ISOPART_MPIEXEC, "-np", std::to_string(ranks), "--oversubscribe",
+      // clang-format off
+      "--mca", "btl", "self,vader",
+      "--mca", "oob_tcp_if_include", "lo",
+      "--mca", "btl_vader_single_copy_mechanism", "none",
+      "-x", "ASAN_OPTIONS=detect_leaks=0",
+      // clang-format on
+      ISOPART_BINARY};
   command.insert(command.end(), arguments.begin(), arguments.end());
   return command;
 }
