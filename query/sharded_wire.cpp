@@ -6,6 +6,7 @@
 namespace isopart {
 
 void WireWriter::put_bytes(const void* data, std::size_t size) {
+  if (size == 0) return;  // an empty vector's data() may be null
   message_.append(static_cast<const char*>(data), size);
 }
 void WireWriter::put_int(std::int64_t value) {
@@ -38,6 +39,7 @@ void WireWriter::put_matrix(const Eigen::MatrixXd& matrix) {
 
 void WireReader::get_bytes(void* data, std::size_t size) {
   if (rest_.size() < size) throw std::runtime_error("sharded query: truncated message");
+  if (size == 0) return;  // an empty vector's data() may be null
   std::memcpy(data, rest_.data(), size);
   rest_.remove_prefix(size);
 }
