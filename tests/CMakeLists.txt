@@ -18,3 +18,7 @@ catch_discover_tests(isopart_tests TEST_SPEC "~[slow]" TEST_LIST isopart_fast_te
   PROPERTIES LABELS fast TIMEOUT 300)
 catch_discover_tests(isopart_tests TEST_SPEC "[slow]" TEST_LIST isopart_slow_tests
   PROPERTIES LABELS slow TIMEOUT 1200)
+if(TARGET isopart_mpi)
+  # The sharding tests run the isopart executable under mpirun.
+  target_compile_definitions(isopart_tests PRIVATE ISOPART_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
