@@ -51,7 +51,7 @@ TEST_CASE("an export stays inside its folder and does not follow planted links",
   CHECK(isopart_test::read_text(dir / "victim.txt") == "keep me");
 }
 
-TEST_CASE("names with terminal escapes are printed escaped; failed exports fail the query",
+TEST_CASE("names with terminal escapes are printed escaped, and failed exports fail the query",
           "[export]") {
   TempDir dir;
   const std::string evil = dir / "evil\x1b[2J\x07name.off";

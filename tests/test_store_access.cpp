@@ -216,7 +216,7 @@ void poison_extremities(const std::string& path, const std::string& name) {
 
 }  // namespace
 
-TEST_CASE("store: check finds damaged records; the scan never ranks a NaN block", "[store]") {
+TEST_CASE("store: check finds damaged records, and the scan never ranks a NaN block", "[store]") {
   TempDir dir;
   const std::string path = dir / "shapes.db";
   {
