@@ -39,6 +39,21 @@ endif()
 # libFuzzer targets for the mesh readers (fuzz/; needs clang, see scripts/fuzz).
 option(ISOPART_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
+# The Python module (python/) links the static libraries into a shared object: they are
+# position independent, without semantic interposition so that code generation stays that
+# of the executable's (Debian builds PIE). Not with the sanitizers or the fuzzers.
+option(ISOPART_PYTHON "Build the Python module in python/" ON)
+if(ISOPART_SANITIZE OR ISOPART_FUZZ)
+  set(ISOPART_PYTHON OFF)
+endif()
+if(ISOPART_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's, which has Debian's numpy and pybind11
+  endif()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 # Every library folder adds its target to this one; the CLI and the tests link it.
 add_library(isopart_cli_libs INTERFACE)
 
@@ -49,6 +64,7 @@ add_subdirectory(indexer)
 add_subdirectory(query)
 add_subdirectory(synth)
 add_subdirectory(benchmarks)
+add_subdirectory(view)
 add_subdirectory(cli)
 
 if(ISOPART_FUZZ)
@@ -57,3 +73,6 @@ endif()
 
 enable_testing()
 add_subdirectory(tests)
+if(ISOPART_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -13,6 +13,7 @@
 #include "index_run.hpp"
 #include "query_run.hpp"
 #include "report_format.hpp"
+#include "result_pages.hpp"
 #include "synth_collection.hpp"
 
 namespace {
@@ -73,9 +74,15 @@ void run(const DemoOptions& options) {
       {"query", "class", "top hit", "D_iso(1)", "verified", "kappa", "true", "D_grd dense"});
   nlohmann::json rows = nlohmann::json::array();
   int correct = 0, queries = 0;
+  std::string last_partial;
+  for (const auto& shape : manifest.shapes)
+    if (shape.kind == "partial") last_partial = shape.file;
+  const fs::path view = out / "view.html";
   for (const auto& shape : manifest.shapes) {
     if (shape.kind != "partial") continue;
     const QueryResult result = run_query(store, (out / shape.file).string(), params);
+    if (shape.file == last_partial)
+      isopart_cli::write_query_page(result, (out / shape.file).string(), view.string());
     const QueryHit& top = result.hits.at(0);
     const bool same_class = top.label == shape.label;
     // The partial is `scale` times its source; stored poses are at scale 1.
@@ -109,8 +116,9 @@ void run(const DemoOptions& options) {
       "\ntop hit of the right class for {} of {} partial scans; kappa = query scale "
       "relative to the hit, 'true' = the scale the scan was made at\n",
       correct, queries);
-  fmt::print("try: isopart query {} {} --export {}/export\n", database.string(),
-             (out / manifest.shapes.back().file).string(), out.string());
+  fmt::print("the last query in 3D: open {} in a browser\n", view.string());
+  fmt::print("try: isopart query {} {} --html {}/query.html\n", database.string(),
+             (out / last_partial).string(), out.string());
 }
 
 }  // namespace

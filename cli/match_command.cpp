@@ -10,12 +10,13 @@
 #include "match_options.hpp"
 #include "mesh_io.hpp"
 #include "report_format.hpp"
+#include "result_pages.hpp"
 #include "stopwatch.hpp"
 
 namespace {
 
 struct MatchOptions {
-  std::string source_path, target_path, ground_truth_path;
+  std::string source_path, target_path, ground_truth_path, html;
   isopart_cli::MatchOptions match;
   std::string backend = "heat";
   double radius_factor = isopart::DescriptorParams{}.dense_radius_factor;
@@ -128,6 +129,11 @@ void run_match(const MatchOptions& options) {
     timings["evaluation"] = seconds_since(start);
   }
   out["timings"] = timings;
+  if (!options.html.empty())
+    isopart_cli::write_match_page({options.source_path, options.target_path, source.mesh,
+                                   source_shape, target.mesh, target_shape, result, out["d_iso1"],
+                                   out.contains("d_grd_dense") ? double(out["d_grd_dense"]) : -1.0},
+                                  options.html);
 
   if (options.json) {
     fmt::print("{}\n", out.dump(2));
@@ -165,6 +171,8 @@ void run_match(const MatchOptions& options) {
   for (const auto& [stage, seconds] : timings.items())
     fmt::print(" {} {:.3f}", stage, double(seconds));
   fmt::print("\n");
+  if (!options.html.empty())
+    fmt::print("view: {} (open it in a browser)\n", isopart_cli::printable(options.html));
 }
 
 }  // namespace
@@ -181,6 +189,8 @@ void add_match_command(CLI::App& app) {
                   "dense radius r = f sqrt(A/pi) of both descriptors");
   cmd->add_option("--gt", options->ground_truth_path,
                   "ground truth: line i = target vertex of source vertex i");
+  cmd->add_option("--html", options->html,
+                  "write a self-contained HTML page: the source beside the target in 3D");
   cmd->add_flag("--json", options->json, "print one JSON object");
   cmd->callback([options] { run_match(*options); });
 }

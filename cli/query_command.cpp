@@ -11,11 +11,12 @@
 #include "match_options.hpp"
 #include "query_run.hpp"
 #include "report_format.hpp"
+#include "result_pages.hpp"
 
 namespace {
 
 struct QueryOptions {
-  std::string database, scan, label, export_dir;
+  std::string database, scan, label, export_dir, html;
   isopart_cli::MatchOptions match;
   int top = isopart::QueryParams{}.top, refine = isopart::QueryParams{}.refine;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -81,8 +82,13 @@ void run(const QueryOptions& options) {
   params.threads = options.threads;
   params.exhaustive = options.exhaustive;
   const QueryResult result = run_query(store, options.scan, params);
-  const int export_failures = options.export_dir.empty() ? 0 : export_hits(options, result);
+  int export_failures = options.export_dir.empty() ? 0 : export_hits(options, result);
+  if (!options.html.empty())
+    export_failures += isopart_cli::write_query_page(result, options.scan, options.html);
   print_result(options, result);
+  if (!options.html.empty())
+    fmt::print(options.json ? stderr : stdout, "\nview: {} (open it in a browser)\n",
+               isopart_cli::printable(options.html));
   // The report is printed all the same; the exit status says that exports are missing.
   if (export_failures > 0) throw ExitStatus{1};
 }
@@ -160,6 +166,8 @@ void add_query_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--exhaustive", options->exhaustive, "brute-force every map (for checking)");
   cmd->add_option("--export", options->export_dir, "write colored PLY pairs of refined hits here");
+  cmd->add_option("--html", options->html,
+                  "write a self-contained HTML page: the scan beside each refined hit in 3D");
   cmd->add_flag("--json", options->json, "print one JSON object");
   cmd->callback([options] { run(*options); });
 }

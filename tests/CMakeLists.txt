@@ -11,3 +11,14 @@ target_compile_definitions(isopart_tests PRIVATE
   ISOPART_BINARY="$<TARGET_FILE:isopart>")
 add_dependencies(isopart_tests isopart)
 catch_discover_tests(isopart_tests)
+
+# The HTML view in headless Chromium (tests/browser/check_html_view.py): no console errors,
+# non-blank canvases; the screenshot is kept in build/test-artifacts/. Skipped (77) only
+# where the browser cannot start.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME html_view_in_browser
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_html_view.py
+          $<TARGET_FILE:isopart> ${CMAKE_CURRENT_SOURCE_DIR}/data/bunny.off
+          ${PROJECT_BINARY_DIR}/test-artifacts)
+set_tests_properties(html_view_in_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 90
+  LABELS browser)

@@ -1,0 +1,72 @@
+// The HTML view's pieces: display decimation against the sphere it approximates, colours
+// carried through a known map, and a page that is self-contained.
+#include <catch2/catch.hpp>
+#include <set>
+
+#include "correspondence_colors.hpp"
+#include "display_mesh.hpp"
+#include "hit_page.hpp"
+#include "html_page.hpp"
+#include "primitive_meshes.hpp"
+
+using namespace isopart;
+
+TEST_CASE("display decimation keeps a closed mesh on the sphere, with valid source vertices",
+          "[view]") {
+  const Mesh sphere = icosphere(4);  // 5120 faces
+  const DisplayMesh shown = display_mesh(sphere, 1000);
+  CHECK(shown.triangles.size() <= 1010);
+  CHECK(shown.triangles.size() >= 900);
+  // Closed genus 0: V - E + F = 2 with E = 3F / 2.
+  const int v = static_cast<int>(shown.positions.size()), f = int(shown.triangles.size());
+  CHECK(v - 3 * f / 2 + f == 2);
+  std::set<int> sources(shown.source_vertex.begin(), shown.source_vertex.end());
+  CHECK(sources.size() == shown.source_vertex.size());  // distinct full-mesh vertices
+  for (std::size_t i = 0; i < shown.positions.size(); ++i) {
+    CHECK(shown.positions[i].norm() == Approx(1).margin(0.03));  // still on the sphere
+    // Near the vertex it stands for (a few edge lengths of the coarse mesh at most).
+    CHECK((shown.positions[i] - sphere.positions[shown.source_vertex[i]]).norm() < 0.3);
+  }
+  for (const auto& t : shown.triangles)
+    for (const int corner : t) CHECK((corner >= 0 && corner < v));
+  // Small meshes are shown as they are.
+  const DisplayMesh same = display_mesh(sphere, 100000);
+  CHECK(same.triangles == sphere.triangles);
+}
+
+TEST_CASE("colours are carried through the map: a point at a sample takes its colour", "[view]") {
+  const Mesh sphere = icosphere(2);
+  const ColorField field = color_field(sphere);
+  CHECK(field.at({-1, -1, -1}) == Rgb{30, 30, 30});
+  CHECK(field.at({1, 1, 1}) == Rgb{235, 235, 235});
+  CHECK(field.at({1, -1, 0})[0] == 235);
+  const std::vector<Eigen::Vector3d> samples = {{0, 0, 0}, {10, 0, 0}};
+  const std::vector<Rgb> colors = {Rgb{255, 0, 0}, Rgb{0, 0, 255}};
+  const auto carried = carried_colors({{0.1, 0, 0}, {9.9, 0, 0}, {5, 0, 0}}, samples, colors, 1.0);
+  CHECK(carried[0] == Rgb{255, 0, 0});
+  CHECK(carried[1] == Rgb{0, 0, 255});
+  CHECK(carried[2] == Rgb{128, 0, 128});  // halfway: an even blend
+}
+
+TEST_CASE("a page embeds three.js and its data and fetches nothing", "[view]") {
+  const Mesh sphere = icosphere(2);
+  Page page;
+  page.title = "a <test> & page";
+  page.scan_name = "scan";
+  page.scan = page_mesh(sphere);
+  PageHit hit;
+  hit.title = "hit </script>";
+  hit.facts = {{"name", "sphere"}};
+  hit.mesh = page_mesh(sphere);
+  hit.colors.assign(hit.mesh.mesh.positions.size(), Rgb{1, 2, 3});
+  hit.scan_colors = hit.colors;
+  page.hits.push_back(hit);
+  const std::string html = html_page(page);
+  CHECK(html.find("<title>a &lt;test&gt; &amp; page</title>") != std::string::npos);
+  CHECK(html.find("REVISION") != std::string::npos);         // three.js inlined
+  CHECK(html.find("OrbitControls") != std::string::npos);    // and its controls
+  CHECK(html.find("hit <\\/script>") != std::string::npos);  // cannot end the data element
+  CHECK(html.find("<script src") == std::string::npos);
+  CHECK(html.find("<link") == std::string::npos);
+  CHECK(html.find("isopart-data") != std::string::npos);
+}

@@ -1,0 +1,162 @@
+#include "html_page.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "page_assets.hpp"
+
+namespace isopart {
+
+namespace {
+
+std::string base64(const void* data, std::size_t bytes) {
+  static constexpr char alphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  const auto* in = static_cast<const unsigned char*>(data);
+  std::string out;
+  out.reserve((bytes + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes; i += 3) {
+    const unsigned value = unsigned(in[i]) << 16 | (i + 1 < bytes ? unsigned(in[i + 1]) << 8 : 0u) |
+                           (i + 2 < bytes ? unsigned(in[i + 2]) : 0u);
+    out += alphabet[value >> 18 & 63];
+    out += alphabet[value >> 12 & 63];
+    out += i + 1 < bytes ? alphabet[value >> 6 & 63] : '=';
+    out += i + 2 < bytes ? alphabet[value & 63] : '=';
+  }
+  return out;
+}
+
+// Typed arrays for the page (float32, uint32, int32, uint8; little-endian as the browser).
+template <typename T>
+std::string typed_array(const std::vector<T>& values) {
+  return base64(values.data(), values.size() * sizeof(T));
+}
+
+nlohmann::json mesh_json(const PageMesh& mesh) {
+  std::vector<float> positions;
+  positions.reserve(mesh.mesh.positions.size() * 3);
+  for (const Eigen::Vector3d& p : mesh.mesh.positions)
+    for (int c = 0; c < 3; ++c) positions.push_back(static_cast<float>(p[c]));
+  std::vector<std::uint32_t> triangles;
+  triangles.reserve(mesh.mesh.triangles.size() * 3);
+  for (const auto& t : mesh.mesh.triangles)
+    for (const int v : t) triangles.push_back(static_cast<std::uint32_t>(v));
+  return {{"positions", typed_array(positions)},
+          {"triangles", typed_array(triangles)},
+          {"ids", typed_array(mesh.file_vertex_ids)},
+          {"shown_vertices", mesh.mesh.positions.size()},
+          {"shown_faces", mesh.mesh.triangles.size()},
+          {"vertices", mesh.full_vertices},
+          {"faces", mesh.full_faces}};
+}
+
+std::string colors_base64(const std::vector<Rgb>& colors) {
+  std::vector<unsigned char> bytes;
+  bytes.reserve(colors.size() * 3);
+  for (const Rgb& rgb : colors) bytes.insert(bytes.end(), rgb.begin(), rgb.end());
+  return typed_array(bytes);
+}
+
+nlohmann::json point_json(const Eigen::Vector3d& p) {
+  return {p.x(), p.y(), p.z()};
+}
+
+nlohmann::json page_json(const Page& page) {
+  nlohmann::json hits = nlohmann::json::array();
+  for (const PageHit& hit : page.hits) {
+    nlohmann::json markers = nlohmann::json::array();
+    for (const PageMarker& m : hit.markers)
+      markers.push_back({{"number", m.number},
+                         {"scan", point_json(m.scan_position)},
+                         {"hit", point_json(m.hit_position)},
+                         {"scan_vertex", m.scan_vertex},
+                         {"hit_vertex", m.hit_vertex}});
+    nlohmann::json facts = nlohmann::json::array();
+    for (const auto& [key, value] : hit.facts) facts.push_back({key, value});
+    hits.push_back({{"title", hit.title},
+                    {"facts", facts},
+                    {"mesh", mesh_json(hit.mesh)},
+                    {"colors", colors_base64(hit.colors)},
+                    {"scan_colors", colors_base64(hit.scan_colors)},
+                    {"markers", markers}});
+  }
+  return {{"title", page.title},
+          {"notes", page.notes},
+          {"scan_name", page.scan_name},
+          {"scan", mesh_json(page.scan)},
+          {"hits", hits}};
+}
+
+std::string escaped_html(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+// JSON inside <script>: "</" could end the element; "<\/" is the same JSON string.
+std::string script_safe(std::string json) {
+  for (std::size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 3))
+    json.replace(at, 2, "<\\/");
+  return json;
+}
+
+}  // namespace
+
+std::string html_page(const Page& page) {
+  std::string html;
+  html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>";
+  html += escaped_html(page.title);
+  html += "</title>\n<style>\n";
+  html += page_assets::viewer_css;
+  html += "</style>\n</head>\n<body>\n";
+  html +=
+      "<header><h1 id=\"title\"></h1><div id=\"notes\"></div></header>\n"
+      "<table id=\"hits\"></table>\n"
+      "<div id=\"views\">\n"
+      "<figure class=\"view\"><canvas id=\"scan-canvas\"></canvas><div class=\"labels\"></div>"
+      "<figcaption id=\"scan-caption\"></figcaption></figure>\n"
+      "<figure class=\"view\"><canvas id=\"hit-canvas\"></canvas><div class=\"labels\"></div>"
+      "<figcaption id=\"hit-caption\"></figcaption></figure>\n"
+      "</div>\n"
+      "<div id=\"controls\"><button id=\"reset\" type=\"button\">reset views</button> "
+      "<span id=\"readout\">drag: rotate, wheel: zoom, right drag: pan; point at a surface "
+      "for its file vertex id</span></div>\n";
+  html += "<script>\n";
+  html += page_assets::three_js;
+  html += "\n</script>\n<script>\n";
+  html += page_assets::orbit_controls_js;
+  html += "\n</script>\n<script type=\"application/json\" id=\"isopart-data\">\n";
+  html += script_safe(page_json(page).dump());
+  html += "\n</script>\n<script>\n";
+  html += page_assets::viewer_js;
+  html += "\n</script>\n</body>\n</html>\n";
+  return html;
+}
+
+void write_html_page(const Page& page, const std::string& path) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error(path + ": cannot open for writing");
+  out << html_page(page);
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace isopart
