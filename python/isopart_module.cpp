@@ -1,0 +1,346 @@
+// The `isopart` Python module: load_mesh, describe, match, and Store (index, query, list).
+// Meshes are paths, (V, F) arrays or isopart.Mesh; correspondences come back as (k, 2)
+// int32 arrays of file vertex ids (row numbers of V for arrays). Errors keep the engine's
+// one-line messages; the GIL is released while meshes load and shapes are described,
+// matched, indexed or queried.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "distortion.hpp"
+#include "index_run.hpp"
+#include "match.hpp"
+#include "mesh_argument.hpp"
+#include "query_run.hpp"
+#include "store.hpp"
+
+namespace py = pybind11;
+using namespace isopart;
+using isopart_python::mesh_argument;
+using isopart_python::NamedMesh;
+
+namespace {
+
+py::array_t<int> pairs_array(const FileVertexCorrespondence& pairs) {
+  py::array_t<int> out({static_cast<py::ssize_t>(pairs.size()), py::ssize_t{2}});
+  auto o = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    o(i, 0) = pairs[i].first;
+    o(i, 1) = pairs[i].second;
+  }
+  return out;
+}
+
+py::array_t<int> int_array(const std::vector<int>& values) {
+  return py::array_t<int>(static_cast<py::ssize_t>(values.size()), values.data());
+}
+
+py::array_t<double> points_array(const std::vector<Eigen::Vector3d>& points) {
+  py::array_t<double> out({static_cast<py::ssize_t>(points.size()), py::ssize_t{3}});
+  auto o = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (int c = 0; c < 3; ++c) o(i, c) = points[i][c];
+  return out;
+}
+
+py::array_t<int> triangles_array(const std::vector<std::array<int, 3>>& triangles) {
+  py::array_t<int> out({static_cast<py::ssize_t>(triangles.size()), py::ssize_t{3}});
+  auto o = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < triangles.size(); ++i)
+    for (int c = 0; c < 3; ++c) o(i, c) = triangles[i][c];
+  return out;
+}
+
+std::vector<int> file_ids(const Mesh& mesh) {
+  std::vector<int> ids(static_cast<std::size_t>(mesh.vertex_count()));
+  for (int v = 0; v < mesh.vertex_count(); ++v) ids[v] = mesh.file_vertex_id(v);
+  return ids;
+}
+
+// describe_shape, with a geodesic failure named after the mesh (as `isopart match` does).
+ShapeDescriptor describe_named(const NamedMesh& mesh, const DescriptorParams& params) {
+  try {
+    return describe_shape(mesh.loaded.mesh, params);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(mesh.name + ": " + e.what());
+  }
+}
+
+MatchParams match_params(bool paper, bool verify, int candidates, int target_samples) {
+  MatchParams params = paper ? paper_match_params() : MatchParams{};
+  if (!verify) params.verify = false;
+  params.target_extremities = std::min(params.target_extremities, target_samples);
+  if (candidates > 0) params.candidates = candidates;
+  return params;
+}
+
+py::dict match(const py::handle& source_argument, const py::handle& target_argument, bool paper,
+               bool verify, int candidates) {
+  const NamedMesh source = mesh_argument(source_argument);
+  const NamedMesh target = mesh_argument(target_argument);
+  ShapeDescriptor source_shape, target_shape;
+  MatchResult result;
+  MatchParams params;
+  {
+    py::gil_scoped_release release;
+    source_shape = describe_named(source, DescriptorParams{});
+    target_shape = describe_named(target, DescriptorParams{});
+    params = match_params(paper, verify, candidates, target_shape.samples.size());
+    if (source_shape.samples.size() < params.source_samples)
+      throw std::invalid_argument(
+          source.name + ": too small, yields " + std::to_string(source_shape.samples.size()) +
+          " samples where M = " + std::to_string(params.source_samples) + " are needed");
+    result = match_shapes(source_shape, target_shape, params);
+  }
+  const SampleCorrespondence sparse = sample_pairs(result.sparse());
+  int extent = params.target_extremities;  // a mirror-composed map may reach beyond N
+  for (const auto& [s, t] : sparse) extent = std::max(extent, t + 1);
+  const int m = params.source_samples;
+  py::dict out;
+  out["kappa"] = result.kappa();
+  out["d_iso"] = scale_invariant_distortion(
+      source_shape.samples.geodesics.topLeftCorner(m, m),
+      target_shape.samples.geodesics.topLeftCorner(extent, extent), sparse);
+  out["dhat_iso"] = result.dense().dhat_iso;
+  out["verification"] = result.score();
+  out["orientation"] = result.best().orientation;
+  out["mirror_composed"] = result.best().mirror_composed;
+  out["sparse"] = pairs_array(to_file_vertices(sparse, source_shape, target_shape));
+  out["dense"] = pairs_array(to_file_vertices(result.dense().pairs, source_shape, target_shape));
+  out["candidates"] = result.candidates.size();
+  out["chosen"] = result.chosen;
+  return out;
+}
+
+py::dict summary_dict(const ShapeSummary& s) {
+  py::dict d;
+  d["name"] = s.name;
+  d["label"] = s.label;
+  d["source_path"] = s.source_path;
+  d["indexed_at"] = s.indexed_at;
+  d["vertices"] = s.vertex_count;
+  d["faces"] = s.face_count;
+  d["samples"] = s.sample_count;
+  d["area"] = s.area;
+  return d;
+}
+
+py::dict hit_dict(const QueryHit& hit, const QueryResult& result, int rank) {
+  py::dict d;
+  d["rank"] = rank;
+  d["name"] = hit.name;
+  d["label"] = hit.label;
+  d["d_iso"] = hit.search_distortion;
+  d["kappa"] = hit.kappa;
+  d["refined"] = hit.refined;
+  if (hit.refined) {
+    const ShapeDescriptor& stored = hit.shape.descriptor;
+    d["dhat_iso"] = hit.match.dense().dhat_iso;
+    d["stage2_score"] = hit.stage2_score;
+    d["verification"] = hit.match.score();
+    d["orientation"] = hit.match.best().orientation;
+    d["mirror_composed"] = hit.match.best().mirror_composed;
+    d["sparse"] =
+        pairs_array(to_file_vertices(sample_pairs(hit.match.sparse()), result.scan_shape, stored));
+    d["dense"] = pairs_array(to_file_vertices(hit.match.dense().pairs, result.scan_shape, stored));
+  }
+  return d;
+}
+
+// An OFF file of a cleaned mesh in file-vertex order (vertices the cleaning dropped are
+// written too, unreferenced), so that the ids a query reports are the arrays' rows.
+void write_off_in_file_order(const Mesh& mesh, const std::string& path) {
+  int count = 0;
+  for (int v = 0; v < mesh.vertex_count(); ++v) count = std::max(count, mesh.file_vertex_id(v) + 1);
+  std::vector<Eigen::Vector3d> points(static_cast<std::size_t>(count), Eigen::Vector3d::Zero());
+  for (int v = 0; v < mesh.vertex_count(); ++v) points[mesh.file_vertex_id(v)] = mesh.positions[v];
+  std::ofstream out(path);
+  out << "OFF\n" << count << ' ' << mesh.face_count() << " 0\n";
+  out.precision(17);
+  for (const Eigen::Vector3d& p : points) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+  for (const auto& t : mesh.triangles)
+    out << "3 " << mesh.file_vertex_id(t[0]) << ' ' << mesh.file_vertex_id(t[1]) << ' '
+        << mesh.file_vertex_id(t[2]) << '\n';
+  if (!out) throw MeshError(path + ": write failed");
+}
+
+class PyStore {
+ public:
+  explicit PyStore(const std::string& path, bool read_only)
+      : store_(Store::open(path, {.create_if_missing = !read_only, .read_only = read_only})) {}
+
+  py::dict index(const std::vector<std::string>& paths, const std::optional<std::string>& label,
+                 int threads, bool force) {
+    IndexOptions options;
+    options.threads = threads > 0 ? threads : default_threads();
+    options.force = force;
+    IndexSummary summary;
+    {
+      py::gil_scoped_release release;
+      summary = index_paths(store_, paths, label, options);
+    }
+    py::dict d;
+    d["total"] = summary.total;
+    d["indexed"] = summary.indexed;
+    d["skipped"] = summary.skipped;
+    d["failed"] = summary.failed;
+    py::list errors;
+    for (const FileOutcome& file : summary.files)
+      if (file.status == FileStatus::failed) errors.append(file.error);
+    d["errors"] = errors;
+    d["seconds"] = summary.seconds;
+    return d;
+  }
+
+  py::list query(const py::handle& scan, int top, int refine,
+                 const std::optional<std::string>& label, int threads) {
+    QueryParams params;
+    params.top = top;
+    params.refine = refine;
+    params.label = label;
+    params.threads = threads > 0 ? threads : default_threads();
+    QueryResult result;
+    if (isopart_python::is_path(scan)) {
+      const std::string path = py::str(py::module_::import("os").attr("fspath")(scan));
+      py::gil_scoped_release release;
+      result = run_query(store_, path, params);
+    } else {
+      // run_query reads a file: the arrays (cleaned here, so errors name them) go through
+      // a temporary OFF in their own vertex order.
+      const NamedMesh mesh = mesh_argument(scan);
+      py::gil_scoped_release release;
+      const std::filesystem::path temporary =
+          std::filesystem::temp_directory_path() /
+          ("isopart_query_" + std::to_string(reinterpret_cast<std::uintptr_t>(&mesh)) + ".off");
+      write_off_in_file_order(mesh.loaded.mesh, temporary.string());
+      try {
+        result = run_query(store_, temporary.string(), params);
+      } catch (const std::exception& e) {
+        std::filesystem::remove(temporary);
+        std::string message = e.what();
+        if (const auto at = message.find(temporary.string()); at != std::string::npos)
+          message.replace(at, temporary.string().size(), mesh.name);
+        throw std::runtime_error(message);
+      }
+      std::filesystem::remove(temporary);
+    }
+    py::list hits;
+    for (std::size_t r = 0; r < result.hits.size(); ++r)
+      hits.append(hit_dict(result.hits[r], result, static_cast<int>(r) + 1));
+    return hits;
+  }
+
+  py::list list() {
+    py::list out;
+    for (const ShapeSummary& s : store_.list()) out.append(summary_dict(s));
+    return out;
+  }
+
+  std::string path() const { return store_.path(); }
+
+ private:
+  static int default_threads() {
+    return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  }
+  Store store_;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(isopart, m) {
+  m.doc() = "isopart: part retrieval of 3D shapes by scale-invariant isometric distortion";
+  py::register_exception<MeshError>(m, "MeshError", PyExc_ValueError);
+  py::register_exception<StoreError>(m, "StoreError", PyExc_RuntimeError);
+
+  py::class_<LoadedMesh>(m, "Mesh", "A cleaned triangle mesh (isopart.load_mesh)")
+      .def_property_readonly("vertices",
+                             [](const LoadedMesh& l) { return points_array(l.mesh.positions); })
+      .def_property_readonly("faces",
+                             [](const LoadedMesh& l) { return triangles_array(l.mesh.triangles); })
+      .def_property_readonly(
+          "file_vertex_ids", [](const LoadedMesh& l) { return int_array(file_ids(l.mesh)); },
+          "file (or V row) number of each vertex")
+      .def_property_readonly("components", [](const LoadedMesh& l) { return l.report.components; })
+      .def_property_readonly("dropped_vertices",
+                             [](const LoadedMesh& l) { return l.report.dropped_vertices; })
+      .def("__repr__", [](const LoadedMesh& l) {
+        return "<isopart.Mesh " + std::to_string(l.mesh.vertex_count()) + " vertices, " +
+               std::to_string(l.mesh.face_count()) + " faces>";
+      });
+
+  py::class_<ShapeDescriptor>(m, "Descriptor", "A shape's samples and geodesics (isopart.describe)")
+      .def_readonly("vertex_count", &ShapeDescriptor::vertex_count)
+      .def_readonly("area", &ShapeDescriptor::area)
+      .def_property_readonly("dense_radius", &ShapeDescriptor::dense_radius)
+      .def_property_readonly("sample_count",
+                             [](const ShapeDescriptor& d) { return d.samples.size(); })
+      .def_property_readonly(
+          "sample_vertex_ids",
+          [](const ShapeDescriptor& d) { return int_array(d.sample_file_vertex_ids); },
+          "file vertex id of each farthest-point sample; the first N are the "
+          "extremities")
+      .def_property_readonly(
+          "sample_positions",
+          [](const ShapeDescriptor& d) { return points_array(d.sample_positions); })
+      .def_property_readonly(
+          "radii",
+          [](const ShapeDescriptor& d) {
+            return py::array_t<double>(static_cast<py::ssize_t>(d.samples.insertion_radii.size()),
+                                       d.samples.insertion_radii.data());
+          },
+          "insertion radius of each sample")
+      .def_property_readonly(
+          "geodesics",
+          [](const ShapeDescriptor& d) {
+            const Eigen::MatrixXd& g = d.samples.geodesics;
+            py::array_t<double> out({g.rows(), g.cols()});
+            auto o = out.mutable_unchecked<2>();
+            for (Eigen::Index i = 0; i < g.rows(); ++i)
+              for (Eigen::Index j = 0; j < g.cols(); ++j) o(i, j) = g(i, j);
+            return out;
+          },
+          "U x U geodesic distances between the samples")
+      .def_property_readonly("max_geodesic",
+                             [](const ShapeDescriptor& d) { return d.samples.max_geodesic; })
+      .def("__repr__", [](const ShapeDescriptor& d) {
+        return "<isopart.Descriptor " + std::to_string(d.samples.size()) + " samples>";
+      });
+
+  m.def(
+      "load_mesh", [](const py::handle& mesh) { return mesh_argument(mesh).loaded; },
+      py::arg("mesh"),
+      "Read and clean a mesh (OFF, OBJ, PLY, STL path, or (V, F) arrays): one oriented, "
+      "connected triangle mesh");
+  m.def(
+      "describe",
+      [](const py::handle& mesh) {
+        const NamedMesh named = mesh_argument(mesh);
+        py::gil_scoped_release release;
+        return describe_named(named, DescriptorParams{});
+      },
+      py::arg("mesh"), "Farthest-point samples and their geodesics (what the store keeps)");
+  m.def("match", &match, py::arg("source"), py::arg("target"), py::kw_only(),
+        py::arg("paper") = false, py::arg("verify") = true, py::arg("candidates") = 0,
+        "Match a (partial) source into a target: kappa, d_iso, dhat_iso, verification, "
+        "orientation, and the sparse and dense maps as (k, 2) arrays of file vertex ids");
+
+  py::class_<PyStore>(m, "Store", "A shape database (created if missing unless read_only)")
+      .def(py::init<const std::string&, bool>(), py::arg("path"), py::kw_only(),
+           py::arg("read_only") = false)
+      .def("index", &PyStore::index, py::arg("paths"), py::kw_only(),
+           py::arg("label") = std::nullopt, py::arg("threads") = 0, py::arg("force") = false,
+           "Index mesh files and folders; returns the counts and the failures' messages")
+      .def("query", &PyStore::query, py::arg("scan"), py::kw_only(), py::arg("top") = 10,
+           py::arg("refine") = 20, py::arg("label") = std::nullopt, py::arg("threads") = 0,
+           "Rank the stored shapes against a scan (path or (V, F) arrays), refine the top")
+      .def("list", &PyStore::list, "The stored shapes")
+      .def_property_readonly("path", &PyStore::path);
+}

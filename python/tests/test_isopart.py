@@ -1,0 +1,170 @@
+"""The isopart Python module against truths that could fail: the file's own numbers, a
+scaled and shuffled copy of the bunny, a part of it found in a store, and errors that name
+their input."""
+import os
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import isopart
+
+BUNNY = os.path.join(os.environ["ISOPART_TEST_DATA"], "bunny.off")
+
+
+def read_off(path):
+    """The OFF file's own vertices and triangles, read here independently of isopart."""
+    with open(path) as f:
+        words = f.read().split()
+    assert words[0] == "OFF"
+    n, m = int(words[1]), int(words[2])
+    numbers = words[4:]
+    vertices = np.array(numbers[: 3 * n], dtype=float).reshape(n, 3)
+    faces = np.array(numbers[3 * n : 3 * n + 4 * m], dtype=int).reshape(m, 4)[:, 1:]
+    return vertices, faces
+
+
+def ellipsoid_arrays(axes, rings=24, segments=48):
+    """A latitude-longitude ellipsoid with one vertex at each pole."""
+    theta = np.linspace(0, np.pi, rings + 1)[1:-1]
+    phi = np.linspace(0, 2 * np.pi, segments, endpoint=False)
+    t, p = np.meshgrid(theta, phi, indexing="ij")
+    ring_points = np.stack([np.sin(t) * np.cos(p), np.sin(t) * np.sin(p), np.cos(t)], axis=-1)
+    vertices = np.vstack([[0, 0, 1], ring_points.reshape(-1, 3), [0, 0, -1]]) * axes
+    def at(r, s):
+        return 1 + r * segments + s % segments
+    faces = [(0, at(0, s), at(0, s + 1)) for s in range(segments)]
+    for r in range(rings - 2):
+        for s in range(segments):
+            faces += [(at(r, s), at(r + 1, s), at(r + 1, s + 1)), (at(r, s), at(r + 1, s + 1), at(r, s + 1))]
+    last = len(vertices) - 1
+    faces += [(last, at(rings - 2, s + 1), at(rings - 2, s)) for s in range(segments)]
+    return vertices, np.array(faces)
+
+
+def write_off(path, vertices, faces):
+    with open(path, "w") as f:
+        f.write(f"OFF\n{len(vertices)} {len(faces)} 0\n")
+        f.writelines(f"{x!r} {y!r} {z!r}\n" for x, y, z in vertices)
+        f.writelines(f"3 {a} {b} {c}\n" for a, b, c in faces)
+
+
+def diagonal(vertices):
+    return float(np.linalg.norm(vertices.max(axis=0) - vertices.min(axis=0)))
+
+
+def test_load_mesh_keeps_the_files_vertex_ids():
+    file_vertices, file_faces = read_off(BUNNY)
+    mesh = isopart.load_mesh(BUNNY)
+    ids = mesh.file_vertex_ids
+    assert mesh.vertices.shape == (len(ids), 3)
+    assert mesh.faces.shape[1] == 3 and mesh.faces.max() < len(ids)
+    np.testing.assert_allclose(mesh.vertices, file_vertices[ids])
+    # The same numbers given as arrays load to the same mesh.
+    from_arrays = isopart.load_mesh((file_vertices, file_faces))
+    np.testing.assert_array_equal(from_arrays.file_vertex_ids, ids)
+    np.testing.assert_allclose(from_arrays.vertices, mesh.vertices)
+
+
+def test_describe_geodesics_are_a_metric_no_shorter_than_chords():
+    d = isopart.describe(BUNNY)
+    g = d.geodesics
+    assert g.shape == (d.sample_count, d.sample_count) and d.sample_count >= 16
+    np.testing.assert_allclose(g, g.T, atol=1e-9)
+    assert np.all(np.diag(g) == 0)
+    p = d.sample_positions
+    chords = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=2)
+    # A surface path is never shorter than the chord; the heat method runs up to 8% short
+    # between the nearest samples, so 0.9 of it.
+    assert np.all(g >= chords * 0.9)
+    assert np.median(g[chords > 0] / chords[chords > 0]) > 1.0
+    file_vertices, _ = read_off(BUNNY)
+    np.testing.assert_allclose(file_vertices[d.sample_vertex_ids], p)
+    assert np.all(np.diff(d.radii[1:]) <= 1e-12)  # farthest-point radii never grow
+
+
+def scaled_shuffled_bunny(scale, seed):
+    vertices, faces = read_off(BUNNY)
+    order = np.random.default_rng(seed).permutation(len(vertices))  # row i = bunny vertex order[i]
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    angle = 0.7
+    rotation = np.array(
+        [[np.cos(angle), -np.sin(angle), 0], [np.sin(angle), np.cos(angle), 0], [0, 0, 1]]
+    )
+    return (scale * vertices[order] @ rotation.T, rank[faces]), order, vertices
+
+
+def test_match_recovers_scale_and_identity_of_a_scaled_shuffled_copy():
+    source, order, bunny = scaled_shuffled_bunny(0.37, seed=5)
+    result = isopart.match(source, BUNNY)
+    assert result["kappa"] == pytest.approx(0.37, rel=0.02)
+    sparse, dense = result["sparse"], result["dense"]
+    assert sparse.shape == (5, 2) and dense.shape[1] == 2 and len(dense) >= 20
+    assert sparse.dtype == np.int32
+    # True image of source row s is bunny vertex order[s]: compare positions.
+    error = np.linalg.norm(bunny[order[dense[:, 0]]] - bunny[dense[:, 1]], axis=1)
+    assert error.mean() < 0.02 * diagonal(bunny)
+    assert result["verification"] > 0.8 and result["orientation"] > 0
+
+
+def test_gil_is_released_while_describing():
+    # One long call (heat-method geodesics on a 20k-vertex ellipsoid, about a second): were
+    # the GIL held, this thread would stand still for all of it.
+    mesh = ellipsoid_arrays((1, 0.6, 0.4), rings=100, segments=200)
+    worker = threading.Thread(target=isopart.describe, args=(mesh,))
+    start = time.perf_counter()
+    worker.start()
+    ticks = [start]
+    while worker.is_alive():
+        time.sleep(0.001)
+        ticks.append(time.perf_counter())
+    worker.join()
+    duration = ticks[-1] - start
+    assert duration > 0.3  # long enough for the gaps to mean something
+    assert max(np.diff(ticks)) < 0.2 * duration  # this thread kept running throughout
+
+
+def test_store_finds_a_part_of_the_bunny(tmp_path):
+    bunny, faces = read_off(BUNNY)
+    ellipsoid = tmp_path / "ellipsoid.off"
+    write_off(ellipsoid, *ellipsoid_arrays((0.1, 0.05, 0.03)))
+    store = isopart.Store(str(tmp_path / "shapes.db"))
+    summary = store.index([BUNNY, str(ellipsoid)], threads=2)
+    assert (summary["indexed"], summary["failed"]) == (2, 0)
+    assert sorted(s["name"] for s in store.list()) == ["bunny", "ellipsoid"]
+
+    # The part: the bunny without its 10% of largest x, as arrays (the vertices beyond the
+    # cut stay in V, unreferenced, so rows and internal ids differ).
+    x = bunny[:, 0]
+    kept = faces[np.all(x[faces] < np.quantile(x, 0.9), axis=1)]
+    hits = store.query((bunny, kept), top=2, refine=2, threads=2)
+    assert [h["name"] for h in hits] == ["bunny", "ellipsoid"]
+    best = hits[0]
+    assert best["refined"] and best["kappa"] == pytest.approx(1.0, rel=0.1)
+    # Scan ids are rows of V; the part was not moved, so pairs sit on each other.
+    dense = best["dense"]
+    assert np.isin(dense[:, 0], kept).all()
+    error = np.linalg.norm(bunny[dense[:, 0]] - bunny[dense[:, 1]], axis=1)
+    assert error.mean() < 0.08 * diagonal(bunny)
+
+
+def test_errors_are_exceptions_with_one_line_naming_the_input(tmp_path):
+    missing = str(tmp_path / "missing.off")
+    with pytest.raises(isopart.MeshError, match="^" + missing + ": ") as raised:
+        isopart.load_mesh(missing)
+    assert "\n" not in str(raised.value)
+    vertices, faces = read_off(BUNNY)
+    with pytest.raises(isopart.MeshError, match=r"^\(V, F\) arrays: face 0 refers to vertex"):
+        isopart.load_mesh((vertices, faces + len(vertices)))
+    with pytest.raises(ValueError):  # MeshError is a ValueError
+        isopart.load_mesh((vertices[:, :2], faces))
+    with pytest.raises(ValueError, match="a mesh is a path"):
+        isopart.describe(42)
+    not_a_database = tmp_path / "notes.db"
+    not_a_database.write_text("hello")
+    with pytest.raises(isopart.StoreError, match=str(not_a_database)):
+        isopart.Store(str(not_a_database))
+    with pytest.raises(isopart.StoreError):
+        isopart.Store(str(tmp_path / "absent.db"), read_only=True)
