@@ -7,6 +7,7 @@
 
 #include <filesystem>
 
+#include "bench_pages.hpp"
 #include "bench_report.hpp"
 #include "bench_run.hpp"
 #include "commands.hpp"
@@ -21,6 +22,7 @@ struct BenchCommandOptions {
   isopart_cli::MatchOptions match;
   bool json = false;
   bool no_probes = false;
+  bool html = false;
   isopart::bench::BenchOptions bench;
 };
 
@@ -75,11 +77,13 @@ void run_bench(BenchCommandOptions& options) {
       if (done == total) fmt::print(stderr, "\n");
     };
   const isopart::bench::BenchResults results = isopart::bench::run_bench(bench);
-  const auto files = isopart::bench::write_report(results, bench.out);
+  auto files = isopart::bench::write_report(results, bench.out);
+  if (options.html) files.push_back(isopart_cli::write_bench_pages(results, bench.out));
   if (options.json) {
     fmt::print("{}\n", isopart::bench::report_json(results).dump(2));
   } else {
     print_summary(results, files);
+    if (options.html) fmt::print("HTML report with 3D views: {}\n", files.back().string());
   }
   // The report is written either way; what was left out is named, one line each.
   for (const std::string& failure : results.failures) fmt::print(stderr, "{}\n", failure);
@@ -120,6 +124,8 @@ void add_bench_command(CLI::App& app) {
   command->add_flag("--no-probes", options->no_probes, "Skip the speed probes");
   command->add_flag("!--no-paper", bench.compare_paper,
                     "Do not run the paper's pipeline beside isopart's");
+  command->add_flag("--html", options->html,
+                    "Also write report.html, linking 3D views of the best and worst query");
   command->add_flag("--json", options->json, "No progress; print report.json to stdout");
   command->callback([options] { run_bench(*options); });
 }

@@ -30,7 +30,7 @@ void add_match_facts(PageHit& hit, const MatchResult& match, double kappa) {
 }  // namespace
 
 int write_query_page(const QueryResult& result, const std::string& scan_path,
-                     const std::string& html_path) {
+                     const std::string& html_path, int max_hits) {
   Page page;
   page.title = fmt::format("isopart query {}", scan_path);
   page.scan_name = scan_path;
@@ -44,6 +44,7 @@ int write_query_page(const QueryResult& result, const std::string& scan_path,
   for (std::size_t r = 0; r < result.hits.size(); ++r) {
     const QueryHit& hit = result.hits[r];
     if (!hit.refined) continue;
+    if (static_cast<int>(page.hits.size()) == max_hits) break;
     try {
       const Mesh stored = load_mesh(hit.source_path).mesh;
       PageHit view = correspondence_hit(result.scan_shape, page.scan, result.scan.mesh, stored,

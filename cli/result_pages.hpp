@@ -9,10 +9,10 @@
 
 namespace isopart_cli {
 
-// Every refined hit of `result` beside the scan. A hit whose stored file cannot be read
-// any more is left out with one line on stderr; returns how many were left out.
+// The first `max_hits` refined hits of `result` beside the scan. A hit whose stored file
+// cannot be read any more is left out with one line on stderr; returns how many were.
 int write_query_page(const isopart::QueryResult& result, const std::string& scan_path,
-                     const std::string& html_path);
+                     const std::string& html_path, int max_hits = 1 << 30);
 
 struct MatchPageInput {
   std::string source_path, target_path;

@@ -7,6 +7,7 @@
 #include "display_mesh.hpp"
 #include "hit_page.hpp"
 #include "html_page.hpp"
+#include "markdown_page.hpp"
 #include "primitive_meshes.hpp"
 
 using namespace isopart;
@@ -69,4 +70,26 @@ TEST_CASE("a page embeds three.js and its data and fetches nothing", "[view]") {
   CHECK(html.find("<script src") == std::string::npos);
   CHECK(html.find("<link") == std::string::npos);
   CHECK(html.find("isopart-data") != std::string::npos);
+}
+
+TEST_CASE("the bench report's Markdown becomes HTML: headings, tables, images, inline marks",
+          "[view]") {
+  const std::string html = markdown_to_html(
+      "# Report\n\nLine one  \nline `two` with **bold**, *it* & [a link](x.html)\n\n"
+      "| a | b |\n| --- | --- |\n| 1 <2 | **3** |\n\n![Plot](plot.svg)\n\n"
+      "<details><summary>More</summary>\n\n| x |\n| --- |\n| y |\n\n</details>\n");
+  CHECK(html.find("<h1>Report</h1>") != std::string::npos);
+  CHECK(html.find("<p>Line one<br>\nline <code>two</code> with <strong>bold</strong>, "
+                  "<em>it</em> &amp; <a href=\"x.html\">a link</a></p>") != std::string::npos);
+  CHECK(html.find("<thead><tr><th>a</th><th>b</th></tr></thead>") != std::string::npos);
+  CHECK(html.find("<tr><td>1 &lt;2</td><td><strong>3</strong></td></tr>") != std::string::npos);
+  CHECK(html.find("<img src=\"plot.svg\" alt=\"Plot\">") != std::string::npos);
+  CHECK(html.find("<details><summary>More</summary>") != std::string::npos);
+  CHECK(html.find("<tr><td>y</td></tr>") != std::string::npos);
+  const std::string page =
+      markdown_page("t", "# Report\n\nfirst\n\nsecond\n", "Views", {{"best", "views/b.html"}});
+  // The links come after the title's first paragraph, before the rest.
+  const auto links = page.find("<a href=\"views/b.html\">best</a>");
+  CHECK(page.find("<p>first</p>") < links);
+  CHECK(links < page.find("<p>second</p>"));
 }

@@ -32,6 +32,7 @@ add_library(isopart_view STATIC
   correspondence_colors.cpp
   html_page.cpp
   hit_page.cpp
+  markdown_page.cpp
   ${isopart_view_assets}
 )
 target_include_directories(isopart_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
