@@ -33,6 +33,7 @@ add_library(isopart_view STATIC
   html_page.cpp
   hit_page.cpp
   markdown_page.cpp
+  html_text.cpp
   ${isopart_view_assets}
 )
 target_include_directories(isopart_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "html_text.hpp"
 #include "page_assets.hpp"
 
 namespace isopart {
@@ -87,29 +88,6 @@ nlohmann::json page_json(const Page& page) {
           {"scan_name", page.scan_name},
           {"scan", mesh_json(page.scan)},
           {"hits", hits}};
-}
-
-std::string escaped_html(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // JSON inside <script>: "</" could end the element; "<\/" is the same JSON string.

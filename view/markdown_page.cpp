@@ -2,26 +2,11 @@
 
 #include <sstream>
 
+#include "html_text.hpp"
+
 namespace isopart {
 
 namespace {
-
-std::string escaped(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '&')
-      out += "&amp;";
-    else if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '"')
-      out += "&quot;";
-    else
-      out += c;
-  }
-  return out;
-}
 
 // `code`, **bold**, *emphasis*, ![alt](src) and [text](href) within one line.
 std::string inline_html(std::string_view text) {
@@ -35,7 +20,7 @@ std::string inline_html(std::string_view text) {
     if (c == '`') {
       const std::size_t end = closing("`", i + 1);
       if (end != std::string_view::npos) {
-        out += "<code>" + escaped(text.substr(i + 1, end - i - 1)) + "</code>";
+        out += "<code>" + escaped_html(text.substr(i + 1, end - i - 1)) + "</code>";
         i = end + 1;
         continue;
       }
@@ -61,13 +46,14 @@ std::string inline_html(std::string_view text) {
       if (end != std::string_view::npos) {
         const std::string label(text.substr(open, middle - open));
         const std::string href(text.substr(middle + 2, end - middle - 2));
-        out += image ? "<img src=\"" + escaped(href) + "\" alt=\"" + escaped(label) + "\">"
-                     : "<a href=\"" + escaped(href) + "\">" + inline_html(label) + "</a>";
+        out += image
+                   ? "<img src=\"" + escaped_html(href) + "\" alt=\"" + escaped_html(label) + "\">"
+                   : "<a href=\"" + escaped_html(href) + "\">" + inline_html(label) + "</a>";
         i = end + 1;
         continue;
       }
     }
-    out += escaped(text.substr(i, 1));
+    out += escaped_html(text.substr(i, 1));
     ++i;
   }
   return out;
@@ -153,7 +139,7 @@ std::string markdown_page(const std::string& title, std::string_view markdown,
                           const std::vector<std::pair<std::string, std::string>>& links) {
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
-      escaped(title) +
+      escaped_html(title) +
       "</title>\n<style>\n"
       "body { font: 14px/1.45 system-ui, sans-serif; margin: 20px auto; max-width: 1200px; "
       "color: #222; padding: 0 16px; }\n"
@@ -166,9 +152,9 @@ std::string markdown_page(const std::string& title, std::string_view markdown,
       "</style>\n</head>\n<body>\n";
   std::string body = markdown_to_html(markdown);
   if (!links.empty()) {  // after the title and its first paragraph
-    std::string block = "<div id=\"views\"><h2>" + escaped(links_heading) + "</h2>\n<ul>\n";
+    std::string block = "<div id=\"views\"><h2>" + escaped_html(links_heading) + "</h2>\n<ul>\n";
     for (const auto& [text, href] : links)
-      block += "<li><a href=\"" + escaped(href) + "\">" + escaped(text) + "</a></li>\n";
+      block += "<li><a href=\"" + escaped_html(href) + "\">" + escaped_html(text) + "</a></li>\n";
     block += "</ul></div>\n";
     const std::size_t title = body.find("</h1>");
     const std::size_t paragraph = body.find("</p>\n", title == std::string::npos ? 0 : title);
