@@ -129,14 +129,28 @@ void run_match(const MatchOptions& options) {
     timings["evaluation"] = seconds_since(start);
   }
   out["timings"] = timings;
-  if (!options.html.empty())
-    isopart_cli::write_match_page({options.source_path, options.target_path, source.mesh,
-                                   source_shape, target.mesh, target_shape, result, out["d_iso1"],
-                                   out.contains("d_grd_dense") ? double(out["d_grd_dense"]) : -1.0},
-                                  options.html);
+  // The report is printed all the same when the view cannot be written.
+  std::string view_error;
+  if (!options.html.empty()) {
+    try {
+      isopart_cli::write_match_page(
+          {options.source_path, options.target_path, source.mesh, source_shape, target.mesh,
+           target_shape, result, out["d_iso1"],
+           out.contains("d_grd_dense") ? double(out["d_grd_dense"]) : -1.0},
+          options.html);
+    } catch (const std::exception& e) {
+      view_error = e.what();
+    }
+  }
+  const auto report_view = [&] {
+    if (view_error.empty()) return;
+    fmt::print(stderr, "isopart match: view not written: {}\n", isopart_cli::printable(view_error));
+    throw ExitStatus{1};
+  };
 
   if (options.json) {
     fmt::print("{}\n", out.dump(2));
+    report_view();
     return;
   }
   fmt::print("source {}: {} vertices, {} samples\n", options.source_path,
@@ -171,6 +185,7 @@ void run_match(const MatchOptions& options) {
   for (const auto& [stage, seconds] : timings.items())
     fmt::print(" {} {:.3f}", stage, double(seconds));
   fmt::print("\n");
+  report_view();
   if (!options.html.empty())
     fmt::print("view: {} (open it in a browser)\n", isopart_cli::printable(options.html));
 }

@@ -83,10 +83,18 @@ void run(const QueryOptions& options) {
   params.exhaustive = options.exhaustive;
   const QueryResult result = run_query(store, options.scan, params);
   int export_failures = options.export_dir.empty() ? 0 : export_hits(options, result);
-  if (!options.html.empty())
-    export_failures += isopart_cli::write_query_page(result, options.scan, options.html);
+  bool view_written = false;
+  if (!options.html.empty()) {
+    try {
+      export_failures += isopart_cli::write_query_page(result, options.scan, options.html);
+      view_written = true;
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "isopart query: view not written: {}\n", isopart_cli::printable(e.what()));
+      ++export_failures;
+    }
+  }
   print_result(options, result);
-  if (!options.html.empty())
+  if (view_written)
     fmt::print(options.json ? stderr : stdout, "\nview: {} (open it in a browser)\n",
                isopart_cli::printable(options.html));
   // The report is printed all the same; the exit status says that exports are missing.

@@ -7,6 +7,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -28,6 +31,8 @@ using isopart_python::mesh_argument;
 using isopart_python::NamedMesh;
 
 namespace {
+
+std::atomic<int> temporary_counter{0};  // names of this process's temporary scan files
 
 py::array_t<int> pairs_array(const FileVertexCorrespondence& pairs) {
   py::array_t<int> out({static_cast<py::ssize_t>(pairs.size()), py::ssize_t{2}});
@@ -219,7 +224,8 @@ class PyStore {
       py::gil_scoped_release release;
       const std::filesystem::path temporary =
           std::filesystem::temp_directory_path() /
-          ("isopart_query_" + std::to_string(reinterpret_cast<std::uintptr_t>(&mesh)) + ".off");
+          ("isopart_query_" + std::to_string(getpid()) + "_" +
+           std::to_string(temporary_counter.fetch_add(1)) + ".off");
       write_off_in_file_order(mesh.loaded.mesh, temporary.string());
       try {
         result = run_query(store_, temporary.string(), params);

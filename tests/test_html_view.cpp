@@ -9,8 +9,10 @@
 #include "html_page.hpp"
 #include "markdown_page.hpp"
 #include "primitive_meshes.hpp"
+#include "test_indexer_support.hpp"
 
 using namespace isopart;
+using namespace isopart_test;
 
 TEST_CASE("display decimation keeps a closed mesh on the sphere, with valid source vertices",
           "[view]") {
@@ -92,4 +94,25 @@ TEST_CASE("the bench report's Markdown becomes HTML: headings, tables, images, i
   const auto links = page.find("<a href=\"views/b.html\">best</a>");
   CHECK(page.find("<p>first</p>") < links);
   CHECK(links < page.find("<p>second</p>"));
+}
+
+TEST_CASE("isopart match --html writes the page, and says so when it cannot, report printed",
+          "[view][cli]") {
+  const std::string bunny = std::string(ISOPART_TEST_DATA) + "/bunny.off";
+  TempDir scratch;
+  const std::string page = scratch / "view.html";
+  const ProcessResult written = run_isopart({"match", bunny, bunny, "--html", page});
+  CHECK(written.exit_code == 0);
+  CHECK(written.out.find("view: " + page) != std::string::npos);
+  const std::string html = read_text(page);
+  // The bunny's 1839 vertices and 3674 faces, shown as they are (no decimation needed).
+  CHECK(html.find("\"vertices\":1839") != std::string::npos);
+  CHECK(html.find("\"shown_faces\":3674") != std::string::npos);
+
+  const std::string unwritable = scratch / "missing/view.html";
+  const ProcessResult refused = run_isopart({"match", bunny, bunny, "--html", unwritable});
+  CHECK(refused.exit_code == 1);
+  CHECK(refused.out.find("kappa (source scale / target scale) = 1.0000") != std::string::npos);
+  CHECK(refused.err ==
+        "isopart match: view not written: " + unwritable + ": cannot open for writing\n");
 }
