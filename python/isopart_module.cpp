@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <thread>
@@ -190,6 +191,7 @@ class PyStore {
     IndexSummary summary;
     {
       py::gil_scoped_release release;
+      const std::lock_guard lock(mutex_);
       summary = index_paths(store_, paths, label, options);
     }
     py::dict d;
@@ -216,12 +218,14 @@ class PyStore {
     if (isopart_python::is_path(scan)) {
       const std::string path = py::str(py::module_::import("os").attr("fspath")(scan));
       py::gil_scoped_release release;
+      const std::lock_guard lock(mutex_);
       result = run_query(store_, path, params);
     } else {
       // run_query reads a file: the arrays (cleaned here, so errors name them) go through
       // a temporary OFF in their own vertex order.
       const NamedMesh mesh = mesh_argument(scan);
       py::gil_scoped_release release;
+      const std::lock_guard lock(mutex_);
       const std::filesystem::path temporary =
           std::filesystem::temp_directory_path() /
           ("isopart_query_" + std::to_string(getpid()) + "_" +
@@ -245,8 +249,14 @@ class PyStore {
   }
 
   py::list list() {
+    std::vector<ShapeSummary> shapes;
+    {
+      py::gil_scoped_release release;
+      const std::lock_guard lock(mutex_);
+      shapes = store_.list();
+    }
     py::list out;
-    for (const ShapeSummary& s : store_.list()) out.append(summary_dict(s));
+    for (const ShapeSummary& s : shapes) out.append(summary_dict(s));
     return out;
   }
 
@@ -257,6 +267,8 @@ class PyStore {
     return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   }
   Store store_;
+  // The GIL is released while the store works: one Python thread at a time uses it.
+  std::mutex mutex_;
 };
 
 }  // namespace

@@ -149,6 +149,21 @@ def test_store_finds_a_part_of_the_bunny(tmp_path):
     error = np.linalg.norm(bunny[dense[:, 0]] - bunny[dense[:, 1]], axis=1)
     assert error.mean() < 0.08 * diagonal(bunny)
 
+    # Two threads on one store at once (the GIL is released) get the same answers.
+    answers = [None, None]
+
+    def ask(i):
+        answers[i] = store.query((bunny, kept), top=2, refine=2, threads=1)
+
+    workers = [threading.Thread(target=ask, args=(i,)) for i in range(2)]
+    for w in workers:
+        w.start()
+    for w in workers:
+        w.join()
+    for answer in answers:
+        assert [h["name"] for h in answer] == ["bunny", "ellipsoid"]
+        np.testing.assert_array_equal(answer[0]["dense"], dense)
+
 
 def test_errors_are_exceptions_with_one_line_naming_the_input(tmp_path):
     missing = str(tmp_path / "missing.off")
