@@ -17,8 +17,8 @@ struct DisplayMesh {
   std::vector<int> source_vertex;  // internal vertex of the full mesh behind each one
 };
 
-// The mesh itself when it has at most max_faces faces; else edge collapses (Lindstrom-Turk
-// cost and placement) until about max_faces remain.
+// The mesh itself when it has at most max_faces faces; else edge collapses (shortest edge
+// first, to its midpoint) until about max_faces remain.
 DisplayMesh display_mesh(const Mesh& mesh, int max_faces);
 
 }  // namespace isopart
