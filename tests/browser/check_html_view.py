@@ -237,6 +237,7 @@ def main():
         control, _ = open_page(browser, broken, broken.replace(".html", ".png"))
     finally:
         browser.close()
+        shutil.rmtree(profile, ignore_errors=True)
     failures = ["page: " + p for p in problems]
     print("control (corrupted data) caught:", "; ".join(control) or "nothing")
     if not any(p.startswith("exception") for p in control) or not any("blank" in p for p in control):
