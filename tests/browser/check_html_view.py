@@ -185,20 +185,21 @@ def open_page(browser, page, screenshot):
     shot = base64.b64decode(browser.send("Page.captureScreenshot", {"format": "png"},
                                          session=session)["data"])
     with open(screenshot, "wb") as f:
-        f.write(shot)
+        f.write(shot)  # the artefact: the whole page
+    # Each canvas's own screenshot, at half scale (enough for a variance, quick to decode).
+    variances = {}
+    for name, (left, top, w, h) in zip(("scan", "hit"), boxes):
+        clip = {"x": left + 2, "y": top + 2, "width": w - 4, "height": h - 4, "scale": 0.5}
+        canvas_shot = base64.b64decode(browser.send(
+            "Page.captureScreenshot", {"format": "png", "clip": clip}, session=session)["data"])
+        variances[name] = luminance_variance(*decode_png(canvas_shot))
     browser.send("Target.closeTarget", {"targetId": target})
     problems = problems_in(browser.events[first_event:])
     if rendered != "1":
         problems.append(f"the page did not finish showing its hit (data-rendered = {rendered!r})")
-    width, height, channels, rows = decode_png(shot)
-    variances = {}
-    for name, (left, top, w, h) in zip(("scan", "hit"), boxes):
-        x0, y0 = max(int(left) + 2, 0), max(int(top) + 2, 0)
-        x1, y1 = min(int(left + w) - 2, width), min(int(top + h) - 2, height)
-        region = [row[x0 * channels : x1 * channels] for row in rows[y0:y1]]
-        variances[name] = luminance_variance(x1 - x0, y1 - y0, channels, region)
-        if variances[name] < 20:
-            problems.append(f"the {name} canvas is blank (luminance variance {variances[name]:.1f})")
+    for name, variance in variances.items():
+        if variance < 20:
+            problems.append(f"the {name} canvas is blank (luminance variance {variance:.1f})")
     return problems, variances
 
 
