@@ -77,6 +77,7 @@ class Browser:
         self.from_browser, from_browser_write = os.pipe()
         args = [executable, "--headless", "--no-sandbox", "--remote-debugging-pipe",
                 "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--disable-gpu-sandbox",
+                "--disable-dev-shm-usage",
                 "--no-first-run", "--no-default-browser-check", "--disable-extensions",
                 f"--user-data-dir={profile}", "--window-size=1280,900", "about:blank"]
 
