@@ -12,12 +12,13 @@
 #include "query_run.hpp"
 #include "rank_world.hpp"
 #include "report_format.hpp"
+#include "result_pages.hpp"
 #include "sharded_query.hpp"
 
 namespace {
 
 struct QueryOptions {
-  std::string database, scan, label, export_dir;
+  std::string database, scan, label, export_dir, html;
   std::string shards;  // a sharded collection's folder instead of DB
   isopart_cli::MatchOptions match;
   int top = isopart::QueryParams{}.top, refine = isopart::QueryParams{}.refine;
@@ -91,8 +92,21 @@ void run(const QueryOptions& options) {
   Store store = Store::open(options.database, {.create_if_missing = false, .read_only = true});
   const QueryParams params = query_params(options);
   const QueryResult result = run_query(store, options.scan, params);
-  const int export_failures = options.export_dir.empty() ? 0 : export_hits(options, result);
+  int export_failures = options.export_dir.empty() ? 0 : export_hits(options, result);
+  bool view_written = false;
+  if (!options.html.empty()) {
+    try {
+      export_failures += isopart_cli::write_query_page(result, options.scan, options.html);
+      view_written = true;
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "isopart query: view not written: {}\n", isopart_cli::printable(e.what()));
+      ++export_failures;
+    }
+  }
   print_result(options, result);
+  if (view_written)
+    fmt::print(options.json ? stderr : stdout, "\nview: {} (open it in a browser)\n",
+               isopart_cli::printable(options.html));
   // The report is printed all the same; the exit status says that exports are missing.
   if (export_failures > 0) throw ExitStatus{1};
 }
@@ -207,6 +221,8 @@ void add_query_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--exhaustive", options->exhaustive, "brute-force every map (for checking)");
   cmd->add_option("--export", options->export_dir, "write colored PLY pairs of refined hits here");
+  cmd->add_option("--html", options->html,
+                  "write a self-contained HTML page: the scan beside each refined hit in 3D");
   cmd->add_flag("--json", options->json, "print one JSON object");
   cmd->callback([options] {
     if (!options->shards.empty()) {
