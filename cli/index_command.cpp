@@ -180,6 +180,27 @@ void print_summary(const IndexSummary& summary, const IndexCommandOptions& optio
                summary.not_started);
 }
 
+// Failures, notes and progress go to the reporter.
+isopart::IndexCallbacks reporter_callbacks(Reporter& reporter) {
+  isopart::IndexCallbacks callbacks;
+  callbacks.on_file = [&reporter](const FileOutcome& outcome) { reporter.failure(outcome); };
+  callbacks.on_note = [&reporter](std::string_view text) { reporter.note(text); };
+  callbacks.on_progress = [&reporter](const IndexProgress& progress) {
+    reporter.progress(progress);
+  };
+  return callbacks;
+}
+
+isopart::IndexOptions index_options_of(const IndexCommandOptions& options) {
+  isopart::IndexOptions index_options;
+  index_options.params = options.params;
+  index_options.threads = options.jobs;
+  index_options.force = options.force;
+  index_options.include_partial_scans = options.include_partial_scans;
+  index_options.stop = &stop_requested;
+  return index_options;
+}
+
 void run_index(IndexCommandOptions& options) {
   options.params.backend = isopart::parse_geodesic_backend(options.backend);
   std::optional<isopart::Store> open_store = isopart::Store::open(options.database);
@@ -187,19 +208,11 @@ void run_index(IndexCommandOptions& options) {
 
   const bool terminal = isatty(STDERR_FILENO) == 1;
   Reporter reporter(terminal && !options.json && !options.quiet, !options.json && !options.quiet);
-  isopart::IndexCallbacks callbacks;
-  callbacks.on_file = [&](const FileOutcome& outcome) { reporter.failure(outcome); };
-  callbacks.on_note = [&](std::string_view text) { reporter.note(text); };
-  callbacks.on_progress = [&](const IndexProgress& progress) { reporter.progress(progress); };
+  const isopart::IndexCallbacks callbacks = reporter_callbacks(reporter);
 
-  isopart::IndexOptions index_options;
-  index_options.params = options.params;
-  index_options.threads = options.jobs;
-  index_options.force = options.force;
-  index_options.include_partial_scans = options.include_partial_scans;
-  index_options.stop = &stop_requested;
-  std::optional<std::string> label;
-  if (options.has_label) label = options.label;
+  const isopart::IndexOptions index_options = index_options_of(options);
+  const std::optional<std::string> label =
+      options.has_label ? std::optional<std::string>(options.label) : std::nullopt;
 
   IndexSummary summary;
   {
@@ -316,18 +329,10 @@ void sharded_index_on_rank(IndexCommandOptions& options, isopart::RankGroup& gro
   const bool alone = group.size() == 1;
   Reporter reporter(terminal && alone && !options.json && !options.quiet,
                     !options.json && !options.quiet);
-  isopart::IndexCallbacks callbacks;
-  callbacks.on_file = [&](const FileOutcome& outcome) { reporter.failure(outcome); };
-  callbacks.on_note = [&](std::string_view text) { reporter.note(text); };
-  callbacks.on_progress = [&](const IndexProgress& progress) { reporter.progress(progress); };
-  isopart::IndexOptions index_options;
-  index_options.params = options.params;
-  index_options.threads = options.jobs;
-  index_options.force = options.force;
-  index_options.include_partial_scans = options.include_partial_scans;
-  index_options.stop = &stop_requested;
-  std::optional<std::string> label;
-  if (options.has_label) label = options.label;
+  const isopart::IndexCallbacks callbacks = reporter_callbacks(reporter);
+  const isopart::IndexOptions index_options = index_options_of(options);
+  const std::optional<std::string> label =
+      options.has_label ? std::optional<std::string>(options.label) : std::nullopt;
 
   IndexSummary mine;
   {

@@ -335,6 +335,12 @@ IndexSummary index_paths(Store& store, std::span<const std::string> paths,
   summary.files.insert(summary.files.begin(), discovery_failures.begin(), discovery_failures.end());
   summary.seconds = seconds_since(start);
 
+  record_run(store, summary, options, callbacks);
+  return summary;
+}
+
+void record_run(Store& store, const IndexSummary& summary, const IndexOptions& options,
+                const IndexCallbacks& callbacks) {
   IndexRunRecord run;
   run.indexed = summary.indexed;
   run.skipped = summary.skipped;
@@ -347,7 +353,6 @@ IndexSummary index_paths(Store& store, std::span<const std::string> paths,
   } catch (const StoreError& e) {
     if (callbacks.on_note) callbacks.on_note(fmt::format("run not recorded: {}", e.what()));
   }
-  return summary;
 }
 
 }  // namespace isopart

@@ -89,4 +89,9 @@ IndexSummary index_paths(Store& store, std::span<const std::string> paths,
 IndexSummary index_entries(Store& store, std::span<const IndexEntry> entries,
                            const IndexOptions& options, const IndexCallbacks& callbacks = {});
 
+// The run's counts and time in the store's run log; a failure to record is a note, not an
+// error (the shapes are committed already).
+void record_run(Store& store, const IndexSummary& summary, const IndexOptions& options,
+                const IndexCallbacks& callbacks);
+
 }  // namespace isopart

@@ -121,18 +121,7 @@ IndexSummary index_sharded(const std::filesystem::path& directory, const ShardMa
     summary.stage_totals.write += shard.stage_totals.write;
     summary.files.insert(summary.files.end(), shard.files.begin(), shard.files.end());
 
-    IndexRunRecord run;
-    run.indexed = shard.indexed;
-    run.skipped = shard.skipped;
-    run.failed = shard.failed;
-    run.interrupted = shard.interrupted;
-    run.seconds = shard.seconds;
-    run.threads = options.threads;
-    try {
-      store.record_run(run);
-    } catch (const StoreError& e) {
-      if (callbacks.on_note) callbacks.on_note(fmt::format("run not recorded: {}", e.what()));
-    }
+    record_run(store, shard, options, callbacks);
     if (shard.workers_abandoned) break;  // the process is about to end
   }
   summary.not_started = mine - finished;

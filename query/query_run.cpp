@@ -65,13 +65,7 @@ QueryResult run_query(Store& store, const std::string& scan_path, const QueryPar
   result.timings.ranking_read = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
-  RankingParams ranking;
-  ranking.extremities = params.match.target_extremities;
-  ranking.measure = params.match.measure;
-  ranking.top = params.top;
-  ranking.max_score = params.max_score;
-  ranking.threads = params.threads;
-  ranking.exhaustive = params.exhaustive;
+  const RankingParams ranking = ranking_params(params);
   const Eigen::MatrixXd query_geodesics = result.scan_shape.samples.geodesics.topLeftCorner(m, m);
   const auto ranked = rank_shapes(query_geodesics, blocks, ranking, &result.ranking_stats);
   result.timings.ranking_search = seconds_since(start);
@@ -97,27 +91,26 @@ QueryResult run_query(Store& store, const std::string& scan_path, const QueryPar
     }
     result.hits.push_back(std::move(hit));
   }
-  // Stage 2: the survivors matched, on `threads` workers (each hit is independent).
-  const auto refined_count = static_cast<std::size_t>(std::count_if(
-      result.hits.begin(), result.hits.end(), [](const QueryHit& h) { return h.refined; }));
-  tbb::task_arena workers(std::max(1, params.threads));
-  workers.execute([&] {
-    tbb::parallel_for(std::size_t{0}, refined_count, [&](std::size_t r) {
-      refine_hit(result.hits[r], result.scan_shape, params.match);
-    });
-  });
-  // Refined hits re-ranked by their stage-2 score; stable, so ties keep the ranking order.
-  const auto refined_end = std::partition_point(result.hits.begin(), result.hits.end(),
-                                                [](const QueryHit& h) { return h.refined; });
-  std::stable_sort(result.hits.begin(), refined_end, [&](const QueryHit& a, const QueryHit& b) {
-    return a.stage2_score < b.stage2_score;
-  });
+  refine_hits(result.hits, result.scan_shape, params);
   result.timings.refinement = seconds_since(start);
   return result;
 }
 
+RankingParams ranking_params(const QueryParams& params) {
+  RankingParams ranking;
+  ranking.extremities = params.match.target_extremities;
+  ranking.measure = params.match.measure;
+  ranking.top = params.top;
+  ranking.max_score = params.max_score;
+  ranking.threads = params.threads;
+  ranking.exhaustive = params.exhaustive;
+  return ranking;
+}
+
 void refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
                  const QueryParams& params) {
+  // Stage 2: the survivors matched, on `threads` workers (each hit is independent), then
+  // re-ranked by their stage-2 score; stable, so ties keep the ranking order.
   const auto refined_end =
       std::partition_point(hits.begin(), hits.end(), [](const QueryHit& h) { return h.refined; });
   const auto refined_count = static_cast<std::size_t>(refined_end - hits.begin());

@@ -65,6 +65,9 @@ struct QueryResult {
 // or an empty database (messages name the file).
 QueryResult run_query(Store& store, const std::string& scan_path, const QueryParams& params);
 
+// The stage-1 parameters of a query (run_query's and a sharded query's).
+RankingParams ranking_params(const QueryParams& params);
+
 // Stage 2 as run_query runs it, for hits gathered elsewhere (a sharded query): the hits
 // with `refined` set, which come first and carry their stored `shape`, are matched on
 // params.threads workers and re-ranked by their stage-2 score (stable).

@@ -182,13 +182,7 @@ ShardedQueryResult run_sharded_query(const std::filesystem::path& directory,
   // Stage 1 on every rank, the bound shared.
   const auto ranking_start = Clock::now();
   result.timings.ranking_read = local.read_seconds;
-  RankingParams ranking;
-  ranking.extremities = params.match.target_extremities;
-  ranking.measure = params.match.measure;
-  ranking.top = params.top;
-  ranking.max_score = params.max_score;
-  ranking.threads = params.threads;
-  ranking.exhaustive = params.exhaustive;
+  const RankingParams ranking = ranking_params(params);
   RankingStats stats;
   const std::vector<RankedShape> ranked =
       scan_with_shared_bound(query_geodesics, local.blocks, ranking, group, stats, report, failure);

@@ -82,27 +82,28 @@ ClassOutput generate_class(const SynthOptions& options, const std::string& class
   if (progress && options.poses > 0)
     progress(fmt::format("{}: {} poses written", class_name, options.poses));
 
-  for (int q = 0; q < options.partials; ++q) {
-    const int pose = source_pose_of_partial(options, q);
-    const PosedShape posed = class_pose(model, options.seed, pose, options.pose_amplitude);
-    DeterministicRandom random(derive_seed(options.seed, class_name + "/partial", q));
-    const PartialScan scan = make_partial_scan(model, posed, random, options.partial);
-    output.entries.push_back(write_partial(scan, partial_name(class_name, q), "plane_cut", model,
-                                           options, pose, outdir));
-  }
-  if (progress && options.partials > 0)
-    progress(fmt::format("{}: {} partial scans written", class_name, options.partials));
-
-  for (int q = 0; q < options.range_scans; ++q) {
-    const int pose = source_pose_of_range_scan(options, q);
-    const PosedShape posed = class_pose(model, options.seed, pose, options.pose_amplitude);
-    DeterministicRandom random(derive_seed(options.seed, class_name + "/range_scan", q));
-    const RangeScan scan = make_range_scan(posed.mesh, random, options.range_scan);
-    output.entries.push_back(write_partial(scan.scan, range_scan_name(class_name, q), "range_scan",
-                                           model, options, pose, outdir));
-  }
-  if (progress && options.range_scans > 0)
-    progress(fmt::format("{}: {} range scans written", class_name, options.range_scans));
+  // Scans of one kind: each from its source pose, with its own random stream.
+  const auto write_scans = [&](int count, const std::string& kind, const std::string& stream,
+                               const char* what, auto source_pose_of, auto name_of,
+                               auto make_scan) {
+    for (int q = 0; q < count; ++q) {
+      const int pose = source_pose_of(options, q);
+      const PosedShape posed = class_pose(model, options.seed, pose, options.pose_amplitude);
+      DeterministicRandom random(derive_seed(options.seed, class_name + "/" + stream, q));
+      output.entries.push_back(write_partial(make_scan(posed, random), name_of(class_name, q), kind,
+                                             model, options, pose, outdir));
+    }
+    if (progress && count > 0) progress(fmt::format("{}: {} {} written", class_name, count, what));
+  };
+  write_scans(options.partials, "plane_cut", "partial", "partial scans", source_pose_of_partial,
+              partial_name, [&](const PosedShape& posed, DeterministicRandom& random) {
+                return make_partial_scan(model, posed, random, options.partial);
+              });
+  write_scans(options.range_scans, "range_scan", "range_scan", "range scans",
+              source_pose_of_range_scan, range_scan_name,
+              [&](const PosedShape& posed, DeterministicRandom& random) {
+                return make_range_scan(posed.mesh, random, options.range_scan).scan;
+              });
   return output;
 }
 
