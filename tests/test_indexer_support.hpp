@@ -106,11 +106,11 @@ inline bool same_bits(const std::vector<Eigen::Vector3d>& a,
   return true;
 }
 
-// Starts the isopart executable with stdout and stderr sent to files; returns its pid.
-inline pid_t spawn_isopart(const std::vector<std::string>& arguments, const std::string& out_file,
+// Starts `command` (command[0] is the executable's path) with stdin from /dev/null and
+// stdout and stderr sent to files; returns its pid.
+inline pid_t spawn_command(const std::vector<std::string>& command, const std::string& out_file,
                            const std::string& err_file) {
-  std::vector<std::string> argv_strings = {ISOPART_BINARY};
-  argv_strings.insert(argv_strings.end(), arguments.begin(), arguments.end());
+  std::vector<std::string> argv_strings = command;
   std::vector<char*> argv;
   for (std::string& s : argv_strings) argv.push_back(s.data());
   argv.push_back(nullptr);
@@ -122,10 +122,18 @@ inline pid_t spawn_isopart(const std::vector<std::string>& arguments, const std:
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_file.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = 0;
-  const int result = posix_spawn(&pid, ISOPART_BINARY, &actions, nullptr, argv.data(), environ);
+  const int result = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
-  if (result != 0) throw std::runtime_error("posix_spawn failed for " ISOPART_BINARY);
+  if (result != 0) throw std::runtime_error("posix_spawn failed for " + command[0]);
   return pid;
+}
+
+// The isopart executable with `arguments`.
+inline pid_t spawn_isopart(const std::vector<std::string>& arguments, const std::string& out_file,
+                           const std::string& err_file) {
+  std::vector<std::string> command = {ISOPART_BINARY};
+  command.insert(command.end(), arguments.begin(), arguments.end());
+  return spawn_command(command, out_file, err_file);
 }
 
 struct ProcessResult {
@@ -134,10 +142,10 @@ struct ProcessResult {
   std::string err;
 };
 
-// Runs isopart to the end.
-inline ProcessResult run_isopart(const std::vector<std::string>& arguments) {
+// Runs `command` to the end.
+inline ProcessResult run_command(const std::vector<std::string>& command) {
   TempDir scratch;
-  const pid_t pid = spawn_isopart(arguments, scratch / "out", scratch / "err");
+  const pid_t pid = spawn_command(command, scratch / "out", scratch / "err");
   int status = 0;
   waitpid(pid, &status, 0);
   ProcessResult result;
@@ -145,6 +153,13 @@ inline ProcessResult run_isopart(const std::vector<std::string>& arguments) {
   result.out = read_text(scratch / "out");
   result.err = read_text(scratch / "err");
   return result;
+}
+
+// Runs isopart to the end.
+inline ProcessResult run_isopart(const std::vector<std::string>& arguments) {
+  std::vector<std::string> command = {ISOPART_BINARY};
+  command.insert(command.end(), arguments.begin(), arguments.end());
+  return run_command(command);
 }
 
 }  // namespace isopart_test

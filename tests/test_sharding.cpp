@@ -242,38 +242,6 @@ std::vector<std::string> mpirun(int ranks, std::vector<std::string> arguments) {
   return command;
 }
 
-pid_t spawn(const std::vector<std::string>& command, const std::string& out,
-            const std::string& err) {
-  std::vector<std::string> strings = command;
-  std::vector<char*> argv;
-  for (std::string& s : strings) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, out.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  const int result = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (result != 0) throw std::runtime_error("posix_spawn failed for " + command[0]);
-  return pid;
-}
-
-isopart_test::ProcessResult run(const std::vector<std::string>& command) {
-  TempDir scratch;
-  const pid_t pid = spawn(command, scratch / "out", scratch / "err");
-  int status = 0;
-  waitpid(pid, &status, 0);
-  isopart_test::ProcessResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  result.out = isopart_test::read_text(scratch / "out");
-  result.err = isopart_test::read_text(scratch / "err");
-  return result;
-}
-
 // A query's JSON hits without their timings.
 nlohmann::json hits_of(const std::string& json_text) {
   nlohmann::json hits = nlohmann::json::parse(json_text).at("hits");
@@ -298,8 +266,8 @@ TEST_CASE("mpirun: 2 and 4 ranks index and query shards as one database would", 
   const std::string single = dir / "single.db";
   REQUIRE(isopart_test::run_isopart({"index", single, folder, "-q", "-j2"}).exit_code == 0);
   const std::string shards = dir / "shards";
-  const isopart_test::ProcessResult indexed =
-      run(mpirun(2, {"index", "--shards", shards, "--shard-count", "6", folder, "--json", "-j1"}));
+  const isopart_test::ProcessResult indexed = isopart_test::run_command(
+      mpirun(2, {"index", "--shards", shards, "--shard-count", "6", folder, "--json", "-j1"}));
   INFO(indexed.err);
   REQUIRE(indexed.exit_code == 0);
   const nlohmann::json summary = nlohmann::json::parse(indexed.out);
@@ -319,7 +287,7 @@ TEST_CASE("mpirun: 2 and 4 ranks index and query shards as one database would", 
   for (int ranks : {2, 4}) {
     std::vector<std::string> sharded_query = {"query", "--shards", shards, scan};
     sharded_query.insert(sharded_query.end(), query.begin(), query.end());
-    const isopart_test::ProcessResult got = run(mpirun(ranks, sharded_query));
+    const isopart_test::ProcessResult got = isopart_test::run_command(mpirun(ranks, sharded_query));
     INFO(ranks << " ranks: " << got.err);
     REQUIRE(got.exit_code == 0);
     CHECK(hits_of(got.out) == expected_hits);
@@ -329,7 +297,7 @@ TEST_CASE("mpirun: 2 and 4 ranks index and query shards as one database would", 
   }
   // A bad scan: one line from rank 0, every rank ends.
   const isopart_test::ProcessResult bad =
-      run(mpirun(2, {"query", "--shards", shards, dir / "missing.off"}));
+      isopart_test::run_command(mpirun(2, {"query", "--shards", shards, dir / "missing.off"}));
   CHECK(bad.exit_code != 0);
   CHECK_THAT(bad.err, Catch::Contains("missing.off"));
 }
@@ -343,8 +311,8 @@ TEST_CASE("mpirun: a rank killed mid-index loses nothing committed, a rerun comp
   const std::string shards = dir / "shards";
   // The collection exists before the run, so that polling never races its creation.
   create_or_open_sharded_collection(shards, DescriptorParams{}, 4);
-  const pid_t launcher =
-      spawn(mpirun(2, {"index", "--shards", shards, folder, "-j1"}), dir / "out", dir / "err");
+  const pid_t launcher = isopart_test::spawn_command(
+      mpirun(2, {"index", "--shards", shards, folder, "-j1"}), dir / "out", dir / "err");
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   int stored = 0;
   while (std::chrono::steady_clock::now() < deadline && stored < 6) {
@@ -371,7 +339,7 @@ TEST_CASE("mpirun: a rank killed mid-index loses nothing committed, a rerun comp
   CHECK(after_kill < total);
 
   const isopart_test::ProcessResult rerun =
-      run(mpirun(2, {"index", "--shards", shards, folder, "--json", "-j1"}));
+      isopart_test::run_command(mpirun(2, {"index", "--shards", shards, folder, "--json", "-j1"}));
   INFO(rerun.err);
   REQUIRE(rerun.exit_code == 0);
   const nlohmann::json summary = nlohmann::json::parse(rerun.out);
