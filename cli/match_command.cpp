@@ -1,8 +1,12 @@
 // `isopart match SOURCE TARGET`: the paper's pipeline on one pair of mesh files.
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <chrono>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "evaluation.hpp"
@@ -23,77 +27,130 @@ struct MatchOptions {
   bool json = false;
 };
 
-void run_match(const MatchOptions& options) {
-  using namespace isopart;
-  nlohmann::json timings;
-  auto start = std::chrono::steady_clock::now();
-  const LoadedMesh source = load_mesh(options.source_path);
-  const LoadedMesh target = load_mesh(options.target_path);
-  timings["load"] = seconds_since(start);
-
-  DescriptorParams descriptor_params;
-  descriptor_params.backend = parse_geodesic_backend(options.backend);
-  descriptor_params.dense_radius_factor = options.radius_factor;
-  start = std::chrono::steady_clock::now();
-  // A mesh the geodesics refuse is the file's problem: say which file.
-  const auto describe = [&](const Mesh& mesh, const std::string& path) {
-    try {
-      return describe_shape(mesh, descriptor_params);
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(fmt::format("{}: {}", path, e.what()));
-    }
+// The pair, its match, and every figure printed or written, computed once.
+struct MatchReport {
+  isopart::LoadedMesh source, target;
+  isopart::ShapeDescriptor source_shape, target_shape;
+  isopart::MatchParams params;
+  isopart::MatchResult result;
+  struct Candidate {
+    double d_iso1 = 0, d_iso2 = 0;  // of its sparse map (eqs. 1-5)
+    isopart::FileVertexCorrespondence sparse;
   };
-  const ShapeDescriptor source_shape = describe(source.mesh, options.source_path);
-  const ShapeDescriptor target_shape = describe(target.mesh, options.target_path);
-  timings["feature_selection"] = seconds_since(start);
+  std::vector<Candidate> candidates;
+  isopart::FileVertexCorrespondence dense;  // of the chosen candidate
+  std::optional<double> d_grd_sparse, d_grd_dense;
+  std::vector<std::pair<std::string, double>> timings;  // stage, seconds
 
-  const MatchParams params = isopart_cli::match_params(options.match, target_shape.samples.size());
-  // Too small a mesh is the file's problem: say which file.
-  if (source_shape.samples.size() < params.source_samples)
+  const Candidate& chosen() const { return candidates[result.chosen]; }
+};
+
+isopart::ShapeDescriptor described(const isopart::Mesh& mesh, const std::string& path,
+                                   const isopart::DescriptorParams& params) {
+  // A mesh the geodesics refuse is the file's problem: say which file.
+  try {
+    return isopart::describe_shape(mesh, params);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(fmt::format("{}: {}", path, e.what()));
+  }
+}
+
+isopart::DescriptorParams descriptor_params(const MatchOptions& options) {
+  isopart::DescriptorParams params;
+  params.backend = isopart::parse_geodesic_backend(options.backend);
+  params.dense_radius_factor = options.radius_factor;
+  return params;
+}
+
+// Too small a mesh is the file's problem: say which file.
+void check_sample_counts(const MatchReport& r, const MatchOptions& options) {
+  if (r.source_shape.samples.size() < r.params.source_samples)
     throw std::invalid_argument(
         fmt::format("{}: too small, yields {} samples where M = {} are needed", options.source_path,
-                    source_shape.samples.size(), params.source_samples));
-  if (target_shape.samples.size() < params.target_extremities)
+                    r.source_shape.samples.size(), r.params.source_samples));
+  if (r.target_shape.samples.size() < r.params.target_extremities)
     throw std::invalid_argument(
         fmt::format("{}: too small, yields {} samples where N = {} are needed", options.target_path,
-                    target_shape.samples.size(), params.target_extremities));
-  const MatchResult result = match_shapes(source_shape, target_shape, params);
-  timings["combinatorial"] = result.seconds_combinatorial;
-  timings["dense"] = result.seconds_dense;
+                    r.target_shape.samples.size(), r.params.target_extremities));
+}
 
-  const auto& gs = source_shape.samples.geodesics;
-  const auto& gt = target_shape.samples.geodesics;
-  const int m = params.source_samples;
-  const Eigen::MatrixXd gs_m = gs.topLeftCorner(m, m);
-  const int n = params.target_extremities;
-  const Eigen::MatrixXd gt_n = gt.topLeftCorner(n, n);
-
-  nlohmann::json out;
-  out["source"] = {{"file", options.source_path},
-                   {"vertices", source.mesh.vertex_count()},
-                   {"components", source.report.components},
-                   {"samples", source_shape.samples.size()}};
-  out["target"] = {{"file", options.target_path},
-                   {"vertices", target.mesh.vertex_count()},
-                   {"components", target.report.components},
-                   {"samples", target_shape.samples.size()}};
-  out["parameters"] = {{"M", m},
-                       {"N", n},
-                       {"K", params.candidates},
-                       {"measure", options.match.measure},
-                       {"verify", params.verify},
-                       {"orientation_step", params.use_orientation},
-                       {"geodesics", options.backend},
-                       {"radius_factor", options.radius_factor}};
-  nlohmann::json candidates = nlohmann::json::array();
-  for (const MatchCandidate& c : result.candidates) {
+// D_iso^(1), D_iso^(2) and file vertex pairs of every candidate's sparse map.
+std::vector<MatchReport::Candidate> candidate_figures(const MatchReport& r) {
+  using namespace isopart;
+  const int m = r.params.source_samples, n = r.params.target_extremities;
+  const Eigen::MatrixXd gs_m = r.source_shape.samples.geodesics.topLeftCorner(m, m);
+  std::vector<MatchReport::Candidate> figures;
+  for (const MatchCandidate& c : r.result.candidates) {
     const SampleCorrespondence pairs = sample_pairs(c.sparse);
     // A mirror-composed map may reach beyond the first N target samples.
     int extent = n;
     for (const auto& [s, t] : pairs) extent = std::max(extent, t + 1);
-    const Eigen::MatrixXd gt_extent = gt.topLeftCorner(extent, extent);
-    candidates.push_back({{"d_iso1", scale_invariant_distortion(gs_m, gt_extent, pairs)},
-                          {"d_iso2", normalized_geodesic_distortion(gs_m, gt_extent, pairs)},
+    const Eigen::MatrixXd gt_extent =
+        r.target_shape.samples.geodesics.topLeftCorner(extent, extent);
+    figures.push_back({scale_invariant_distortion(gs_m, gt_extent, pairs),
+                       normalized_geodesic_distortion(gs_m, gt_extent, pairs),
+                       to_file_vertices(pairs, r.source_shape, r.target_shape)});
+  }
+  return figures;
+}
+
+MatchReport match_report(const MatchOptions& options) {
+  using namespace isopart;
+  MatchReport r;
+  auto start = std::chrono::steady_clock::now();
+  r.source = load_mesh(options.source_path);
+  r.target = load_mesh(options.target_path);
+  r.timings.emplace_back("load", seconds_since(start));
+
+  const DescriptorParams descriptor = descriptor_params(options);
+  start = std::chrono::steady_clock::now();
+  r.source_shape = described(r.source.mesh, options.source_path, descriptor);
+  r.target_shape = described(r.target.mesh, options.target_path, descriptor);
+  r.timings.emplace_back("feature_selection", seconds_since(start));
+
+  r.params = isopart_cli::match_params(options.match, r.target_shape.samples.size());
+  check_sample_counts(r, options);
+  r.result = match_shapes(r.source_shape, r.target_shape, r.params);
+  r.timings.emplace_back("combinatorial", r.result.seconds_combinatorial);
+  r.timings.emplace_back("dense", r.result.seconds_dense);
+  r.candidates = candidate_figures(r);
+  r.dense = to_file_vertices(r.result.dense().pairs, r.source_shape, r.target_shape);
+
+  if (!options.ground_truth_path.empty()) {
+    start = std::chrono::steady_clock::now();
+    const std::vector<int> truth = read_ground_truth(options.ground_truth_path);
+    const auto solver = make_geodesic_solver(r.target.mesh, descriptor.backend);
+    const double max_geodesic = r.target_shape.samples.max_geodesic;
+    r.d_grd_sparse =
+        ground_truth_distortion(r.chosen().sparse, truth, r.target.mesh, *solver, max_geodesic);
+    r.d_grd_dense = ground_truth_distortion(r.dense, truth, r.target.mesh, *solver, max_geodesic);
+    r.timings.emplace_back("evaluation", seconds_since(start));
+  }
+  return r;
+}
+
+nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
+  using namespace isopart;
+  const auto mesh_json = [](const std::string& file, const LoadedMesh& mesh,
+                            const ShapeDescriptor& shape) {
+    return nlohmann::json{{"file", file},
+                          {"vertices", mesh.mesh.vertex_count()},
+                          {"components", mesh.report.components},
+                          {"samples", shape.samples.size()}};
+  };
+  nlohmann::json out;
+  out["source"] = mesh_json(options.source_path, r.source, r.source_shape);
+  out["target"] = mesh_json(options.target_path, r.target, r.target_shape);
+  out["parameters"] = {
+      {"M", r.params.source_samples}, {"N", r.params.target_extremities},
+      {"K", r.params.candidates},     {"measure", options.match.measure},
+      {"verify", r.params.verify},    {"orientation_step", r.params.use_orientation},
+      {"geodesics", options.backend}, {"radius_factor", options.radius_factor}};
+  nlohmann::json candidates = nlohmann::json::array();
+  for (std::size_t i = 0; i < r.candidates.size(); ++i) {
+    const MatchCandidate& c = r.result.candidates[i];
+    candidates.push_back({{"d_iso1", r.candidates[i].d_iso1},
+                          {"d_iso2", r.candidates[i].d_iso2},
                           {"kappa", c.kappa},
                           {"orientation", c.orientation},
                           {"mirror_composed", c.mirror_composed},
@@ -103,90 +160,90 @@ void run_match(const MatchOptions& options) {
                           {"fit", c.verification.fit},
                           {"dhat_iso", c.dense.dhat_iso},
                           {"dense_size", c.dense.pairs.size()},
-                          {"sparse", to_file_vertices(pairs, source_shape, target_shape)}});
+                          {"sparse", r.candidates[i].sparse}});
   }
-  const SampleCorrespondence chosen_sparse = sample_pairs(result.sparse());
   out["candidates"] = candidates;
-  out["chosen"] = result.chosen;
-  out["kappa"] = result.kappa();
-  out["d_iso1"] = candidates[result.chosen]["d_iso1"];
-  out["d_iso2"] = candidates[result.chosen]["d_iso2"];
-  out["dhat_iso"] = result.dense().dhat_iso;
-  out["verification"] = result.score();
-  out["orientation"] = result.best().orientation;
-  out["sparse"] = to_file_vertices(chosen_sparse, source_shape, target_shape);
-  out["dense"] = to_file_vertices(result.dense().pairs, source_shape, target_shape);
-
-  if (!options.ground_truth_path.empty()) {
-    start = std::chrono::steady_clock::now();
-    const std::vector<int> truth = read_ground_truth(options.ground_truth_path);
-    const auto solver = make_geodesic_solver(target.mesh, descriptor_params.backend);
-    const double max_geodesic = target_shape.samples.max_geodesic;
-    out["d_grd_sparse"] =
-        ground_truth_distortion(out["sparse"], truth, target.mesh, *solver, max_geodesic);
-    out["d_grd_dense"] =
-        ground_truth_distortion(out["dense"], truth, target.mesh, *solver, max_geodesic);
-    timings["evaluation"] = seconds_since(start);
+  out["chosen"] = r.result.chosen;
+  out["kappa"] = r.result.kappa();
+  out["d_iso1"] = r.chosen().d_iso1;
+  out["d_iso2"] = r.chosen().d_iso2;
+  out["dhat_iso"] = r.result.dense().dhat_iso;
+  out["verification"] = r.result.score();
+  out["orientation"] = r.result.best().orientation;
+  out["sparse"] = r.chosen().sparse;
+  out["dense"] = r.dense;
+  if (r.d_grd_sparse) {
+    out["d_grd_sparse"] = *r.d_grd_sparse;
+    out["d_grd_dense"] = *r.d_grd_dense;
   }
+  nlohmann::json timings;
+  for (const auto& [stage, seconds] : r.timings) timings[stage] = seconds;
   out["timings"] = timings;
-  // The report is printed all the same when the view cannot be written.
-  std::string view_error;
-  if (!options.html.empty()) {
-    try {
-      isopart_cli::write_match_page(
-          {options.source_path, options.target_path, source.mesh, source_shape, target.mesh,
-           target_shape, result, out["d_iso1"],
-           out.contains("d_grd_dense") ? double(out["d_grd_dense"]) : -1.0},
-          options.html);
-    } catch (const std::exception& e) {
-      view_error = e.what();
-    }
-  }
-  const auto report_view = [&] {
-    if (view_error.empty()) return;
-    fmt::print(stderr, "isopart match: view not written: {}\n", isopart_cli::printable(view_error));
-    throw ExitStatus{1};
-  };
+  return out;
+}
 
-  if (options.json) {
-    fmt::print("{}\n", out.dump(2));
-    report_view();
-    return;
-  }
+void print_report(const MatchReport& r, const MatchOptions& options) {
   fmt::print("source {}: {} vertices, {} samples\n", options.source_path,
-             source.mesh.vertex_count(), source_shape.samples.size());
+             r.source.mesh.vertex_count(), r.source_shape.samples.size());
   fmt::print("target {}: {} vertices, {} samples\n\n", options.target_path,
-             target.mesh.vertex_count(), target_shape.samples.size());
+             r.target.mesh.vertex_count(), r.target_shape.samples.size());
   isopart_cli::Table table(
       {"candidate", "D_iso(1)", "D_iso(2)", "kappa", "verified", "D^_iso", "orient.", "dense", ""});
-  for (std::size_t c = 0; c < candidates.size(); ++c) {
-    const MatchCandidate& candidate = result.candidates[c];
-    table.add({fmt::format("{}", c + 1), fmt::format("{:.4f}", double(candidates[c]["d_iso1"])),
-               fmt::format("{:.4f}", double(candidates[c]["d_iso2"])),
+  for (std::size_t c = 0; c < r.candidates.size(); ++c) {
+    const isopart::MatchCandidate& candidate = r.result.candidates[c];
+    table.add({fmt::format("{}", c + 1), fmt::format("{:.4f}", r.candidates[c].d_iso1),
+               fmt::format("{:.4f}", r.candidates[c].d_iso2),
                fmt::format("{:.4f}", candidate.kappa),
                fmt::format("{:.3f}{}", candidate.verification.score, candidate.refined ? "" : "*"),
                fmt::format("{:.4f}", candidate.dense.dhat_iso),
                fmt::format("{:+.2f}", candidate.orientation),
                fmt::format("{}", candidate.dense.pairs.size()),
                std::string(candidate.mirror_composed ? "mirror-composed " : "") +
-                   (int(c) == result.chosen ? "<- chosen" : "")});
+                   (int(c) == r.result.chosen ? "<- chosen" : "")});
   }
   table.print();
   fmt::print(
       "(verified: fraction of the source's dense samples in a geodesically consistent map; "
       "* screened only, not fully refined)\n");
   fmt::print("\nsparse map (source vertex -> target vertex):");
-  for (const auto& pair : out["sparse"]) fmt::print(" {}->{}", int(pair[0]), int(pair[1]));
-  fmt::print("\nkappa (source scale / target scale) = {:.4f}\n", double(out["kappa"]));
-  if (out.contains("d_grd_sparse"))
-    fmt::print("D_grd sparse = {:.4f}, dense = {:.4f}\n", double(out["d_grd_sparse"]),
-               double(out["d_grd_dense"]));
+  for (const auto& [s, t] : r.chosen().sparse) fmt::print(" {}->{}", s, t);
+  fmt::print("\nkappa (source scale / target scale) = {:.4f}\n", r.result.kappa());
+  if (r.d_grd_sparse)
+    fmt::print("D_grd sparse = {:.4f}, dense = {:.4f}\n", *r.d_grd_sparse, *r.d_grd_dense);
+  // In the JSON's order (its keys sort), so that both list the stages alike.
+  std::vector<std::pair<std::string, double>> timings = r.timings;
+  std::sort(timings.begin(), timings.end());
   fmt::print("timings (s):");
-  for (const auto& [stage, seconds] : timings.items())
-    fmt::print(" {} {:.3f}", stage, double(seconds));
+  for (const auto& [stage, seconds] : timings) fmt::print(" {} {:.3f}", stage, seconds);
   fmt::print("\n");
-  report_view();
-  if (!options.html.empty())
+}
+
+// The page beside the report; an empty string when written, else the reason.
+std::string write_page(const MatchReport& r, const MatchOptions& options) {
+  try {
+    isopart_cli::write_match_page(
+        {options.source_path, options.target_path, r.source.mesh, r.source_shape, r.target.mesh,
+         r.target_shape, r.result, r.chosen().d_iso1, r.d_grd_dense.value_or(-1.0)},
+        options.html);
+    return {};
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
+void run_match(const MatchOptions& options) {
+  const MatchReport report = match_report(options);
+  // The report is printed all the same when the view cannot be written.
+  const std::string view_error = options.html.empty() ? "" : write_page(report, options);
+  if (options.json)
+    fmt::print("{}\n", report_json(report, options).dump(2));
+  else
+    print_report(report, options);
+  if (!view_error.empty()) {
+    fmt::print(stderr, "isopart match: view not written: {}\n", isopart_cli::printable(view_error));
+    throw ExitStatus{1};
+  }
+  if (!options.html.empty() && !options.json)
     fmt::print("view: {} (open it in a browser)\n", isopart_cli::printable(options.html));
 }
 
