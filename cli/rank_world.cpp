@@ -43,7 +43,14 @@ void run_on_ranks(isopart::RankGroup& group, const std::function<void()>& body) 
   try {
     body();
   } catch (const isopart::GroupFailure& failure) {
-    if (failure.report()) throw std::runtime_error(failure.what());
+    // Rank 0 says it before any rank exits: mpirun ends the whole job at the first non-zero
+    // exit, which could otherwise cut rank 0 off before its line is written.
+    if (failure.report()) {
+      fmt::print(stderr, "isopart: {}\n", printable(failure.what()));
+      std::fflush(stderr);
+    }
+    isopart::Message said;
+    group.broadcast(said, 0);
     throw ExitStatus{1};
   } catch (const ExitStatus&) {
     throw;
