@@ -10,6 +10,7 @@ set(isopart_fuzz_flags -fsanitize=address,undefined -fno-sanitize=bool
 add_library(isopart_fuzzed OBJECT
   ${PROJECT_SOURCE_DIR}/engine/polygon_soup.cpp
   ${PROJECT_SOURCE_DIR}/engine/mesh_io.cpp
+  ${PROJECT_SOURCE_DIR}/engine/outward_orientation.cpp
   ${PROJECT_SOURCE_DIR}/engine/mesh.cpp
   ${PROJECT_SOURCE_DIR}/engine/geodesics.cpp
   ${PROJECT_SOURCE_DIR}/engine/bisected_cholesky.cpp)
