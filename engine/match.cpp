@@ -167,26 +167,26 @@ int choose_by_dhat(std::vector<MatchCandidate>& candidates, const PairContext& p
   return chosen;
 }
 
-// `c` with the target samples of its locally mirrored regions replaced by their mirror
-// images: each verified correspondence whose neighbourhood votes orientation-reversing
-// (orientation.hpp, summed over its `smoothing` nearest verified correspondences) is sent
-// to the mirror of its image. A wholly mirrored map becomes the mirror-composed map; a map
-// with one mirrored limb or half loses only that flip. nullopt when nothing is reversed.
-std::optional<SampleCorrespondence> orientation_repaired(const MatchCandidate& c,
-                                                         const PairContext& pair,
-                                                         const MirrorSelfMap& mirror,
-                                                         int smoothing = 6) {
+// The verified correspondences of `c`, each marked when its neighbourhood votes
+// orientation-reversing (orientation.hpp, summed over its `smoothing` nearest verified
+// correspondences): the regions a mirror self-map should repair.
+struct ReversedRegions {
   SampleCorrespondence inliers;
+  std::vector<char> reversed;  // per inlier
+};
+ReversedRegions reversed_regions(const MatchCandidate& c, const PairContext& pair,
+                                 int smoothing = 6) {
+  ReversedRegions regions;
   for (std::size_t i = 0; i < c.dense.pairs.size(); ++i)
-    if (c.verification.inlier[i]) inliers.push_back(c.dense.pairs[i]);
+    if (c.verification.inlier[i]) regions.inliers.push_back(c.dense.pairs[i]);
+  const SampleCorrespondence& inliers = regions.inliers;
   const int n = static_cast<int>(inliers.size());
-  if (n < 3) return std::nullopt;
+  regions.reversed.assign(n, 0);
+  if (n < 3) return regions;
   const std::vector<OrientationVote> votes = orientation_votes(pair.source, pair.target, inliers);
   const Eigen::MatrixXd& g = pair.source.samples.geodesics;
   const int k = std::min(smoothing, n);
   std::vector<int> order(n);
-  SampleCorrespondence repaired;
-  bool changed = false;
   for (int i = 0; i < n; ++i) {
     std::iota(order.begin(), order.end(), 0);
     std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) {
@@ -194,13 +194,26 @@ std::optional<SampleCorrespondence> orientation_repaired(const MatchCandidate& c
     });
     double sum = 0;
     for (int a = 0; a < k; ++a) sum += votes[order[a]].sum;
-    const int t = inliers[i].second;
+    regions.reversed[i] = sum < 0;
+  }
+  return regions;
+}
+
+// The verified correspondences with each reversed one sent to the mirror of its image: a
+// wholly mirrored map becomes the mirror-composed map; a map with one mirrored limb or
+// half loses only that flip. nullopt when nothing changes.
+std::optional<SampleCorrespondence> repaired_through(const ReversedRegions& regions,
+                                                     const MirrorSelfMap& mirror) {
+  SampleCorrespondence repaired;
+  bool changed = false;
+  for (std::size_t i = 0; i < regions.inliers.size(); ++i) {
+    const auto [s, t] = regions.inliers[i];
     const int image = t < static_cast<int>(mirror.mirror_of.size()) ? mirror.mirror_of[t] : -1;
-    if (sum < 0 && image >= 0) {
-      repaired.emplace_back(inliers[i].first, image);
+    if (regions.reversed[i] && image >= 0) {
+      repaired.emplace_back(s, image);
       changed = true;
     } else {
-      repaired.push_back(inliers[i]);
+      repaired.emplace_back(s, t);
     }
   }
   if (!changed) return std::nullopt;
@@ -238,9 +251,9 @@ int choose_by_verification(std::vector<MatchCandidate>& candidates, const PairCo
       if (candidates[c].orientation >= 1) continue;
       // Each reversing self-map repairs a different flip: the left-right mirror a map that
       // swapped the sides, the front-back mirror one that swapped front and back.
+      const ReversedRegions regions = reversed_regions(candidates[c], pair);
       for (const MirrorSelfMap* mirror : symmetries.get().reversing()) {
-        const std::optional<SampleCorrespondence> seed =
-            orientation_repaired(candidates[c], pair, *mirror);
+        const std::optional<SampleCorrespondence> seed = repaired_through(regions, *mirror);
         if (!seed) continue;
         MatchCandidate repaired = candidates[c];
         densify_refined(repaired, pair, *seed, params.refinement.rounds);
