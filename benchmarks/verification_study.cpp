@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   std::string collection_path, database;
   int k = MatchParams{}.candidates, max_pairs = -1, threads = 2;
   bool verbose = false;
+  bool every_candidate = false;
   std::string kind;
   app.add_option("COLLECTION", collection_path)->required();
   app.add_option("DB", database, "index of the collection's complete shapes")->required();
@@ -68,6 +69,8 @@ int main(int argc, char** argv) {
   bool complete = false;
   app.add_flag("--complete", complete, "complete pairs (each pose to the next) instead");
   app.add_flag("-v", verbose, "one line per refined candidate");
+  app.add_flag("--every-candidate", every_candidate,
+               "with -v, every candidate (screened ones with their screening figures)");
   bool retrieval = false;
   int refine = QueryParams{}.refine;
   app.add_flag("--retrieval", retrieval, "rank the store for every partial instead");
@@ -286,7 +289,7 @@ int main(int argc, char** argv) {
       if (verbose)
         for (int c = 0; c < static_cast<int>(result.candidates.size()); ++c) {
           const MatchCandidate& m = result.candidates[c];
-          if (!m.refined && c != first_right) continue;
+          if (!m.refined && c != first_right && !every_candidate) continue;
           line.text += fmt::format(
               "    cand {:>2}{} D_iso {:.4f} sparse D_grd {:.3f} | score {:.3f} pairs {:.3f} "
               "dense D_grd {:.3f} (mirror {:.3f}) orient {:+.2f} kappa {:.3f} n {} "
