@@ -290,15 +290,23 @@ int main(int argc, char** argv) {
         for (int c = 0; c < static_cast<int>(result.candidates.size()); ++c) {
           const MatchCandidate& m = result.candidates[c];
           if (!m.refined && c != first_right && !every_candidate) continue;
+          SampleCorrespondence inliers;
+          for (std::size_t i = 0; i < m.dense.pairs.size(); ++i)
+            if (m.verification.inlier[i]) inliers.push_back(m.dense.pairs[i]);
+          const std::vector<char> reversed = reversed_neighbourhoods(source, target, inliers);
+          const double reversed_share = inliers.empty()
+                                            ? 0.0
+                                            : std::count(reversed.begin(), reversed.end(), 1) /
+                                                  static_cast<double>(inliers.size());
           line.text += fmt::format(
               "    cand {:>2}{} D_iso {:.4f} sparse D_grd {:.3f} | score {:.3f} pairs {:.3f} "
-              "dense D_grd {:.3f} (mirror {:.3f}) orient {:+.2f} kappa {:.3f} n {} "
+              "dense D_grd {:.3f} (mirror {:.3f}) orient {:+.2f} reversed {:.2f} kappa {:.3f} n {} "
               "|e|<=.02-.08:{}\n",
               c, m.mirror_composed ? "m" : (m.refined ? "*" : " "), m.sparse.distortion,
               d_grd(sample_pairs(m.sparse), truth.truth), m.verification.score,
               m.verification.pair_consistency, d_grd(m.dense.pairs, truth.truth),
               truth.mirrored.empty() ? NAN : d_grd(m.dense.pairs, truth.mirrored), m.orientation,
-              m.kappa, m.dense.pairs.size(), error_profile(m));
+              reversed_share, m.kappa, m.dense.pairs.size(), error_profile(m));
         }
     });
   });

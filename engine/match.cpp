@@ -174,28 +174,11 @@ struct ReversedRegions {
   SampleCorrespondence inliers;
   std::vector<char> reversed;  // per inlier
 };
-ReversedRegions reversed_regions(const MatchCandidate& c, const PairContext& pair,
-                                 int smoothing = 6) {
+ReversedRegions reversed_regions(const MatchCandidate& c, const PairContext& pair) {
   ReversedRegions regions;
   for (std::size_t i = 0; i < c.dense.pairs.size(); ++i)
     if (c.verification.inlier[i]) regions.inliers.push_back(c.dense.pairs[i]);
-  const SampleCorrespondence& inliers = regions.inliers;
-  const int n = static_cast<int>(inliers.size());
-  regions.reversed.assign(n, 0);
-  if (n < 3) return regions;
-  const std::vector<OrientationVote> votes = orientation_votes(pair.source, pair.target, inliers);
-  const Eigen::MatrixXd& g = pair.source.samples.geodesics;
-  const int k = std::min(smoothing, n);
-  std::vector<int> order(n);
-  for (int i = 0; i < n; ++i) {
-    std::iota(order.begin(), order.end(), 0);
-    std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) {
-      return g(inliers[i].first, inliers[a].first) < g(inliers[i].first, inliers[b].first);
-    });
-    double sum = 0;
-    for (int a = 0; a < k; ++a) sum += votes[order[a]].sum;
-    regions.reversed[i] = sum < 0;
-  }
+  regions.reversed = reversed_neighbourhoods(pair.source, pair.target, regions.inliers);
   return regions;
 }
 

@@ -68,4 +68,27 @@ double orientation_consistency(const ShapeDescriptor& source, const ShapeDescrip
   return count ? sum / count : 0;
 }
 
+std::vector<char> reversed_neighbourhoods(const ShapeDescriptor& source,
+                                          const ShapeDescriptor& target,
+                                          const std::vector<std::pair<int, int>>& pairs,
+                                          int smoothing) {
+  const int n = static_cast<int>(pairs.size());
+  std::vector<char> reversed(n, 0);
+  if (n < 3) return reversed;
+  const std::vector<OrientationVote> votes = orientation_votes(source, target, pairs);
+  const Eigen::MatrixXd& g = source.samples.geodesics;
+  const int k = std::min(smoothing, n);
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) {
+    std::iota(order.begin(), order.end(), 0);
+    std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) {
+      return g(pairs[i].first, pairs[a].first) < g(pairs[i].first, pairs[b].first);
+    });
+    double sum = 0;
+    for (int a = 0; a < k; ++a) sum += votes[order[a]].sum;
+    reversed[i] = sum < 0;
+  }
+  return reversed;
+}
+
 }  // namespace isopart

@@ -30,4 +30,13 @@ std::vector<OrientationVote> orientation_votes(const ShapeDescriptor& source,
 double orientation_consistency(const ShapeDescriptor& source, const ShapeDescriptor& target,
                                const std::vector<std::pair<int, int>>& pairs, int neighbours = 4);
 
+// Per correspondence, whether its neighbourhood votes orientation-reversing: the sum of
+// the votes of its `smoothing` geodesically nearest correspondences (itself included) is
+// negative. A mirrored map is reversed everywhere; a map with one mirrored limb or half
+// only there.
+std::vector<char> reversed_neighbourhoods(const ShapeDescriptor& source,
+                                          const ShapeDescriptor& target,
+                                          const std::vector<std::pair<int, int>>& pairs,
+                                          int smoothing = 6);
+
 }  // namespace isopart
