@@ -19,10 +19,12 @@ Eigen::MatrixXd anchor_costs(const Eigen::MatrixXd& gs, const Eigen::MatrixXd& g
                              int target_count, const std::vector<std::pair<int, int>>& anchors,
                              double kappa, double truncation) {
   Eigen::ArrayXXd cost = Eigen::ArrayXXd::Zero(source_count, target_count);
+  Eigen::ArrayXd s(source_count);
   for (const auto& [a, b] : anchors) {
-    const Eigen::ArrayXd s = gs.col(a).head(source_count).array() / kappa;
-    const Eigen::ArrayXd t = gt.col(b).head(target_count).array();
-    cost += (s.replicate(1, target_count).rowwise() - t.transpose()).abs().min(truncation);
+    s = gs.col(a).head(source_count).array() / kappa;
+    // Column by column: each is one vectorised pass over the source samples, no temporary.
+    for (int t = 0; t < target_count; ++t)
+      cost.col(t) += (s - gt(t, b)).abs().min(truncation);
   }
   return (cost / static_cast<double>(anchors.size())).matrix();
 }
