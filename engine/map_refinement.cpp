@@ -23,8 +23,7 @@ Eigen::MatrixXd anchor_costs(const Eigen::MatrixXd& gs, const Eigen::MatrixXd& g
   for (const auto& [a, b] : anchors) {
     s = gs.col(a).head(source_count).array() / kappa;
     // Column by column: each is one vectorised pass over the source samples, no temporary.
-    for (int t = 0; t < target_count; ++t)
-      cost.col(t) += (s - gt(t, b)).abs().min(truncation);
+    for (int t = 0; t < target_count; ++t) cost.col(t) += (s - gt(t, b)).abs().min(truncation);
   }
   return (cost / static_cast<double>(anchors.size())).matrix();
 }
@@ -73,6 +72,7 @@ RefinedMap refine_dense_map(const ShapeDescriptor& source, const ShapeDescriptor
     const bool improved = round == 0 || map.verification.score > best.verification.score;
     if (improved) best = map;
     if (!improved && round > 1) break;
+    if (round == params.rounds) break;  // no next round to prepare
 
     // The next round's anchors: this map's inliers, with kappa re-estimated from them.
     std::vector<std::pair<int, int>> inliers;

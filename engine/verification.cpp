@@ -81,12 +81,23 @@ double robust_scale_factor(const Eigen::MatrixXd& source_geodesics,
       ratios.emplace_back(target_geodesics(pairs[a].second, pairs[b].second) / gs, gs);
       total += gs;
     }
-  if (ratios.empty()) return 0;
-  std::sort(ratios.begin(), ratios.end());
-  double below = 0;
-  for (const auto& [ratio, weight] : ratios) {
-    below += weight;
-    if (below >= total / 2) return ratio > 0 ? 1 / ratio : 0;
+  // The first ratio, in ascending order, at which the weight so far reaches half the
+  // total: found by selection (expected linear time) rather than a full sort.
+  auto lo = ratios.begin(), hi = ratios.end();
+  double below = 0;  // weight of the ratios before lo
+  while (lo != hi) {
+    const auto mid = lo + (hi - lo) / 2;
+    std::nth_element(lo, mid, hi);
+    double left = 0;
+    for (auto r = lo; r != mid; ++r) left += r->second;
+    if (below + left >= total / 2) {
+      hi = mid;
+    } else if (below + left + mid->second >= total / 2) {
+      return mid->first > 0 ? 1 / mid->first : 0;
+    } else {
+      below += left + mid->second;
+      lo = mid + 1;
+    }
   }
   return 0;
 }

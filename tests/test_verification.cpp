@@ -81,6 +81,42 @@ TEST_CASE("robust kappa is the least summed absolute pair error (brute force)", 
   for (double k = 0.2; k < 0.8; k += 0.0005) CHECK(cost(kappa) <= cost(k) + 1e-9);
 }
 
+TEST_CASE("robust kappa by selection equals the sorted weighted median", "[verification]") {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> uniform(0.5, 2.0);
+  std::uniform_int_distribution<int> level(1, 4);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int n = 2 + trial % 12;
+    Eigen::MatrixXd gs = Eigen::MatrixXd::Zero(n, n), gt = Eigen::MatrixXd::Zero(n, n);
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b) {
+        // Coarse values give many equal ratios and weights: ties exercise the selection.
+        gs(a, b) = gs(b, a) = trial % 2 ? uniform(random) : level(random);
+        gt(a, b) = gt(b, a) = trial % 2 ? uniform(random) : level(random);
+      }
+    std::vector<std::pair<int, int>> identity;
+    for (int i = 0; i < n; ++i) identity.emplace_back(i, i);
+    // Reference: sort the (g_T / g_S, g_S) pairs, the first ratio reaching half the weight.
+    std::vector<std::pair<double, double>> ratios;
+    double total = 0;
+    for (int a = 0; a < n; ++a)
+      for (int b = a + 1; b < n; ++b) {
+        ratios.emplace_back(gt(a, b) / gs(a, b), gs(a, b));
+        total += gs(a, b);
+      }
+    std::sort(ratios.begin(), ratios.end());
+    double below = 0, expected = 0;
+    for (const auto& [ratio, weight] : ratios) {
+      below += weight;
+      if (below >= total / 2) {
+        expected = 1 / ratio;
+        break;
+      }
+    }
+    CHECK(robust_scale_factor(gs, gt, identity) == Approx(expected).epsilon(1e-12));
+  }
+}
+
 TEST_CASE("verification: the true self-map of a sphere verifies, a scrambled one does not",
           "[verification]") {
   const ShapeDescriptor sphere = describe_shape(icosphere(3), DescriptorParams{});
