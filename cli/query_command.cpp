@@ -155,6 +155,7 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
     out["query"] = options.scan;
     out["database"] = options.database;
     out["stored_shapes"] = result.stored_shapes;
+    out["survivors_verified"] = result.survivors_verified;
     out["query_vertices"] = result.scan.mesh.vertex_count();
     out["measure"] = options.match.measure;
     out["exhaustive"] = options.exhaustive;

@@ -91,16 +91,22 @@ QueryResult run_query(Store& store, const std::string& scan_path, const QueryPar
     }
     result.hits.push_back(std::move(hit));
   }
+  result.survivors_verified = static_cast<int>(std::count_if(
+      result.hits.begin(), result.hits.end(), [](const QueryHit& h) { return h.refined; }));
   refine_hits(result.hits, result.scan_shape, params);
   result.timings.refinement = seconds_since(start);
   return result;
+}
+
+int stage_one_survivors(const QueryParams& params) {
+  return std::max(params.top, params.refine);
 }
 
 RankingParams ranking_params(const QueryParams& params) {
   RankingParams ranking;
   ranking.extremities = params.match.target_extremities;
   ranking.measure = params.match.measure;
-  ranking.top = params.top;
+  ranking.top = stage_one_survivors(params);
   ranking.max_score = params.max_score;
   ranking.threads = params.threads;
   ranking.exhaustive = params.exhaustive;
@@ -122,6 +128,7 @@ void refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
   std::stable_sort(hits.begin(), refined_end, [&](const QueryHit& a, const QueryHit& b) {
     return a.stage2_score < b.stage2_score;
   });
+  if (static_cast<int>(hits.size()) > params.top) hits.resize(params.top);
 }
 
 }  // namespace isopart

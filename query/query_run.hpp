@@ -58,6 +58,7 @@ struct QueryResult {
   std::vector<QueryHit> hits;
   RankingStats ranking_stats;
   int stored_shapes = 0;
+  int survivors_verified = 0;  // stage-1 survivors stage 2 matched (R, or fewer shapes)
   QueryTimings timings;
 };
 
@@ -65,12 +66,15 @@ struct QueryResult {
 // or an empty database (messages name the file).
 QueryResult run_query(Store& store, const std::string& scan_path, const QueryParams& params);
 
-// The stage-1 parameters of a query (run_query's and a sharded query's).
+// The stage-1 parameters of a query (run_query's and a sharded query's). Stage 1 keeps
+// max(top, R) shapes: the R survivors stage 2 verifies, even when fewer are reported.
 RankingParams ranking_params(const QueryParams& params);
+int stage_one_survivors(const QueryParams& params);
 
 // Stage 2 as run_query runs it, for hits gathered elsewhere (a sharded query): the hits
 // with `refined` set, which come first and carry their stored `shape`, are matched on
-// params.threads workers and re-ranked by their stage-2 score (stable).
+// params.threads workers and re-ranked by their stage-2 score (stable); then the list is
+// cut to params.top.
 void refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
                  const QueryParams& params);
 

@@ -235,7 +235,8 @@ ShardedQueryResult run_sharded_query(const std::filesystem::path& directory,
         return x.first.search_distortion < y.first.search_distortion;
       return x.first.name < y.first.name;
     });
-    if (static_cast<int>(merged.size()) > params.top) merged.resize(params.top);
+    const int survivors = stage_one_survivors(params);
+    if (static_cast<int>(merged.size()) > survivors) merged.resize(survivors);
     WireWriter request;
     for (std::size_t r = 0; r < merged.size(); ++r) {
       if (static_cast<int>(r) < params.refine) {
@@ -290,6 +291,8 @@ ShardedQueryResult run_sharded_query(const std::filesystem::path& directory,
     }
     report.records_seconds = seconds_since(start);
     // Stage 2 on rank 0, as run_query runs it.
+    result.survivors_verified = static_cast<int>(std::count_if(
+        result.hits.begin(), result.hits.end(), [](const QueryHit& h) { return h.refined; }));
     refine_hits(result.hits, result.scan_shape, params);
     result.timings.refinement = seconds_since(start);
   }

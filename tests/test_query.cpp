@@ -105,6 +105,19 @@ TEST_CASE("isopart query ranks a synthetic collection like --exhaustive, in full
       for (const auto& pair : hit["dense"]) CHECK(pair.size() == 2);
     }
     CHECK(refined == 4);  // --refine defaults to 20, more than the hits
+    CHECK(a["survivors_verified"] == 4);
+    // Stage 2 verifies R survivors however few hits are reported: the one hit of --top 1
+    // is the best of the R verified, the first hit of the longer list.
+    const auto one = run_isopart({"query", dir / "db.sqlite", scan, "--json", "--top", "1"});
+    REQUIRE(one.exit_code == 0);
+    const auto c = nlohmann::json::parse(one.out);
+    REQUIRE(c["hits"].size() == 1);
+    CHECK(c["survivors_verified"] == 4);
+    CHECK(c["hits"][0]["name"] == a["hits"][0]["name"]);
+    const auto few =
+        run_isopart({"query", dir / "db.sqlite", scan, "--json", "--top", "4", "--refine", "2"});
+    REQUIRE(few.exit_code == 0);
+    CHECK(nlohmann::json::parse(few.out)["survivors_verified"] == 2);
   }
 }
 
