@@ -1,5 +1,6 @@
 #include "assignment.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -15,21 +16,28 @@ namespace {
 std::vector<int> assign_rows_to_columns(const Eigen::MatrixXd& cost) {
   const int n = static_cast<int>(cost.rows()), m = static_cast<int>(cost.cols());
   constexpr double infinity = std::numeric_limits<double>::infinity();
-  std::vector<double> u(n + 1, 0), v(m + 1, 0);
+  // The path search reads whole rows: a row-major copy, 1-based columns (column 0 unused).
+  std::vector<double> by_row(static_cast<std::size_t>(n) * (m + 1));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) by_row[static_cast<std::size_t>(i) * (m + 1) + j + 1] = cost(i, j);
+  std::vector<double> u(n + 1, 0), v(m + 1, 0), min_reduced(m + 1);
   std::vector<int> row_of_column(m + 1, 0), way(m + 1, 0);
+  std::vector<char> visited(m + 1);
   for (int i = 1; i <= n; ++i) {
     row_of_column[0] = i;
     int j0 = 0;
-    std::vector<double> min_reduced(m + 1, infinity);
-    std::vector<bool> visited(m + 1, false);
+    std::fill(min_reduced.begin(), min_reduced.end(), infinity);
+    std::fill(visited.begin(), visited.end(), 0);
     do {
-      visited[j0] = true;
+      visited[j0] = 1;
       const int i0 = row_of_column[j0];
+      const double* row = &by_row[static_cast<std::size_t>(i0 - 1) * (m + 1)];
+      const double u0 = u[i0];
       double delta = infinity;
       int j1 = 0;
       for (int j = 1; j <= m; ++j) {
         if (visited[j]) continue;
-        const double reduced = cost(i0 - 1, j - 1) - u[i0] - v[j];
+        const double reduced = row[j] - u0 - v[j];
         if (reduced < min_reduced[j]) min_reduced[j] = reduced, way[j] = j0;
         if (min_reduced[j] < delta) delta = min_reduced[j], j1 = j;
       }
