@@ -17,7 +17,9 @@ void add_match_options(CLI::App& command, MatchOptions& options) {
       ->check(CLI::Range(3, isopart::stored_extremity_count));
   command
       .add_option("-K,--candidates", options.k,
-                  "sparse candidates densified (K; default 40, the paper's 5 with --paper)")
+                  "sparse candidates densified (K; default " +
+                      std::to_string(isopart::MatchParams{}.candidates) + ", the paper's " +
+                      std::to_string(isopart::paper_candidates) + " with --paper)")
       ->check(CLI::Range(1, 1000));
   command.add_option("--measure", options.measure, "search measure: d1 (eq. 1) or d2 (eq. 4)")
       ->check(CLI::IsMember({"d1", "d2"}))

@@ -31,8 +31,11 @@ struct MatchParams {
   // benchmark preset (partial flips and D_grd, P@1 and mAP; complete pairs unchanged).
   int target_extremities = stored_extremity_count;
   // K best sparse maps kept. The paper keeps 5; a right map is far more often among the
-  // best few dozen, and the verification finds it there.
-  int candidates = 40;
+  // best hundred, and the verification finds it there. Measured on the real-like preset's
+  // 50 partials (isopart bench): K = 40 had a right candidate for 42 and chose 27 right
+  // maps, K = 120 46 and 30 (verification_study: K = 80, 160, 200, 320 chose 27, 30, 29,
+  // 26); complete pairs 27 of 40 at both. Stage 2 costs about twice as much as at 40.
+  int candidates = 120;
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
   // Choose among candidates by surface orientation first, and add the best candidate
   // composed with the target's mirror self-map when it is reversing.
