@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "distortion.hpp"
@@ -40,9 +41,23 @@ struct SearchStats {
 std::vector<SparseMap> k_best_maps_brute_force(const SearchProblem& problem,
                                                SearchStats* stats = nullptr);
 
+// Scratch memory of the branch and bound, kept from one search to the next: a ranking
+// scan runs one search per stored shape, and reusing these saves their allocation. What
+// they hold between searches does not change any result.
+struct SearchBuffers {
+  std::vector<double> target_units, source_units, ratio_tables, triple_bounds, first_bound,
+      partials;
+  std::vector<char> ratio_rows_ready, triple_rows_ready, used;
+  std::vector<std::pair<double, int>> children;
+  std::vector<int> target_of;
+};
+
 // Depth-first over source samples; every term of eq. 2 (and eq. 5) is >= 0, so the
 // terms among assigned samples bound any completion from below.
 std::vector<SparseMap> k_best_maps_branch_and_bound(const SearchProblem& problem,
+                                                    SearchStats* stats = nullptr);
+std::vector<SparseMap> k_best_maps_branch_and_bound(const SearchProblem& problem,
+                                                    SearchBuffers& buffers,
                                                     SearchStats* stats = nullptr);
 
 }  // namespace isopart

@@ -53,8 +53,10 @@ std::vector<RankedShape> rank_shapes(const Eigen::MatrixXd& query_geodesics,
 
   auto work = [&] {
     RankingStats local;
-    // One problem per worker: its matrices keep their storage from shape to shape.
+    // One problem and one set of search buffers per worker: they keep their storage from
+    // shape to shape.
     SearchProblem problem;
+    SearchBuffers buffers;
     problem.source_geodesics = query_geodesics;
     problem.measure = params.measure;
     problem.k = 1;
@@ -66,7 +68,7 @@ std::vector<RankedShape> rank_shapes(const Eigen::MatrixXd& query_geodesics,
       SearchStats search;
       std::vector<SparseMap> maps = params.exhaustive
                                         ? k_best_maps_brute_force(problem, &search)
-                                        : k_best_maps_branch_and_bound(problem, &search);
+                                        : k_best_maps_branch_and_bound(problem, buffers, &search);
       ++local.shapes_scanned;
       local.complete_maps_scored += search.complete_maps_scored;
       local.partial_maps_visited += search.partial_maps_visited;

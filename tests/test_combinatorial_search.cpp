@@ -1,6 +1,9 @@
 // The branch-and-bound search returns exactly the brute force's K best maps.
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "combinatorial_search.hpp"
 
@@ -90,4 +93,58 @@ TEST_CASE("a planted isometry is found first, and the worst-wanted bound filters
   require_same(k_best_maps_brute_force(problem), bounded);
   CHECK(bounded.size() <= 3);
   for (const auto& map : bounded) CHECK(map.distortion <= best[2].distortion);
+}
+
+namespace {
+
+// Distances among n random points in the unit cube, as geodesics are: a metric.
+Eigen::MatrixXd random_metric(int n, std::mt19937& rng) {
+  std::uniform_real_distribution<double> coordinate(0, 1);
+  std::vector<Eigen::Vector3d> points(n);
+  for (auto& p : points) p = {coordinate(rng), coordinate(rng), coordinate(rng)};
+  Eigen::MatrixXd d(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) d(i, j) = (points[i] - points[j]).norm();
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("branch and bound equals brute force at the ranking scan's and the matcher's sizes",
+          "[search]") {
+  // M=5 into N=16 as the scan (K=1 under a bound shared across shapes) and the matcher
+  // (K=40) run it; M=6 and M=4 for the levels below and above the tabulated ones.
+  std::mt19937 rng(31);
+  SearchBuffers buffers;  // reused across sizes and searches, as the scan reuses them
+  for (const auto& [m, n] : {std::pair{5, 16}, std::pair{6, 10}, std::pair{4, 12}}) {
+    SearchProblem problem;
+    problem.target_geodesics = random_metric(n, rng);
+    // A rescaled, perturbed copy of some of the target's samples: a near-isometric part.
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) order[i] = (7 * i + 3) % n;
+    std::normal_distribution<double> noise(0, 0.03);
+    problem.source_geodesics.resize(m, m);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j <= i; ++j)
+        problem.source_geodesics(i, j) = problem.source_geodesics(j, i) =
+            i == j ? 0.0 : 0.37 * problem.target_geodesics(order[i], order[j]) * (1 + noise(rng));
+    problem.k = 40;
+    const std::vector<SparseMap> all = k_best_maps_brute_force(problem);
+    REQUIRE(all.size() == 40);
+    for (int k : {1, 5, 40})
+      for (double worst : {std::numeric_limits<double>::infinity(), all[2].distortion,
+                           all[0].distortion, std::nextafter(all[0].distortion, 0.0)}) {
+        INFO("M=" << m << " N=" << n << " K=" << k << " worst wanted " << worst);
+        problem.k = k;
+        problem.worst_wanted = worst;
+        std::vector<SparseMap> expected;
+        for (const SparseMap& map : all)
+          if (static_cast<int>(expected.size()) < k && map.distortion <= worst)
+            expected.push_back(map);
+        for (int repeat = 0; repeat < 2; ++repeat)
+          require_same(expected, k_best_maps_branch_and_bound(problem, buffers));
+        require_same(expected, k_best_maps_branch_and_bound(problem));
+      }
+    CHECK(all[0].target_of == std::vector<int>(order.begin(), order.begin() + m));
+  }
 }
