@@ -63,6 +63,26 @@ std::vector<Value> decode(std::span<const std::byte> bytes, std::size_t count,
   return values;
 }
 
+// U x 3 vectors, x y z per vector, each coordinate as `Stored`.
+template <typename Stored>
+Bytes encode_vectors(std::span<const Eigen::Vector3d> vectors) {
+  Bytes bytes;
+  bytes.reserve(vectors.size() * 3 * sizeof(Stored));
+  for (const Eigen::Vector3d& v : vectors)
+    for (int k = 0; k < 3; ++k) append_little_endian(bytes, static_cast<Stored>(v[k]));
+  return bytes;
+}
+
+template <typename Stored>
+std::vector<Eigen::Vector3d> decode_vectors(std::span<const std::byte> bytes, std::size_t count,
+                                            std::string_view what) {
+  const std::vector<double> flat = decode<Stored, double>(bytes, 3 * count, what);
+  std::vector<Eigen::Vector3d> vectors(count);
+  for (std::size_t i = 0; i < count; ++i)
+    vectors[i] = Eigen::Vector3d(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+  return vectors;
+}
+
 }  // namespace
 
 Bytes encode_int32(std::span<const int> values) {
@@ -84,20 +104,38 @@ std::vector<double> decode_float64(std::span<const std::byte> bytes, std::size_t
 }
 
 Bytes encode_vectors3(std::span<const Eigen::Vector3d> vectors) {
-  Bytes bytes;
-  bytes.reserve(vectors.size() * 3 * sizeof(double));
-  for (const Eigen::Vector3d& v : vectors)
-    for (int k = 0; k < 3; ++k) append_little_endian(bytes, v[k]);
-  return bytes;
+  return encode_vectors<double>(vectors);
 }
 
 std::vector<Eigen::Vector3d> decode_vectors3(std::span<const std::byte> bytes, std::size_t count,
                                              std::string_view what) {
-  const std::vector<double> flat = decode<double, double>(bytes, 3 * count, what);
-  std::vector<Eigen::Vector3d> vectors(count);
-  for (std::size_t i = 0; i < count; ++i)
-    vectors[i] = Eigen::Vector3d(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
-  return vectors;
+  return decode_vectors<double>(bytes, count, what);
+}
+
+Bytes encode_float32(std::span<const double> values) {
+  return encode<float>(values);
+}
+
+std::vector<double> decode_float32(std::span<const std::byte> bytes, std::size_t count,
+                                   std::string_view what) {
+  return decode<float, double>(bytes, count, what);
+}
+
+Bytes encode_float32_vectors3(std::span<const Eigen::Vector3d> vectors) {
+  return encode_vectors<float>(vectors);
+}
+
+std::vector<Eigen::Vector3d> decode_float32_vectors3(std::span<const std::byte> bytes,
+                                                     std::size_t count, std::string_view what) {
+  return decode_vectors<float>(bytes, count, what);
+}
+
+Bytes float64_to_float32(std::span<const std::byte> bytes, std::string_view what) {
+  if (bytes.size() % sizeof(double) != 0)
+    throw StoreError(fmt::format("corrupt BLOB {}: {} bytes, not a whole number of float64", what,
+                                 bytes.size()));
+  return encode<float>(
+      std::span<const double>(decode<double, double>(bytes, bytes.size() / sizeof(double), what)));
 }
 
 Bytes encode_float32_matrix(const Eigen::MatrixXd& matrix, int rows, int cols) {

@@ -1,10 +1,12 @@
 // The BLOB layouts of the store: packed little-endian arrays without a header, matrices
 // row-major (element (i, j) of an R x C matrix at index i * C + j).
 //   int32   two's complement, 4 bytes     (sample vertex ids, file vertex ids)
-//   float64 IEEE-754 binary64, 8 bytes    (insertion radii; positions and normals as
-//                                          U x 3, x y z per sample)
-//   float32 IEEE-754 binary32, 4 bytes    (geodesic matrices: each double rounded to the
-//                                          nearest float)
+//   float32 IEEE-754 binary32, 4 bytes    (geodesic matrices; from schema version 4 on also
+//                                          insertion radii, and positions and normals as
+//                                          U x 3, x y z per sample: each double rounded
+//                                          to the nearest float)
+//   float64 IEEE-754 binary64, 8 bytes    (insertion radii, positions and normals in
+//                                          versions 1 to 3)
 // A geodesic matrix is symmetric with a zero diagonal, so from schema version 3 on only its
 // strict lower triangle is stored, row by row: (1,0), (2,0), (2,1), (3,0), ..., element
 // (i, j) with i > j at index i (i - 1) / 2 + j. The top-left b x b block is then the first
@@ -33,6 +35,18 @@ std::vector<double> decode_float64(std::span<const std::byte> bytes, std::size_t
 Bytes encode_vectors3(std::span<const Eigen::Vector3d> vectors);
 std::vector<Eigen::Vector3d> decode_vectors3(std::span<const std::byte> bytes, std::size_t count,
                                              std::string_view what);
+
+// The same arrays with each double rounded to the nearest float32 (decoded exactly back
+// to double).
+Bytes encode_float32(std::span<const double> values);
+std::vector<double> decode_float32(std::span<const std::byte> bytes, std::size_t count,
+                                   std::string_view what);
+Bytes encode_float32_vectors3(std::span<const Eigen::Vector3d> vectors);
+std::vector<Eigen::Vector3d> decode_float32_vectors3(std::span<const std::byte> bytes,
+                                                     std::size_t count, std::string_view what);
+// Byte-wise conversion of a float64 array (versions 1 to 3) to float32 (version 4), for
+// the migration; throws StoreError naming `what` unless its length is a multiple of 8.
+Bytes float64_to_float32(std::span<const std::byte> bytes, std::string_view what);
 
 // The top-left rows x cols block of `matrix`, as float32 row-major.
 Bytes encode_float32_matrix(const Eigen::MatrixXd& matrix, int rows, int cols);

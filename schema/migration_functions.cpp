@@ -11,31 +11,51 @@
 namespace isopart {
 namespace {
 
-void lower_triangle(sqlite3_context* context, int, sqlite3_value** arguments) {
-  const auto* data = static_cast<const std::byte*>(sqlite3_value_blob(arguments[0]));
-  const auto size = static_cast<std::size_t>(sqlite3_value_bytes(arguments[0]));
-  const int n = sqlite3_value_int(arguments[1]);
+std::span<const std::byte> blob_argument(sqlite3_value* argument) {
+  const auto* data = static_cast<const std::byte*>(sqlite3_value_blob(argument));
+  return {data, static_cast<std::size_t>(sqlite3_value_bytes(argument))};
+}
+
+// Sets the function's result to `convert()`, or to its StoreError.
+template <typename Convert>
+void blob_result(sqlite3_context* context, const Convert& convert) {
   try {
-    const Bytes triangle =
-        float32_matrix_to_lower_triangle(std::span(data, size), n, "geodesic matrix");
-    if (triangle.empty())
+    const Bytes result = convert();
+    if (result.empty())
       sqlite3_result_zeroblob(context, 0);  // a null pointer would make the result NULL
     else
-      sqlite3_result_blob64(context, triangle.data(), triangle.size(), SQLITE_TRANSIENT);
+      sqlite3_result_blob64(context, result.data(), result.size(), SQLITE_TRANSIENT);
   } catch (const StoreError& e) {
     sqlite3_result_error(context, e.what(), -1);
   }
 }
 
+void lower_triangle(sqlite3_context* context, int, sqlite3_value** arguments) {
+  blob_result(context, [&] {
+    return float32_matrix_to_lower_triangle(blob_argument(arguments[0]),
+                                            sqlite3_value_int(arguments[1]), "geodesic matrix");
+  });
+}
+
+void float32_values(sqlite3_context* context, int, sqlite3_value** arguments) {
+  blob_result(context, [&] { return float64_to_float32(blob_argument(arguments[0]), "samples"); });
+}
+
+// Registers `function` under `name`, deterministic and callable only from SQL text.
+void register_function(sqlite3* db, const char* name, int arguments,
+                       void (*function)(sqlite3_context*, int, sqlite3_value**)) {
+  const int status = sqlite3_create_function_v2(
+      db, name, arguments, SQLITE_UTF8 | SQLITE_DETERMINISTIC | SQLITE_DIRECTONLY, nullptr,
+      function, nullptr, nullptr, nullptr);
+  if (status != SQLITE_OK)
+    throw StoreError(std::string("could not register ") + name + ": " + sqlite3_errstr(status));
+}
+
 }  // namespace
 
 void register_migration_functions(sqlite3* db) {
-  const int status = sqlite3_create_function_v2(
-      db, "isopart_lower_triangle", 2, SQLITE_UTF8 | SQLITE_DETERMINISTIC | SQLITE_DIRECTONLY,
-      nullptr, lower_triangle, nullptr, nullptr, nullptr);
-  if (status != SQLITE_OK)
-    throw StoreError(std::string("could not register isopart_lower_triangle: ") +
-                     sqlite3_errstr(status));
+  register_function(db, "isopart_lower_triangle", 2, lower_triangle);
+  register_function(db, "isopart_float32", 1, float32_values);
 }
 
 }  // namespace isopart

@@ -27,6 +27,8 @@ constexpr std::int64_t isopart_application_id = 0x49534F50;  // 'ISOP'
 // From this version on, geodesic matrices keep one triangle (blob_codec.hpp) and a
 // file_vertex_ids equal to vertex_ids is stored empty.
 constexpr int triangle_layout_version = 3;
+// From this version on, insertion radii, positions and normals are float32.
+constexpr int float32_samples_version = 4;
 
 // Columns of a full record, in the order read_shape() expects them.
 constexpr std::string_view shape_columns =
@@ -134,10 +136,13 @@ StoredShape read_shape(const SqliteStatement& row, int schema_version, std::stri
       file_vertex_ids.empty() && schema_version >= triangle_layout_version
           ? d.samples.vertices
           : decode_int32(file_vertex_ids, count, fmt::format("{}.file_vertex_ids", n));
+  const bool float32_samples = schema_version >= float32_samples_version;
+  const auto values = float32_samples ? decode_float32 : decode_float64;
+  const auto vectors = float32_samples ? decode_float32_vectors3 : decode_vectors3;
   d.samples.insertion_radii =
-      decode_float64(row.column_blob(24), count, fmt::format("{}.insertion_radii", n));
-  d.sample_positions = decode_vectors3(row.column_blob(25), count, fmt::format("{}.positions", n));
-  d.sample_normals = decode_vectors3(row.column_blob(26), count, fmt::format("{}.normals", n));
+      values(row.column_blob(24), count, fmt::format("{}.insertion_radii", n));
+  d.sample_positions = vectors(row.column_blob(25), count, fmt::format("{}.positions", n));
+  d.sample_normals = vectors(row.column_blob(26), count, fmt::format("{}.normals", n));
   d.samples.geodesics =
       decode_geodesics(row.column_blob(27), u, u, schema_version, fmt::format("{}.geodesics", n));
   return shape;
@@ -279,6 +284,7 @@ struct Store::Impl {
       insert->run();
     }
     const std::int64_t shape_id = sqlite3_last_insert_rowid(connection.handle());
+    const bool float32_samples = schema_version >= float32_samples_version;
     StatementUse insert(statement(insert_samples,
                                   "INSERT INTO shape_samples (shape_id, vertex_ids, "
                                   "file_vertex_ids, insertion_radii, positions, normals, "
@@ -289,9 +295,12 @@ struct Store::Impl {
                            d.sample_file_vertex_ids == d.samples.vertices
                        ? Bytes{}
                        : encode_int32(d.sample_file_vertex_ids))
-        .bind_blob(encode_float64(d.samples.insertion_radii))
-        .bind_blob(encode_vectors3(d.sample_positions))
-        .bind_blob(encode_vectors3(d.sample_normals))
+        .bind_blob(float32_samples ? encode_float32(d.samples.insertion_radii)
+                                   : encode_float64(d.samples.insertion_radii))
+        .bind_blob(float32_samples ? encode_float32_vectors3(d.sample_positions)
+                                   : encode_vectors3(d.sample_positions))
+        .bind_blob(float32_samples ? encode_float32_vectors3(d.sample_normals)
+                                   : encode_vectors3(d.sample_normals))
         .bind_blob(encode_geodesics(d.samples.geodesics, u, shape.name));
     insert->run();
   }

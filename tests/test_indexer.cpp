@@ -319,11 +319,11 @@ TEST_CASE("indexer: the stored record is the descriptor of the file", "[indexer]
   CHECK(isopart_test::same_bits(d.area, expected.area));
   CHECK(d.samples.vertices == expected.samples.vertices);
   CHECK(d.sample_file_vertex_ids == expected.sample_file_vertex_ids);
-  CHECK(isopart_test::same_bits(d.samples.insertion_radii, expected.samples.insertion_radii));
-  CHECK(isopart_test::same_bits(d.sample_positions, expected.sample_positions));
-  CHECK(isopart_test::same_bits(d.sample_normals, expected.sample_normals));
-  CHECK(isopart_test::same_bits(d.samples.geodesics,
-                                expected.samples.geodesics.cast<float>().cast<double>()));
+  const ShapeDescriptor rounded = isopart_test::at_store_precision(expected);
+  CHECK(isopart_test::same_bits(d.samples.insertion_radii, rounded.samples.insertion_radii));
+  CHECK(isopart_test::same_bits(d.sample_positions, rounded.sample_positions));
+  CHECK(isopart_test::same_bits(d.sample_normals, rounded.sample_normals));
+  CHECK(isopart_test::same_bits(d.samples.geodesics, rounded.samples.geodesics));
   CHECK(d.samples.prefix_with_radius(expected.dense_radius()) ==
         expected.samples.prefix_with_radius(expected.dense_radius()));
 }

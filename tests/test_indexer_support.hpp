@@ -22,6 +22,7 @@
 #include "mesh.hpp"
 #include "mesh_io.hpp"
 #include "primitive_meshes.hpp"
+#include "shape_descriptor.hpp"
 
 extern char** environ;
 
@@ -104,6 +105,26 @@ inline bool same_bits(const std::vector<Eigen::Vector3d>& a,
     for (int k = 0; k < 3; ++k)
       if (!same_bits(a[i][k], b[i][k])) return false;
   return true;
+}
+
+// x rounded to the nearest float32. Through a volatile: GCC 12.2 at -O2 and above
+// compiled `v[k] = static_cast<float>(v[k])` over the coordinates of Eigen::Vector3d
+// into code that left x and y unrounded (z was rounded); plain arrays were not affected.
+inline double to_float32(double x) {
+  volatile float rounded = static_cast<float>(x);
+  return rounded;
+}
+
+// The descriptor as the store keeps it (schema/blob_codec.hpp): geodesics, insertion
+// radii, positions and normals rounded to float32.
+inline isopart::ShapeDescriptor at_store_precision(isopart::ShapeDescriptor d) {
+  for (Eigen::Index k = 0; k < d.samples.geodesics.size(); ++k)
+    d.samples.geodesics.data()[k] = to_float32(d.samples.geodesics.data()[k]);
+  for (double& r : d.samples.insertion_radii) r = to_float32(r);
+  for (auto* vectors : {&d.sample_positions, &d.sample_normals})
+    for (Eigen::Vector3d& v : *vectors)
+      for (int k = 0; k < 3; ++k) v[k] = to_float32(v[k]);
+  return d;
 }
 
 // Starts `command` (command[0] is the executable's path) with stdin from /dev/null and

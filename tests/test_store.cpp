@@ -65,14 +65,14 @@ StoredShape awkward_shape() {
   return shape;
 }
 
-Eigen::MatrixXd float_cast(const Eigen::MatrixXd& m) {
-  return m.cast<float>().cast<double>();
+// The record as the store keeps it.
+StoredShape as_stored(StoredShape shape) {
+  shape.descriptor = isopart_test::at_store_precision(std::move(shape.descriptor));
+  return shape;
 }
 
-// Every field; the geodesic matrix compared with `geodesics` (the float-cast original on
-// a first write, the read-back itself on a second).
-void require_same_record(const StoredShape& a, const StoredShape& b,
-                         const Eigen::MatrixXd& geodesics) {
+// Every field, bit-exact.
+void require_same_record(const StoredShape& a, const StoredShape& b) {
   CHECK(a.name == b.name);
   CHECK(a.label == b.label);
   CHECK(a.source_path == b.source_path);
@@ -87,7 +87,7 @@ void require_same_record(const StoredShape& a, const StoredShape& b,
   CHECK(x.samples.vertices == y.samples.vertices);
   CHECK(same_bits(x.samples.insertion_radii, y.samples.insertion_radii));
   CHECK(same_bits(x.samples.max_geodesic, y.samples.max_geodesic));
-  CHECK(same_bits(y.samples.geodesics, geodesics));
+  CHECK(same_bits(x.samples.geodesics, y.samples.geodesics));
   CHECK(x.sample_file_vertex_ids == y.sample_file_vertex_ids);
   CHECK(same_bits(x.sample_positions, y.sample_positions));
   CHECK(same_bits(x.sample_normals, y.sample_normals));
@@ -101,7 +101,8 @@ void require_same_record(const StoredShape& a, const StoredShape& b,
 
 }  // namespace
 
-TEST_CASE("store: a record round-trips bit-exactly, the matrix as float32", "[store]") {
+TEST_CASE("store: a record round-trips bit-exactly, matrix, radii, positions, normals as float32",
+          "[store]") {
   TempDir dir;
   const std::string path = dir / "shapes.db";
   for (const StoredShape& original : {real_shape("ball"), awkward_shape()}) {
@@ -113,13 +114,14 @@ TEST_CASE("store: a record round-trips bit-exactly, the matrix as float32", "[st
     Store store = Store::open(path);  // reopened: nothing cached
     const std::optional<StoredShape> first = store.get(original.name);
     REQUIRE(first);
-    // Everything bit-exact except the matrix, which is the float cast of the doubles.
-    require_same_record(original, *first, float_cast(original.descriptor.samples.geodesics));
-    // Written again and read again: identical, matrix included.
+    // Everything bit-exact except the matrix, the radii, positions and normals, which are
+    // the float casts of the doubles.
+    require_same_record(as_stored(original), *first);
+    // Written again and read again: identical.
     store.put(*first);
     const std::optional<StoredShape> second = store.get(original.name);
     REQUIRE(second);
-    require_same_record(*first, *second, first->descriptor.samples.geodesics);
+    require_same_record(*first, *second);
     CHECK(store.integrity_check() == "ok");
   }
 }
@@ -135,7 +137,7 @@ TEST_CASE("store: for_each_shape reads the same records as get, in name order", 
     names.push_back(shape.name);
     const std::optional<StoredShape> direct = store.get(shape.name);
     REQUIRE(direct);
-    require_same_record(*direct, shape, direct->descriptor.samples.geodesics);
+    require_same_record(*direct, shape);
   });
   CHECK(names == std::vector<std::string>{"a", "awkward \"name\" with ünïcode/and/slashes", "b"});
 }
@@ -240,7 +242,7 @@ TEST_CASE("store: metadata updates change label and path only", "[store]") {
   CHECK(read.source_path == "/again/ball.off");
   read.label = shape.label;
   read.source_path = shape.source_path;
-  require_same_record(shape, read, float_cast(shape.descriptor.samples.geodesics));
+  require_same_record(as_stored(shape), read);
 }
 
 TEST_CASE("store: missing files and foreign files are refused clearly", "[store]") {

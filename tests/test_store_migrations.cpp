@@ -2,6 +2,7 @@
 // migrated on open with its data kept, a newer one is refused (by the store and the CLI).
 #include <sqlite3.h>
 
+#include <fmt/format.h>
 #include <catch2/catch.hpp>
 
 #include "shape_descriptor.hpp"
@@ -110,17 +111,22 @@ TEST_CASE("store: a database from a newer isopart is refused", "[store][migratio
 
 namespace {
 
-// One integer from raw SQLite.
-std::int64_t query_integer(const std::string& path, const std::string& sql) {
+// One text value from raw SQLite.
+std::string query_text(const std::string& path, const std::string& sql) {
   sqlite3* db = nullptr;
   REQUIRE(sqlite3_open(path.c_str(), &db) == SQLITE_OK);
   sqlite3_stmt* statement = nullptr;
   REQUIRE(sqlite3_prepare_v2(db, sql.c_str(), -1, &statement, nullptr) == SQLITE_OK);
   REQUIRE(sqlite3_step(statement) == SQLITE_ROW);
-  const std::int64_t value = sqlite3_column_int64(statement, 0);
+  const std::string value = reinterpret_cast<const char*>(sqlite3_column_text(statement, 0));
   sqlite3_finalize(statement);
   sqlite3_close(db);
   return value;
+}
+
+// One integer from raw SQLite.
+std::int64_t query_integer(const std::string& path, const std::string& sql) {
+  return std::stoll(query_text(path, sql));
 }
 
 }  // namespace
@@ -168,7 +174,8 @@ TEST_CASE("store: a version-2 database with full matrices is converted to triang
     const ShapeDescriptor& d = original->descriptor;
     CHECK(read->descriptor.samples.vertices == d.samples.vertices);
     CHECK(read->descriptor.sample_file_vertex_ids == d.sample_file_vertex_ids);
-    CHECK(read->descriptor.samples.insertion_radii == d.samples.insertion_radii);
+    CHECK(read->descriptor.samples.insertion_radii ==
+          isopart_test::at_store_precision(d).samples.insertion_radii);
     const Eigen::MatrixXd rounded = d.samples.geodesics.cast<float>().cast<double>();
     CHECK(read->descriptor.samples.geodesics == rounded);
     const int u = d.samples.size();
@@ -190,6 +197,88 @@ TEST_CASE("store: a version-2 database with full matrices is converted to triang
   CHECK(query_integer(path, geodesic_bytes + "'fresh'") == 2 * u_ball * (u_ball - 1));
   CHECK(store.get("fresh")->descriptor.samples.geodesics ==
         ball.descriptor.samples.geodesics.cast<float>().cast<double>());
+}
+
+TEST_CASE("store: a version-3 database with float64 samples is converted to float32",
+          "[store][migration]") {
+  TempDir dir;
+  const std::string path = dir / "v3.db";
+  StoredShape ball = small_shape("ball");
+  StoredShape larger = small_shape("larger");
+  larger.descriptor = describe_shape(isopart::icosphere(2), DescriptorParams{});
+  for (int& id : larger.descriptor.sample_file_vertex_ids) id += 7;
+  {
+    StoreOptions version_3;
+    version_3.schema_version = 3;
+    Store old = Store::open(path, version_3);
+    old.put_batch(std::vector<StoredShape>{ball, larger});
+    // What version 3 reads back: the doubles themselves.
+    CHECK(old.get("larger")->descriptor.sample_positions == larger.descriptor.sample_positions);
+  }
+  const std::string sample_bytes =
+      "SELECT length(insertion_radii) || ' ' || length(positions) || ' ' || length(normals) || "
+      "' ' || length(geodesics) FROM shape_samples JOIN shapes USING (shape_id) WHERE name = ";
+  const auto lengths = [](int radius_bytes, int u) {
+    return fmt::format("{} {} {} {}", radius_bytes * u, 3 * radius_bytes * u, 3 * radius_bytes * u,
+                       2 * u * (u - 1));
+  };
+  const int u_larger = larger.descriptor.samples.size();
+  CHECK(query_text(path, sample_bytes + "'larger'") == lengths(8, u_larger));
+
+  Store store = Store::open(path);
+  REQUIRE(store.schema_version() == latest_schema_version());
+  CHECK(query_text(path, sample_bytes + "'larger'") == lengths(4, u_larger));
+  CHECK(query_text(path, sample_bytes + "'ball'") == lengths(4, ball.descriptor.samples.size()));
+  for (const StoredShape* original : {&ball, &larger}) {
+    const std::optional<StoredShape> read = store.get(original->name);
+    REQUIRE(read);
+    const ShapeDescriptor expected = isopart_test::at_store_precision(original->descriptor);
+    const ShapeDescriptor& d = read->descriptor;
+    CHECK(d.samples.vertices == expected.samples.vertices);
+    CHECK(d.sample_file_vertex_ids == expected.sample_file_vertex_ids);
+    CHECK(isopart_test::same_bits(d.samples.insertion_radii, expected.samples.insertion_radii));
+    CHECK(isopart_test::same_bits(d.sample_positions, expected.sample_positions));
+    CHECK(isopart_test::same_bits(d.sample_normals, expected.sample_normals));
+    CHECK(isopart_test::same_bits(d.samples.geodesics, expected.samples.geodesics));
+    const int e = std::min(stored_extremity_count, d.samples.size());
+    CHECK(store.extremities(original->name, e)->geodesics ==
+          expected.samples.geodesics.topLeftCorner(e, e));
+  }
+  CHECK(store.integrity_check() == "ok");
+  CHECK(store.check().empty());
+  // New shapes are written as float32 next to the converted ones, and read back the same.
+  store.put(small_shape("fresh"));
+  CHECK(query_text(path, sample_bytes + "'fresh'") == lengths(4, ball.descriptor.samples.size()));
+  CHECK(isopart_test::same_bits(store.get("fresh")->descriptor.sample_normals,
+                                store.get("ball")->descriptor.sample_normals));
+}
+
+TEST_CASE("store: a migration that fails leaves the database as it was", "[store][migration]") {
+  TempDir dir;
+  const std::string path = dir / "v3.db";
+  {
+    StoreOptions version_3;
+    version_3.schema_version = 3;
+    Store::open(path, version_3)
+        .put_batch(std::vector<StoredShape>{small_shape("ball"), small_shape("damaged")});
+  }
+  // One record's positions damaged by another program: no longer whole float64 values.
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open(path.c_str(), &db) == SQLITE_OK);
+  REQUIRE(sqlite3_exec(db,
+                       "UPDATE shape_samples SET positions = substr(positions, 2) WHERE shape_id = "
+                       "(SELECT shape_id FROM shapes WHERE name = 'damaged')",
+                       nullptr, nullptr, nullptr) == SQLITE_OK);
+  sqlite3_close(db);
+  const std::string radii =
+      "SELECT length(insertion_radii) FROM shape_samples JOIN shapes USING (shape_id) WHERE "
+      "name = 'ball'";
+  const std::int64_t before = query_integer(path, radii);
+
+  CHECK_THROWS_WITH(Store::open(path), Catch::Contains("migration 0004_float32_samples failed") &&
+                                           Catch::Contains("not a whole number of float64"));
+  CHECK(query_integer(path, "PRAGMA user_version") == 3);
+  CHECK(query_integer(path, radii) == before);  // the undamaged record was not converted
 }
 
 TEST_CASE("store: a matrix that is not symmetric is refused, nothing written", "[store]") {
