@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "combinatorial_search.hpp"
+#include "test_random_metric.hpp"
 
 using namespace isopart;
 
@@ -95,21 +96,6 @@ TEST_CASE("a planted isometry is found first, and the worst-wanted bound filters
   for (const auto& map : bounded) CHECK(map.distortion <= best[2].distortion);
 }
 
-namespace {
-
-// Distances among n random points in the unit cube, as geodesics are: a metric.
-Eigen::MatrixXd random_metric(int n, std::mt19937& rng) {
-  std::uniform_real_distribution<double> coordinate(0, 1);
-  std::vector<Eigen::Vector3d> points(n);
-  for (auto& p : points) p = {coordinate(rng), coordinate(rng), coordinate(rng)};
-  Eigen::MatrixXd d(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) d(i, j) = (points[i] - points[j]).norm();
-  return d;
-}
-
-}  // namespace
-
 TEST_CASE("branch and bound equals brute force at the ranking scan's and the matcher's sizes",
           "[search]") {
   // M=5 into N=16 as the scan (K=1 under a bound shared across shapes) and the matcher
@@ -118,7 +104,7 @@ TEST_CASE("branch and bound equals brute force at the ranking scan's and the mat
   SearchBuffers buffers;  // reused across sizes and searches, as the scan reuses them
   for (const auto& [m, n] : {std::pair{5, 16}, std::pair{6, 10}, std::pair{4, 12}}) {
     SearchProblem problem;
-    problem.target_geodesics = random_metric(n, rng);
+    problem.target_geodesics = isopart_test::random_metric(n, rng);
     // A rescaled, perturbed copy of some of the target's samples: a near-isometric part.
     std::vector<int> order(n);
     for (int i = 0; i < n; ++i) order[i] = (7 * i + 3) % n;

@@ -7,24 +7,12 @@
 #include "ranking.hpp"
 #include "synth_collection.hpp"
 #include "test_indexer_support.hpp"
+#include "test_random_metric.hpp"
 
 using namespace isopart;
+using isopart_test::random_metric;
 using isopart_test::run_isopart;
 using isopart_test::TempDir;
-
-namespace {
-
-Eigen::MatrixXd random_metric(int n, std::mt19937& rng) {
-  std::uniform_real_distribution<double> coordinate(0, 1);
-  std::vector<Eigen::Vector3d> p(n);
-  for (auto& x : p) x = {coordinate(rng), coordinate(rng), coordinate(rng)};
-  Eigen::MatrixXd d(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) d(i, j) = (p[i] - p[j]).norm();
-  return d;
-}
-
-}  // namespace
 
 TEST_CASE("the bounded ranking equals the exhaustive ranking", "[query][slow]") {
   std::mt19937 rng(5);
