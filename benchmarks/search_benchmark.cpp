@@ -119,9 +119,10 @@ int main(int argc, char** argv) {
                             count / t_slow / threads, same ? "yes" : "NO");
       }
       fmt::print(
-          "  {:5d} shapes, {} thread(s): bounded {:.4f} s = {:.0f} shapes/s/core ({} "
-          "abandoned); {}\n",
-          count, threads, t_fast, count / t_fast / threads, fast_stats.shapes_abandoned, check);
+          "  {:5d} shapes, {} thread(s): bounded {:.4f} s = {:.0f} shapes/s/core, {:.1f} us a "
+          "shape per core ({} abandoned); {}\n",
+          count, threads, t_fast, count / t_fast / threads, 1e6 * t_fast * threads / count,
+          fast_stats.shapes_abandoned, check);
     }
   }
   return 0;
