@@ -187,6 +187,15 @@ void substitute(const SparseMatrix& l, const Eigen::VectorXd& diagonal, int firs
   tbb::parallel_invoke([&] { backward(0, first_end); }, [&] { backward(first_end, second_end); });
 }
 
+// substitute<k> for a block of k in [1, max_block] right-hand sides.
+template <int K = BisectedCholesky::max_block>
+void substitute_block(int k, const SparseMatrix& l, const Eigen::VectorXd& diagonal, int first_end,
+                      int second_end, std::vector<double>& y) {
+  if constexpr (K > 1)
+    if (k < K) return substitute_block<K - 1>(k, l, diagonal, first_end, second_end, y);
+  substitute<K>(l, diagonal, first_end, second_end, y);
+}
+
 }  // namespace
 
 Eigen::VectorXd BisectedCholesky::solve(const Eigen::VectorXd& b) const {
@@ -205,20 +214,7 @@ Eigen::MatrixXd BisectedCholesky::solve(const Eigen::MatrixXd& b) const {
         y[static_cast<std::size_t>(order_.new_index[v]) * k + c] = b(v, first + c);
     const auto& d = ldlt_.vectorD();
     const int a = order_.first_end, s = order_.second_end;
-    switch (k) {
-      case 1:
-        substitute<1>(l, d, a, s, y);
-        break;
-      case 2:
-        substitute<2>(l, d, a, s, y);
-        break;
-      case 3:
-        substitute<3>(l, d, a, s, y);
-        break;
-      default:
-        substitute<4>(l, d, a, s, y);
-        break;
-    }
+    substitute_block(k, l, d, a, s, y);
     for (int c = 0; c < k; ++c)
       for (int v = 0; v < n; ++v)
         x(v, first + c) = y[static_cast<std::size_t>(order_.new_index[v]) * k + c];

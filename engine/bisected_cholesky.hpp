@@ -36,7 +36,7 @@ class BisectedCholesky {
   // One column of x per column of b, up to max_block of them per pass over the factor;
   // each column is bitwise the single solve of its right-hand side.
   Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
-  static constexpr int max_block = 4;
+  static constexpr int max_block = 8;
 
   long long factor_nonzeros() const { return ldlt_.matrixL().nestedExpression().nonZeros(); }
 

@@ -32,12 +32,15 @@ double absorb_field(const std::vector<double>& field, std::vector<double>& neare
 
 // Distance fields for a farthest-point traversal, computed a few at a time. Asked for the
 // field of the next sample, it also computes the fields of the samples most likely to
-// follow it — the highest local maxima of the distance to the samples so far whose
-// straight-line distance to the next sample and to each other exceeds their own value, so
-// that the next sample's field probably leaves them as they are — in one batch (the heat
-// method shares its passes over the factorisations). A guess the traversal takes saves a
-// solve; a wrong one costs part of a shared pass. Every field is the solver's exact field,
-// so the samples are those of one solve at a time.
+// follow it, in one batch (the heat method shares its passes over the factorisations):
+// the highest local maxima of the distance to the samples so far whose straight-line
+// distance to the next sample and to each other exceeds their own value, so that the next
+// sample's field leaves them as they are. A higher maximum passed over for being too near
+// may keep part of its value and be taken first: the guesses stop at the first maximum
+// not above what the passed-over ones may keep (estimated as their value, capped at
+// `reach` times their straight-line distance to the batch). A guess the traversal takes
+// saves a solve; a wrong one costs part of a shared pass. Every field is the solver's
+// exact field, so the samples are those of one solve at a time.
 class SpeculativeFields {
  public:
   SpeculativeFields(const Mesh& mesh, const GeodesicSolver& solver)
@@ -80,13 +83,22 @@ class SpeculativeFields {
       if (peak) maxima.emplace_back(nearest[v], v);
     }
     std::sort(maxima.begin(), maxima.end(), std::greater<>());
+    double kept_by_passed_over = 0;
     for (const auto& [value, v] : maxima) {
-      if (static_cast<int>(batch.size()) == batch_size_) break;
-      bool apart = true;
-      for (int b : batch) apart = apart && (mesh_.positions[v] - mesh_.positions[b]).norm() > value;
-      if (apart) batch.push_back(v);
+      if (static_cast<int>(batch.size()) == batch_size_ || value <= kept_by_passed_over) break;
+      double chord = std::numeric_limits<double>::infinity();
+      for (int b : batch) chord = std::min(chord, (mesh_.positions[v] - mesh_.positions[b]).norm());
+      if (chord > value)
+        batch.push_back(v);
+      else
+        kept_by_passed_over = std::max(kept_by_passed_over, std::min(value, reach * chord));
     }
   }
+
+  // Geodesic over straight-line distance that a passed-over maximum is assumed not to
+  // exceed (a guess only: it trades wrong guesses against fuller batches; 1.5 measured
+  // fewest fields per shape with few passes).
+  static constexpr double reach = 1.5;
 
   const Mesh& mesh_;
   const GeodesicSolver& solver_;

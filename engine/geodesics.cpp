@@ -64,23 +64,29 @@ std::vector<std::vector<double>> GeodesicSolver::distances_from_each(
 }
 
 EdgeGraph edge_graph(const Mesh& mesh) {
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(6 * mesh.triangles.size());
+  // Every corner's two other corners, with repeats, bucketed by vertex; then each bucket
+  // sorted and its repeats dropped.
+  const int n = mesh.vertex_count();
+  std::vector<int> start(n + 1, 0);
+  for (const auto& t : mesh.triangles)
+    for (int v : t) start[v + 1] += 2;
+  for (int v = 0; v < n; ++v) start[v + 1] += start[v];
+  std::vector<int> bucket(start.back());
+  std::vector<int> fill(start.begin(), start.end() - 1);
   for (const auto& t : mesh.triangles)
     for (int k = 0; k < 3; ++k) {
-      edges.emplace_back(t[k], t[(k + 1) % 3]);
-      edges.emplace_back(t[(k + 1) % 3], t[k]);
+      bucket[fill[t[k]]++] = t[(k + 1) % 3];
+      bucket[fill[t[k]]++] = t[(k + 2) % 3];
     }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   EdgeGraph graph;
-  graph.offsets.assign(mesh.vertex_count() + 1, 0);
-  graph.neighbours.reserve(edges.size());
-  for (const auto& [from, to] : edges) {
-    ++graph.offsets[from + 1];
-    graph.neighbours.push_back(to);
+  graph.offsets.assign(n + 1, 0);
+  graph.neighbours.reserve(bucket.size() / 2);
+  for (int v = 0; v < n; ++v) {
+    const auto first = bucket.begin() + start[v], last = bucket.begin() + start[v + 1];
+    std::sort(first, last);
+    graph.neighbours.insert(graph.neighbours.end(), first, std::unique(first, last));
+    graph.offsets[v + 1] = static_cast<int>(graph.neighbours.size());
   }
-  for (std::size_t v = 1; v < graph.offsets.size(); ++v) graph.offsets[v] += graph.offsets[v - 1];
   return graph;
 }
 
