@@ -39,8 +39,10 @@ double absorb_field(const std::vector<double>& field, std::vector<double>& neare
 // may keep part of its value and be taken first: the guesses stop at the first maximum
 // not above what the passed-over ones may keep (estimated as their value, capped at
 // `reach` times their straight-line distance to the batch). A guess the traversal takes
-// saves a solve; a wrong one costs part of a shared pass. Every field is the solver's
-// exact field, so the samples are those of one solve at a time.
+// saves a solve; a wrong one costs part of a shared pass. Fields taken while `keep` is
+// set (the integral-geodesic bases) are kept to be taken again: the farthest-point
+// samples of a shape are mostly the same extremities. Every field is the solver's exact
+// field, so the samples are those of one solve at a time.
 class SpeculativeFields {
  public:
   SpeculativeFields(const Mesh& mesh, const GeodesicSolver& solver)
@@ -53,21 +55,24 @@ class SpeculativeFields {
   // (`nearest` = distance to them, infinite before the first); `last` when no sample
   // follows.
   std::vector<double> take(int source, const std::vector<double>& nearest, bool last = false) {
-    for (auto it = cache_.begin(); it != cache_.end(); ++it)
-      if (it->first == source) {
-        std::vector<double> field = std::move(it->second);
-        cache_.erase(it);
-        return field;
-      }
-    std::vector<int> batch{source};
-    if (!last && batch_size_ > 1 && std::isfinite(nearest[source]))
-      add_guesses(source, nearest, batch);
-    std::vector<std::vector<double>> fields = solver_.distances_from_each(batch);
-    cache_.clear();  // older guesses were passed over: drop them
-    for (std::size_t g = 1; g < batch.size(); ++g)
-      cache_.emplace_back(batch[g], std::move(fields[g]));
-    return std::move(fields[0]);
+    std::vector<double> field = find(source);
+    if (field.empty()) {
+      std::vector<int> batch{source};
+      if (!last && batch_size_ > 1 && std::isfinite(nearest[source]))
+        add_guesses(source, nearest, batch);
+      std::vector<std::vector<double>> fields = solver_.distances_from_each(batch);
+      cache_.clear();  // older guesses were passed over: drop them
+      for (std::size_t g = 1; g < batch.size(); ++g)
+        cache_.emplace_back(batch[g], std::move(fields[g]));
+      field = std::move(fields[0]);
+    }
+    // Up to 2^25 kept distances (256 MiB).
+    if (keep && (kept_.size() + 1) * field.size() <= (std::size_t{1} << 25))
+      kept_.emplace_back(source, field);
+    return field;
   }
+
+  bool keep = false;
 
  private:
   void add_guesses(int source, const std::vector<double>& nearest, std::vector<int>& batch) const {
@@ -86,6 +91,7 @@ class SpeculativeFields {
     double kept_by_passed_over = 0;
     for (const auto& [value, v] : maxima) {
       if (static_cast<int>(batch.size()) == batch_size_ || value <= kept_by_passed_over) break;
+      if (known(v)) continue;  // its field is at hand already
       double chord = std::numeric_limits<double>::infinity();
       for (int b : batch) chord = std::min(chord, (mesh_.positions[v] - mesh_.positions[b]).norm());
       if (chord > value)
@@ -100,16 +106,39 @@ class SpeculativeFields {
   // fewest fields per shape with few passes).
   static constexpr double reach = 1.5;
 
+  // The field of `source` if computed already (taken out of the guesses), else empty.
+  std::vector<double> find(int source) {
+    for (auto it = kept_.begin(); it != kept_.end(); ++it)
+      if (it->first == source) {
+        std::vector<double> field = std::move(it->second);
+        kept_.erase(it);
+        return field;
+      }
+    for (auto it = cache_.begin(); it != cache_.end(); ++it)
+      if (it->first == source) {
+        std::vector<double> field = std::move(it->second);
+        cache_.erase(it);
+        return field;
+      }
+    return {};
+  }
+
+  bool known(int vertex) const {
+    const auto at = [vertex](const auto& entry) { return entry.first == vertex; };
+    return std::any_of(kept_.begin(), kept_.end(), at) ||
+           std::any_of(cache_.begin(), cache_.end(), at);
+  }
+
   const Mesh& mesh_;
   const GeodesicSolver& solver_;
   int batch_size_;   // fields per call, the next sample's included
   EdgeGraph graph_;  // to find local maxima
-  std::vector<std::pair<int, std::vector<double>>> cache_;
+  std::vector<std::pair<int, std::vector<double>>> cache_;  // guesses of the last batch
+  std::vector<std::pair<int, std::vector<double>>> kept_;   // taken while `keep`
 };
 
-}  // namespace
-
-int integral_geodesic_maximum(const Mesh& mesh, const GeodesicSolver& solver, int base_vertices) {
+// integral_geodesic_maximum with the fields taken from `fields`.
+int integral_geodesic_maximum(const Mesh& mesh, SpeculativeFields& fields, int base_vertices) {
   const int n = mesh.vertex_count();
   std::vector<double> integral(n, 0.0), nearest(n, std::numeric_limits<double>::infinity());
   // Evenly spread bases: farthest-point sampling from the vertex farthest from the
@@ -121,7 +150,6 @@ int integral_geodesic_maximum(const Mesh& mesh, const GeodesicSolver& solver, in
     if ((mesh.positions[v] - centroid).squaredNorm() >
         (mesh.positions[base] - centroid).squaredNorm())
       base = v;
-  SpeculativeFields fields(mesh, solver);
   const int count = std::min(base_vertices, n);
   for (int k = 0; k < count; ++k) {
     const std::vector<double> field = fields.take(base, nearest, k + 1 == count);
@@ -133,6 +161,13 @@ int integral_geodesic_maximum(const Mesh& mesh, const GeodesicSolver& solver, in
   return index_of_max(integral);
 }
 
+}  // namespace
+
+int integral_geodesic_maximum(const Mesh& mesh, const GeodesicSolver& solver, int base_vertices) {
+  SpeculativeFields fields(mesh, solver);
+  return integral_geodesic_maximum(mesh, fields, base_vertices);
+}
+
 SampleSequence farthest_point_sequence(const Mesh& mesh, const GeodesicSolver& solver,
                                        const SamplingParams& params) {
   if (mesh.vertex_count() == 0) throw std::invalid_argument("sampling: empty mesh");
@@ -142,8 +177,10 @@ SampleSequence farthest_point_sequence(const Mesh& mesh, const GeodesicSolver& s
   std::vector<std::vector<double>> columns;  // columns[j][i] = g(sample i, sample j), i < j
   std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
 
-  int next = integral_geodesic_maximum(mesh, solver, params.base_vertices);
   SpeculativeFields fields(mesh, solver);
+  fields.keep = true;
+  int next = integral_geodesic_maximum(mesh, fields, params.base_vertices);
+  fields.keep = false;
   double radius = 0;
   while (true) {
     const std::vector<double> field = fields.take(next, nearest);
