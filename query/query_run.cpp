@@ -19,24 +19,29 @@ DescriptorParams indexing_params(Store& store) {
 
 namespace {
 
-// Stage 2 for one survivor: isopart's matcher for the reported map, and the stage-2 score.
-void refine_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params) {
+// isopart's matcher for a survivor's reported map.
+void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params) {
   const auto start = std::chrono::steady_clock::now();
   MatchParams match = params;
   match.target_extremities =
       std::min(match.target_extremities, hit.shape.descriptor.samples.size());
   hit.match = match_shapes(scan, hit.shape.descriptor, match);
   hit.kappa = hit.match.kappa();
-  if (match.verify) {
-    MatchParams paper = paper_match_params();
-    paper.source_samples = match.source_samples;
-    paper.measure = match.measure;
-    paper.target_extremities = std::min(paper.target_extremities, match.target_extremities);
-    hit.stage2_score = match_shapes(scan, hit.shape.descriptor, paper).dense().dhat_iso;
-  } else {
-    hit.stage2_score = hit.match.dense().dhat_iso;
-  }
-  hit.refine_seconds = seconds_since(start);
+  if (!match.verify) hit.stage2_score = hit.match.dense().dhat_iso;
+  hit.refine_seconds += seconds_since(start);
+}
+
+// The stage-2 score of a survivor under isopart's rule: eq. 7 of the paper's dense map
+// (QueryHit::stage2_score), which needs no refined map.
+void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params) {
+  const auto start = std::chrono::steady_clock::now();
+  MatchParams paper = paper_match_params();
+  paper.source_samples = params.source_samples;
+  paper.measure = params.measure;
+  paper.target_extremities = std::min(
+      {paper.target_extremities, params.target_extremities, hit.shape.descriptor.samples.size()});
+  hit.stage2_score = match_shapes(scan, hit.shape.descriptor, paper).dense().dhat_iso;
+  hit.refine_seconds += seconds_since(start);
 }
 
 }  // namespace
@@ -115,20 +120,33 @@ RankingParams ranking_params(const QueryParams& params) {
 
 void refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
                  const QueryParams& params) {
-  // Stage 2: the survivors matched, on `threads` workers (each hit is independent), then
-  // re-ranked by their stage-2 score; stable, so ties keep the ranking order.
-  const auto refined_end =
-      std::partition_point(hits.begin(), hits.end(), [](const QueryHit& h) { return h.refined; });
-  const auto refined_count = static_cast<std::size_t>(refined_end - hits.begin());
+  // Stage 2 on `threads` workers (each hit is independent): the survivors scored and
+  // re-ranked by their stage-2 score (stable, so ties keep the ranking order), the list cut
+  // to --top, and the reported survivors matched. Under isopart's rule the score needs no
+  // refined map, so survivors cut from the list are never matched; under the paper's rule
+  // (and --no-verify) the score is the match's own, so every survivor is matched first.
   tbb::task_arena workers(std::max(1, params.threads));
-  workers.execute([&] {
-    tbb::parallel_for(std::size_t{0}, refined_count,
-                      [&](std::size_t r) { refine_hit(hits[r], scan_shape, params.match); });
+  const auto for_each_refined = [&](auto&& work) {
+    const auto end =
+        std::partition_point(hits.begin(), hits.end(), [](const QueryHit& h) { return h.refined; });
+    const auto count = static_cast<std::size_t>(end - hits.begin());
+    workers.execute(
+        [&] { tbb::parallel_for(std::size_t{0}, count, [&](std::size_t r) { work(hits[r]); }); });
+    return end;
+  };
+  const bool score_first = params.match.verify;
+  const auto refined_end = for_each_refined([&](QueryHit& hit) {
+    if (score_first)
+      score_hit(hit, scan_shape, params.match);
+    else
+      match_hit(hit, scan_shape, params.match);
   });
   std::stable_sort(hits.begin(), refined_end, [&](const QueryHit& a, const QueryHit& b) {
     return a.stage2_score < b.stage2_score;
   });
   if (static_cast<int>(hits.size()) > params.top) hits.resize(params.top);
+  if (score_first)
+    for_each_refined([&](QueryHit& hit) { match_hit(hit, scan_shape, params.match); });
 }
 
 }  // namespace isopart

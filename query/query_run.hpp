@@ -72,9 +72,10 @@ RankingParams ranking_params(const QueryParams& params);
 int stage_one_survivors(const QueryParams& params);
 
 // Stage 2 as run_query runs it, for hits gathered elsewhere (a sharded query): the hits
-// with `refined` set, which come first and carry their stored `shape`, are matched on
-// params.threads workers and re-ranked by their stage-2 score (stable); then the list is
-// cut to params.top.
+// with `refined` set, which come first and carry their stored `shape`, are scored on
+// params.threads workers and re-ranked by their stage-2 score (stable); the list is cut to
+// params.top; the refined hits kept get isopart's map (under the paper's rule and
+// --no-verify the map comes first, its D̂_iso being the score).
 void refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
                  const QueryParams& params);
 
