@@ -17,7 +17,8 @@
 //               12.5K and 30 s for 50K vertices (2.53 GHz PC, 2012).
 //
 // Every timing is the median of several repeats (steady_clock); calls shorter than 5 ms
-// are run in batches and the batch time divided. Single-threaded throughout.
+// are run in batches and the batch time divided. Single-threaded, except the heat solves of
+// the geodesics and feature-selection sections, which use the cores TBB offers.
 //
 // Usage: scripts/microbench [--quick] [--json FILE] [--only SECTION[,SECTION...]]...
 //   --quick  3 repeats instead of 7, fewer shapes, no 40K-vertex meshes (well under 30 s)
@@ -729,8 +730,8 @@ int main(int argc, char** argv) {
   };
 
   fmt::print(
-      "isopart micro-benchmarks ({} run, {} repeats per timing, single-threaded, {} "
-      "hardware threads)\n",
+      "isopart micro-benchmarks ({} run, {} repeats per timing, searches and assignments "
+      "single-threaded, heat solves on up to {} hardware threads)\n",
       quick ? "quick" : "full", settings.repeats, std::thread::hardware_concurrency());
   const auto start = Clock::now();
   Json report = {{"quick", quick}, {"repeats", settings.repeats}};
