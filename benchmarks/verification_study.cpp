@@ -290,9 +290,7 @@ int main(int argc, char** argv) {
         for (int c = 0; c < static_cast<int>(result.candidates.size()); ++c) {
           const MatchCandidate& m = result.candidates[c];
           if (!m.refined && c != first_right && !every_candidate) continue;
-          SampleCorrespondence inliers;
-          for (std::size_t i = 0; i < m.dense.pairs.size(); ++i)
-            if (m.verification.inlier[i]) inliers.push_back(m.dense.pairs[i]);
+          const SampleCorrespondence inliers = verified_pairs(m.dense.pairs, m.verification);
           const std::vector<char> reversed = reversed_neighbourhoods(source, target, inliers);
           const double reversed_share = inliers.empty()
                                             ? 0.0

@@ -75,9 +75,7 @@ RefinedMap refine_dense_map(const ShapeDescriptor& source, const ShapeDescriptor
     if (round == params.rounds) break;  // no next round to prepare
 
     // The next round's anchors: this map's inliers, with kappa re-estimated from them.
-    std::vector<std::pair<int, int>> inliers;
-    for (std::size_t c = 0; c < map.pairs.size(); ++c)
-      if (map.verification.inlier[c]) inliers.push_back(map.pairs[c]);
+    std::vector<std::pair<int, int>> inliers = verified_pairs(map.pairs, map.verification);
     if (inliers.size() < seed.size()) break;
     if (const double fitted = robust_scale_factor(gs, gt, inliers); fitted > 0) kappa = fitted;
     anchors = std::move(inliers);

@@ -80,9 +80,7 @@ void set_dense(MatchCandidate& c, const PairContext& pair, SampleCorrespondence 
                                          pair.params.refinement.verification);
   // Orientation from the verified correspondences only: a wrong pair among the nearest
   // neighbours turns its frames at random.
-  SampleCorrespondence inliers;
-  for (std::size_t i = 0; i < pairs.size(); ++i)
-    if (c.verification.inlier[i]) inliers.push_back(pairs[i]);
+  const SampleCorrespondence inliers = verified_pairs(pairs, c.verification);
   c.orientation =
       orientation_consistency(pair.source, pair.target, inliers.size() >= 3 ? inliers : pairs);
   c.dense.pairs = std::move(pairs);
@@ -176,8 +174,7 @@ struct ReversedRegions {
 };
 ReversedRegions reversed_regions(const MatchCandidate& c, const PairContext& pair) {
   ReversedRegions regions;
-  for (std::size_t i = 0; i < c.dense.pairs.size(); ++i)
-    if (c.verification.inlier[i]) regions.inliers.push_back(c.dense.pairs[i]);
+  regions.inliers = verified_pairs(c.dense.pairs, c.verification);
   regions.reversed = reversed_neighbourhoods(pair.source, pair.target, regions.inliers);
   return regions;
 }

@@ -6,6 +6,14 @@
 
 namespace isopart {
 
+std::vector<std::pair<int, int>> verified_pairs(const std::vector<std::pair<int, int>>& pairs,
+                                                const Verification& v) {
+  std::vector<std::pair<int, int>> inliers;
+  for (std::size_t i = 0; i < pairs.size(); ++i)
+    if (v.inlier[i]) inliers.push_back(pairs[i]);
+  return inliers;
+}
+
 Verification verify_correspondence(const ShapeDescriptor& source, const ShapeDescriptor& target,
                                    const std::vector<std::pair<int, int>>& pairs, double kappa,
                                    const DenseSets& sets, const VerificationParams& params) {

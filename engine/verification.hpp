@@ -59,6 +59,10 @@ Verification verify_correspondence(const ShapeDescriptor& source, const ShapeDes
                                    const std::vector<std::pair<int, int>>& pairs, double kappa,
                                    const DenseSets& sets, const VerificationParams& params = {});
 
+// The correspondences `v` marks as inliers, in their order (`v` verified `pairs`).
+std::vector<std::pair<int, int>> verified_pairs(const std::vector<std::pair<int, int>>& pairs,
+                                                const Verification& v);
+
 // A robust kappa (eq. 6 made robust): the scale that minimises the summed absolute pair
 // error sum |g_S / kappa - g_T| over all pairs of the given correspondences (a weighted
 // median, exact). 0 when no pair has a positive source geodesic.

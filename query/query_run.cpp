@@ -96,9 +96,7 @@ QueryResult run_query(Store& store, const std::string& scan_path, const QueryPar
     }
     result.hits.push_back(std::move(hit));
   }
-  result.survivors_verified = static_cast<int>(std::count_if(
-      result.hits.begin(), result.hits.end(), [](const QueryHit& h) { return h.refined; }));
-  refine_hits(result.hits, result.scan_shape, params);
+  result.survivors_verified = refine_hits(result.hits, result.scan_shape, params);
   result.timings.refinement = seconds_since(start);
   return result;
 }
@@ -118,8 +116,8 @@ RankingParams ranking_params(const QueryParams& params) {
   return ranking;
 }
 
-void refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
-                 const QueryParams& params) {
+int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
+                const QueryParams& params) {
   // Stage 2 on `threads` workers (each hit is independent): the survivors scored and
   // re-ranked by their stage-2 score (stable, so ties keep the ranking order), the list cut
   // to --top, and the reported survivors matched. Under isopart's rule the score needs no
@@ -141,12 +139,14 @@ void refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
     else
       match_hit(hit, scan_shape, params.match);
   });
+  const auto scored = static_cast<int>(refined_end - hits.begin());
   std::stable_sort(hits.begin(), refined_end, [&](const QueryHit& a, const QueryHit& b) {
     return a.stage2_score < b.stage2_score;
   });
   if (static_cast<int>(hits.size()) > params.top) hits.resize(params.top);
   if (score_first)
     for_each_refined([&](QueryHit& hit) { match_hit(hit, scan_shape, params.match); });
+  return scored;
 }
 
 }  // namespace isopart

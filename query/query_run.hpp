@@ -75,9 +75,10 @@ int stage_one_survivors(const QueryParams& params);
 // with `refined` set, which come first and carry their stored `shape`, are scored on
 // params.threads workers and re-ranked by their stage-2 score (stable); the list is cut to
 // params.top; the refined hits kept get isopart's map (under the paper's rule and
-// --no-verify the map comes first, its D̂_iso being the score).
-void refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
-                 const QueryParams& params);
+// --no-verify the map comes first, its D̂_iso being the score). Returns how many survivors
+// were scored (QueryResult::survivors_verified).
+int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
+                const QueryParams& params);
 
 // The descriptor parameters the store's shapes were indexed with (the most common set),
 // so that a scan is sampled the same way; defaults for an empty store.

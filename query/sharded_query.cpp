@@ -291,9 +291,7 @@ ShardedQueryResult run_sharded_query(const std::filesystem::path& directory,
     }
     report.records_seconds = seconds_since(start);
     // Stage 2 on rank 0, as run_query runs it.
-    result.survivors_verified = static_cast<int>(std::count_if(
-        result.hits.begin(), result.hits.end(), [](const QueryHit& h) { return h.refined; }));
-    refine_hits(result.hits, result.scan_shape, params);
+    result.survivors_verified = refine_hits(result.hits, result.scan_shape, params);
     result.timings.refinement = seconds_since(start);
   }
   return out;
