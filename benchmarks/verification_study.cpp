@@ -3,11 +3,15 @@
 // `isopart bench` pairs them), every sparse candidate's D_grd, and for the candidates the
 // matcher refined fully, their verification score and dense D_grd; then whether a right
 // candidate exists, whether the chosen one is right, and the same under the paper's rule.
-// A measurement program, not a test.
+// The summary counts the pairs where a right orientation-preserving map was among the
+// refined candidates (what a perfect final choice would reach) and sorts the chosen maps
+// by kind (right, near right, half turn, flip, not chosen, lost in screening, no right
+// sparse candidate). A measurement program, not a test.
 #include <fmt/core.h>
 #include <tbb/parallel_for.h>
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -42,10 +46,31 @@ class CachedSolver : public GeodesicSolver {
   mutable std::map<int, std::vector<double>> cache_;
 };
 
+// Why a chosen map is wrong, first match in this order.
+enum class Failure {
+  none,                // the chosen map is right
+  near_right,          // D_grd within 1.5 times the threshold, not a flip
+  half_turn,           // near the mirrored truth, yet orientation-preserving
+  flip,                // near the mirrored truth, orientation-reversing
+  not_chosen,          // a right orientation-preserving map was refined, another chosen
+  lost_in_screening,   // a right sparse map existed, no refined map is right
+  no_right_candidate,  // no right sparse map among the K
+};
+constexpr std::array<const char*, 7> failure_names{
+    "right",
+    "near right (D_grd <= 1.5 x threshold)",
+    "half turn (near the mirror, orientation-preserving)",
+    "flip (near the mirror, reversing)",
+    "a right preserving map was refined, another chosen",
+    "a right sparse map lost in screening",
+    "no right sparse candidate"};
+
 struct PairLine {
   std::string text;
   bool exists = false, chosen_right = false, paper_right = false, has_truth = false;
   double kappa_error = 0;
+  bool right_refined = false;  // a right orientation-preserving map among the refined
+  Failure failure = Failure::none;
 };
 
 }  // namespace
@@ -63,6 +88,8 @@ int main(int argc, char** argv) {
   int shortlist = MatchParams{}.shortlist, screening = MatchParams{}.screening_rounds;
   app.add_option("--shortlist", shortlist, "candidates refined fully");
   app.add_option("--screening-rounds", screening, "refinement rounds of every candidate");
+  int rounds = MatchParams{}.refinement.rounds;
+  app.add_option("--rounds", rounds, "refinement rounds of the shortlisted candidates");
   app.add_option("--max", max_pairs);
   app.add_option("-j", threads);
   app.add_option("--kind", kind, "only partials whose cut text contains this");
@@ -194,6 +221,7 @@ int main(int argc, char** argv) {
       params.candidates = k;
       params.shortlist = shortlist;
       params.screening_rounds = screening;
+      params.refinement.rounds = rounds;
       params.target_extremities = std::min(params.target_extremities, target.samples.size());
       const MatchResult result = match_shapes(source, target, params);
       MatchParams paper = paper_match_params();
@@ -232,6 +260,27 @@ int main(int argc, char** argv) {
         }
       line.exists = first_right >= 0;
       line.chosen_right = right(result.dense().pairs);
+      {
+        const double error = d_grd(result.dense().pairs, truth.truth);
+        const double mirrored =
+            truth.mirrored.empty() ? INFINITY : d_grd(result.dense().pairs, truth.mirrored);
+        const bool right_refined = std::any_of(
+            result.candidates.begin(), result.candidates.end(),
+            [&](const auto& m) { return m.refined && m.orientation > 0 && right(m.dense.pairs); });
+        line.right_refined = right_refined;
+        if (line.chosen_right)
+          line.failure = Failure::none;
+        else if (error <= 1.5 * bench::right_map_d_grd && error <= mirrored)
+          line.failure = Failure::near_right;
+        else if (mirrored <= bench::right_map_d_grd)
+          line.failure = result.best().orientation > 0 ? Failure::half_turn : Failure::flip;
+        else if (right_refined)
+          line.failure = Failure::not_chosen;
+        else if (line.exists)
+          line.failure = Failure::lost_in_screening;
+        else
+          line.failure = Failure::no_right_candidate;
+      }
       line.paper_right = right(paper_result.dense().pairs);
       line.kappa_error = std::abs(result.kappa() / (p.source->scale / p.target->scale) - 1);
       line.text = fmt::format(
@@ -308,12 +357,15 @@ int main(int argc, char** argv) {
         }
     });
   });
-  int exists = 0, chosen = 0, paper = 0, n = 0;
+  int exists = 0, chosen = 0, paper = 0, n = 0, refined_right = 0;
   std::vector<double> kappa_errors;
+  std::array<int, failure_names.size()> failures{};
   for (const PairLine& l : lines) {
     fmt::print("{}", l.text);
     if (!l.has_truth) continue;
     ++n;
+    ++failures[static_cast<int>(l.failure)];
+    refined_right += l.right_refined;
     exists += l.exists;
     chosen += l.chosen_right;
     paper += l.paper_right;
@@ -324,4 +376,10 @@ int main(int argc, char** argv) {
       "\n{} pairs: right sparse candidate exists {}, chosen dense map right {}, paper's "
       "dense map right {}; kappa error median {:.3f}\n",
       n, exists, chosen, paper, kappa_errors.empty() ? NAN : kappa_errors[kappa_errors.size() / 2]);
+  fmt::print("a right orientation-preserving map among the refined candidates: {}\n",
+             refined_right);
+  fmt::print("chosen maps by kind:");
+  for (std::size_t f = 0; f < failure_names.size(); ++f)
+    if (failures[f]) fmt::print(" {} {};", failure_names[f], failures[f]);
+  fmt::print("\n");
 }
