@@ -20,6 +20,7 @@
 #include "collection_reader.hpp"
 #include "correspondence_evaluation.hpp"
 #include "evaluation.hpp"
+#include "map_refinement.hpp"
 #include "match.hpp"
 #include "mesh_io.hpp"
 #include "mirror_symmetry.hpp"
@@ -65,11 +66,18 @@ constexpr std::array<const char*, 7> failure_names{
     "a right sparse map lost in screening",
     "no right sparse candidate"};
 
+// The matcher's order of verified maps: score, then pair consistency.
+bool verified_better(const Verification& a, const Verification& b) {
+  if (a.score != b.score) return a.score > b.score;
+  return a.pair_consistency > b.pair_consistency;
+}
+
 struct PairLine {
   std::string text;
   bool exists = false, chosen_right = false, paper_right = false, has_truth = false;
   double kappa_error = 0;
-  bool right_refined = false;  // a right orientation-preserving map among the refined
+  bool right_refined = false;          // a right orientation-preserving map among the refined
+  bool truth_verifies_better = false;  // than the chosen map
   Failure failure = Failure::none;
 };
 
@@ -230,6 +238,7 @@ int main(int argc, char** argv) {
       // The ground-truth map on the dense samples: each scan sample to the target sample
       // nearest in space to its true image; its orientation says what a right map scores.
       double truth_orientation = NAN;
+      Verification truth_verification;
       if (!truth.truth.empty()) {
         const std::vector<int> internal = internal_vertex_of_file_vertex(target_mesh);
         SampleCorrespondence gt_pairs;
@@ -248,6 +257,17 @@ int main(int argc, char** argv) {
           gt_pairs.emplace_back(s, best);
         }
         truth_orientation = orientation_consistency(source, target, gt_pairs);
+        // The true map as the verification sees it: the better verified of the ground
+        // truth at the true scale and the refinement seeded with it (when still right).
+        const double true_kappa = p.source->scale / p.target->scale;
+        const DenseSets sets{count, target.samples.prefix_with_radius(target.dense_radius()),
+                             target.dense_radius()};
+        truth_verification = verify_correspondence(source, target, gt_pairs, true_kappa, sets,
+                                                   params.refinement.verification);
+        const RefinedMap refined = refine_dense_map(source, target, gt_pairs, true_kappa,
+                                                    target.dense_radius(), params.refinement);
+        if (right(refined.pairs) && verified_better(refined.verification, truth_verification))
+          truth_verification = refined.verification;
       }
       PairLine& line = lines[i];
       line.has_truth = !truth.truth.empty();
@@ -268,6 +288,8 @@ int main(int argc, char** argv) {
             result.candidates.begin(), result.candidates.end(),
             [&](const auto& m) { return m.refined && m.orientation > 0 && right(m.dense.pairs); });
         line.right_refined = right_refined;
+        line.truth_verifies_better =
+            verified_better(truth_verification, result.best().verification);
         if (line.chosen_right)
           line.failure = Failure::none;
         else if (error <= 1.5 * bench::right_map_d_grd && error <= mirrored)
@@ -285,12 +307,15 @@ int main(int argc, char** argv) {
       line.kappa_error = std::abs(result.kappa() / (p.source->scale / p.target->scale) - 1);
       line.text = fmt::format(
           "{:<22} -> {:<10} first right sparse {:>3} | chosen {:>2} {} score {:.3f} D_grd {:.3f} "
-          "kappa err {:.3f} | paper {} D_grd {:.3f} | truth orient {:+.2f}  [{}]\n",
+          "kappa err {:.3f} | paper {} D_grd {:.3f} | truth orient {:+.2f} score {:.3f} pairs "
+          "{:.3f}  "
+          "[{}]\n",
           p.source->name, p.target->name, first_right, result.chosen,
           line.chosen_right ? "RIGHT" : "wrong", result.score(),
           d_grd(result.dense().pairs, truth.truth), line.kappa_error,
           line.paper_right ? "RIGHT" : "wrong", d_grd(paper_result.dense().pairs, truth.truth),
-          truth_orientation, p.source->cut);
+          truth_orientation, truth_verification.score, truth_verification.pair_consistency,
+          p.source->cut);
       const auto error_profile = [&](const MatchCandidate& m) {
         std::string out;
         const auto& gs = source.samples.geodesics;
@@ -357,7 +382,7 @@ int main(int argc, char** argv) {
         }
     });
   });
-  int exists = 0, chosen = 0, paper = 0, n = 0, refined_right = 0;
+  int exists = 0, chosen = 0, paper = 0, n = 0, refined_right = 0, search_failures = 0;
   std::vector<double> kappa_errors;
   std::array<int, failure_names.size()> failures{};
   for (const PairLine& l : lines) {
@@ -366,6 +391,7 @@ int main(int argc, char** argv) {
     ++n;
     ++failures[static_cast<int>(l.failure)];
     refined_right += l.right_refined;
+    search_failures += !l.chosen_right && l.truth_verifies_better;
     exists += l.exists;
     chosen += l.chosen_right;
     paper += l.paper_right;
@@ -378,6 +404,10 @@ int main(int argc, char** argv) {
       n, exists, chosen, paper, kappa_errors.empty() ? NAN : kappa_errors[kappa_errors.size() / 2]);
   fmt::print("a right orientation-preserving map among the refined candidates: {}\n",
              refined_right);
+  fmt::print(
+      "wrong choices: {} where the true map verifies better (the search missed it), {} where "
+      "the chosen verifies at least as well (the score prefers a wrong map)\n",
+      search_failures, n - chosen - search_failures);
   fmt::print("chosen maps by kind:");
   for (std::size_t f = 0; f < failure_names.size(); ++f)
     if (failures[f]) fmt::print(" {} {};", failure_names[f], failures[f]);
