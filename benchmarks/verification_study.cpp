@@ -235,14 +235,17 @@ int main(int argc, char** argv) {
       MatchParams paper = paper_match_params();
       const MatchResult paper_result = match_shapes(source, target, paper);
 
-      // The ground-truth map on the dense samples: each scan sample to the target sample
-      // nearest in space to its true image; its orientation says what a right map scores.
+      // The ground-truth map on the matcher's dense sets: each scan sample to the target
+      // sample nearest in space to its true image; its orientation says what a right map
+      // scores.
       double truth_orientation = NAN;
       Verification truth_verification;
       if (!truth.truth.empty()) {
         const std::vector<int> internal = internal_vertex_of_file_vertex(target_mesh);
         SampleCorrespondence gt_pairs;
-        const int count = source.samples.prefix_with_radius(source.dense_radius());
+        const double true_kappa = p.source->scale / p.target->scale;
+        const int count = source.samples.prefix_with_radius(true_kappa * target.dense_radius());
+        const int target_count = target.samples.prefix_with_radius(target.dense_radius());
         for (int s = 0; s < count; ++s) {
           const int file_v = source.sample_file_vertex_ids[s];
           if (file_v >= static_cast<int>(truth.truth.size()) || truth.truth[file_v] < 0) continue;
@@ -250,7 +253,7 @@ int main(int argc, char** argv) {
           if (t_file >= static_cast<int>(internal.size()) || internal[t_file] < 0) continue;
           const Eigen::Vector3d p = target_mesh.positions[internal[t_file]];
           int best = 0;
-          for (int j = 1; j < target.samples.size(); ++j)
+          for (int j = 1; j < target_count; ++j)
             if ((target.sample_positions[j] - p).norm() <
                 (target.sample_positions[best] - p).norm())
               best = j;
@@ -259,9 +262,7 @@ int main(int argc, char** argv) {
         truth_orientation = orientation_consistency(source, target, gt_pairs);
         // The true map as the verification sees it: the better verified of the ground
         // truth at the true scale and the refinement seeded with it (when still right).
-        const double true_kappa = p.source->scale / p.target->scale;
-        const DenseSets sets{count, target.samples.prefix_with_radius(target.dense_radius()),
-                             target.dense_radius()};
+        const DenseSets sets{count, target_count, target.dense_radius()};
         truth_verification = verify_correspondence(source, target, gt_pairs, true_kappa, sets,
                                                    params.refinement.verification);
         const RefinedMap refined = refine_dense_map(source, target, gt_pairs, true_kappa,
