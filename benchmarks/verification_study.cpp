@@ -240,6 +240,7 @@ int main(int argc, char** argv) {
       // scores.
       double truth_orientation = NAN;
       Verification truth_verification;
+      double truth_kappa_error = NAN;  // of the robust kappa of the true map
       if (!truth.truth.empty()) {
         const std::vector<int> internal = internal_vertex_of_file_vertex(target_mesh);
         SampleCorrespondence gt_pairs;
@@ -263,6 +264,10 @@ int main(int argc, char** argv) {
         // The true map as the verification sees it: the better verified of the ground
         // truth at the true scale and the refinement seeded with it (when still right).
         const DenseSets sets{count, target_count, target.dense_radius()};
+        truth_kappa_error =
+            robust_scale_factor(source.samples.geodesics, target.samples.geodesics, gt_pairs) /
+                true_kappa -
+            1;
         truth_verification = verify_correspondence(source, target, gt_pairs, true_kappa, sets,
                                                    params.refinement.verification);
         const RefinedMap refined = refine_dense_map(source, target, gt_pairs, true_kappa,
@@ -309,14 +314,13 @@ int main(int argc, char** argv) {
       line.text = fmt::format(
           "{:<22} -> {:<10} first right sparse {:>3} | chosen {:>2} {} score {:.3f} D_grd {:.3f} "
           "kappa err {:.3f} | paper {} D_grd {:.3f} | truth orient {:+.2f} score {:.3f} pairs "
-          "{:.3f}  "
-          "[{}]\n",
+          "{:.3f} kappa err {:+.3f}  [{}]\n",
           p.source->name, p.target->name, first_right, result.chosen,
           line.chosen_right ? "RIGHT" : "wrong", result.score(),
           d_grd(result.dense().pairs, truth.truth), line.kappa_error,
           line.paper_right ? "RIGHT" : "wrong", d_grd(paper_result.dense().pairs, truth.truth),
           truth_orientation, truth_verification.score, truth_verification.pair_consistency,
-          p.source->cut);
+          truth_kappa_error, p.source->cut);
       const auto error_profile = [&](const MatchCandidate& m) {
         std::string out;
         const auto& gs = source.samples.geodesics;
