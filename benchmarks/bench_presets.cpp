@@ -24,9 +24,7 @@ BenchPreset preset(std::string name, std::string description, int poses, int par
   return p;
 }
 
-}  // namespace
-
-BenchPreset bench_preset(const std::string& name) {
+BenchPreset named_preset(const std::string& name) {
   if (name == "small")
     return preset("small", "5 classes x 3 poses stored, 3 partial queries per class, ~2K vertices",
                   3, 3, 2000, {12500});
@@ -57,6 +55,13 @@ BenchPreset bench_preset(const std::string& name) {
   }
   throw std::invalid_argument("unknown benchmark preset \"" + name +
                               "\" (small, medium, large or real-like)");
+}
+}  // namespace
+
+BenchPreset bench_preset(const std::string& name, unsigned seed) {
+  BenchPreset p = named_preset(name);
+  if (seed != 0) p.collection.seed = seed;
+  return p;
 }
 
 std::vector<std::string> bench_preset_names() {

@@ -17,9 +17,10 @@ struct BenchPreset {
 };
 
 // "small" (the default, about 15 s on 2 cores: CI's smoke test), "medium", "large" (the
-// five original classes), "real-like" (all ten classes, range scans too). Throws
-// std::invalid_argument for another name.
-BenchPreset bench_preset(const std::string& name);
+// five original classes), "real-like" (all ten classes, range scans too), its collection
+// drawn with `seed` (0: the preset's own, 1). Throws std::invalid_argument for another
+// name.
+BenchPreset bench_preset(const std::string& name, unsigned seed = 0);
 std::vector<std::string> bench_preset_names();
 
 }  // namespace isopart::bench

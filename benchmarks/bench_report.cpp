@@ -137,6 +137,7 @@ std::string figure_text(double value, int digits) {
 nlohmann::json report_json(const BenchResults& r) {
   nlohmann::json j;
   j["preset"] = r.preset;
+  j["seed"] = r.seed;
   j["collection"] = r.collection.string();
   j["database"] = r.database.string();
   j["stored_shapes"] = r.stored_shapes;
@@ -258,7 +259,8 @@ std::string header_markdown(const BenchResults& r) {
       "{} · collection `{}` · {} stored shapes, {} partial queries, {} classes  \n"
       "Search M={}, N={}, K={}; retrieval measure {}; top R={} refined; geodesics {}; "
       "orientation step {}; {} threads (this machine has {}); {:.1f} s in all; {}.\n\n",
-      r.preset.empty() ? std::string("Given collection") : fmt::format("Preset `{}`", r.preset),
+      r.preset.empty() ? std::string("Given collection")
+                       : fmt::format("Preset `{}`, seed {}", r.preset, r.seed),
       r.collection.string(), r.stored_shapes, r.retrieval.queries.size(), classes.size(),
       r.match.source_samples, r.match.target_extremities, r.match.candidates,
       measure_name(r.match.measure), r.refine, to_string(r.indexing.backend),

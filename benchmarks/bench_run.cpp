@@ -40,13 +40,15 @@ void report(const BenchOptions& options, const std::string& stage, int done, int
   if (options.progress) options.progress(stage, done, total);
 }
 
-synth::Collection prepare_collection(const BenchOptions& options, std::string& preset_name) {
+synth::Collection prepare_collection(const BenchOptions& options, BenchResults& results) {
   if (!options.collection.empty()) {
-    preset_name.clear();
+    results.preset.clear();
+    results.seed = 0;
     return synth::read_collection(options.collection);
   }
-  const BenchPreset preset = bench_preset(options.preset);
-  preset_name = preset.name;
+  const BenchPreset preset = bench_preset(options.preset, options.seed);
+  results.preset = preset.name;
+  results.seed = preset.collection.seed;
   const std::filesystem::path folder = options.out / "collection";
   report(options, "synth " + preset.name, 0, 1);
   // Deterministic from the seed: regenerated files are byte-identical, so the index of an
@@ -614,7 +616,7 @@ BenchResults run_bench(const BenchOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   BenchResults results;
   std::filesystem::create_directories(options.out);
-  const synth::Collection collection = prepare_collection(options, results.preset);
+  const synth::Collection collection = prepare_collection(options, results);
   results.collection = collection.root;
   results.manifest = collection.manifest;
   results.database = options.database.empty() ? options.out / "index.db" : options.database;

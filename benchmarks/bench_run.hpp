@@ -23,6 +23,7 @@ struct BenchOptions {
   std::filesystem::path out;         // the report folder
   std::filesystem::path database;    // empty: out/index.db
   std::string preset = "small";
+  unsigned seed = 0;                  // of the preset's collection; 0: the preset's own
   MatchParams match;                  // M, N, K, dense radius; the measure is the retrieval's
   int refine = QueryParams{}.refine;  // R: stage-1 survivors verified per query
   int threads = 1;                    // indexing and correspondence workers
@@ -147,6 +148,7 @@ struct SpeedReport {
 
 struct BenchResults {
   std::string preset;  // empty when a collection was given
+  unsigned seed = 0;   // the preset collection's seed; 0 when a collection was given
   std::filesystem::path collection, database;
   Manifest manifest;
   int stored_shapes = 0;

@@ -99,11 +99,12 @@ void add_bench_command(CLI::App& app) {
       "bench",
       "Benchmark reports of a labelled collection: retrieval (P@1, tiers, DCG, mAP, "
       "precision-recall), correspondence (the paper's Table 1, flips, error curve) and speed");
-  command
-      ->add_option("COLLECTION", options->collection,
-                   "Folder with manifest.json (isopart synth) or TOSCA/SCAPE-style OFF files; "
-                   "default: generate the preset's synthetic collection")
-      ->check(CLI::ExistingDirectory);
+  CLI::Option* collection =
+      command
+          ->add_option("COLLECTION", options->collection,
+                       "Folder with manifest.json (isopart synth) or TOSCA/SCAPE-style OFF files; "
+                       "default: generate the preset's synthetic collection")
+          ->check(CLI::ExistingDirectory);
   command->add_option("-o,--out", options->out, "Report folder")->capture_default_str();
   command->add_option("--db", options->database, "Index database (default OUT/index.db)");
   command
@@ -113,6 +114,11 @@ void add_bench_command(CLI::App& app) {
                    "about 3 min)")
       ->check(CLI::IsMember(isopart::bench::bench_preset_names()))
       ->capture_default_str();
+  command
+      ->add_option("--seed", bench.seed,
+                   "Seed of the preset's collection (default: the preset's own, 1); other "
+                   "seeds give other poses, cuts and scans of the same classes")
+      ->excludes(collection);
   isopart_cli::add_match_options(*command, options->match);
   command->add_option("--refine", bench.refine, "Stage-1 survivors verified per query (R)")
       ->capture_default_str();

@@ -151,6 +151,18 @@ TEST_CASE("isopart beside the paper: per group retrieval, stage-1 recall and map
   CHECK(rows[2].isopart.kappa_error_median == Approx(0.1));  // of 0 and 0.2
 }
 
+TEST_CASE("a preset's seed draws another collection of the same design") {
+  const BenchPreset own = bench_preset("real-like");
+  const BenchPreset other = bench_preset("real-like", 7);
+  CHECK(own.collection.seed == 1);
+  CHECK(bench_preset("real-like", 1).collection.seed == 1);
+  CHECK(other.collection.seed == 7);
+  CHECK(other.collection.classes == own.collection.classes);
+  CHECK(other.collection.poses == own.collection.poses);
+  CHECK(other.collection.range_scans == own.collection.range_scans);
+  CHECK(other.collection.pose_amplitude == own.collection.pose_amplitude);
+}
+
 TEST_CASE("the small default benchmark writes every report section, and reuses its index",
           "[slow]") {
   TempDir scratch;
@@ -191,6 +203,9 @@ TEST_CASE("the small default benchmark writes every report section, and reuses i
   }
   const int stored = report["stored_shapes"];
   CHECK(stored == 15);
+  CHECK(report["preset"] == "small");
+  CHECK(report["seed"] == 1);
+  CHECK(md.find("Preset `small`, seed 1") != std::string::npos);
   const auto& queries = report["retrieval"]["queries"];
   REQUIRE(static_cast<int>(queries.size()) == partials);
   double top_right = 0;
