@@ -66,10 +66,9 @@ constexpr std::array<const char*, 7> failure_names{
     "a right sparse map lost in screening",
     "no right sparse candidate"};
 
-// The matcher's order of verified maps: score, then pair consistency.
+// The matcher's order of verified maps (match.cpp): score times pair consistency.
 bool verified_better(const Verification& a, const Verification& b) {
-  if (a.score != b.score) return a.score > b.score;
-  return a.pair_consistency > b.pair_consistency;
+  return a.score * a.pair_consistency > b.score * b.pair_consistency;
 }
 
 struct PairLine {
