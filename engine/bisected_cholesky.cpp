@@ -198,28 +198,9 @@ void substitute_block(int k, const SparseMatrix& l, const Eigen::VectorXd& diago
 
 }  // namespace
 
-Eigen::VectorXd BisectedCholesky::solve(const Eigen::VectorXd& b) const {
-  return solve(Eigen::MatrixXd(b)).col(0);
-}
-
-Eigen::MatrixXd BisectedCholesky::solve(const Eigen::MatrixXd& b) const {
-  const SparseMatrix& l = ldlt_.matrixL().nestedExpression();  // strictly lower, CSC
-  const int n = static_cast<int>(l.rows());
-  Eigen::MatrixXd x(n, b.cols());
-  for (int first = 0; first < b.cols(); first += max_block) {
-    const int k = std::min<int>(max_block, static_cast<int>(b.cols()) - first);
-    std::vector<double> y(static_cast<std::size_t>(n) * k);
-    for (int c = 0; c < k; ++c)
-      for (int v = 0; v < n; ++v)
-        y[static_cast<std::size_t>(order_.new_index[v]) * k + c] = b(v, first + c);
-    const auto& d = ldlt_.vectorD();
-    const int a = order_.first_end, s = order_.second_end;
-    substitute_block(k, l, d, a, s, y);
-    for (int c = 0; c < k; ++c)
-      for (int v = 0; v < n; ++v)
-        x(v, first + c) = y[static_cast<std::size_t>(order_.new_index[v]) * k + c];
-  }
-  return x;
+void BisectedCholesky::solve(int k, std::vector<double>& y) const {
+  substitute_block(k, ldlt_.matrixL().nestedExpression(), ldlt_.vectorD(), order_.first_end,
+                   order_.second_end, y);
 }
 
 }  // namespace isopart

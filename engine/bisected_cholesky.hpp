@@ -31,12 +31,13 @@ class BisectedCholesky {
   // Throws std::invalid_argument when the matrix is not positive definite.
   BisectedCholesky(const Eigen::SparseMatrix<double>& matrix, const BisectionOrder& order);
 
-  // x with matrix x = b. Thread-safe.
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
-  // One column of x per column of b, up to max_block of them per pass over the factor;
-  // each column is bitwise the single solve of its right-hand side.
-  Eigen::MatrixXd solve(const Eigen::MatrixXd& b) const;
+  // Solves matrix x = b in place for k in [1, max_block] right-hand sides stored side by
+  // side in the elimination order: y[order().new_index[v] k + c] is entry v of right-hand
+  // side c. One pass over the factor serves all k; each comes out bitwise as its solve
+  // alone would. Thread-safe.
+  void solve(int k, std::vector<double>& y) const;
   static constexpr int max_block = 8;
+  const BisectionOrder& order() const { return order_; }
 
   long long factor_nonzeros() const { return ldlt_.matrixL().nestedExpression().nonZeros(); }
 

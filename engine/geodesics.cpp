@@ -17,6 +17,8 @@
 #include <optional>
 #include <queue>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 namespace isopart {
 namespace {
@@ -159,7 +161,7 @@ class HeatSolver final : public GeodesicSolver {
 
   // One intrinsic triangle (i, j, k) laid out in its own plane.
   struct Face {
-    std::array<int, 3> vertex;
+    std::array<int, 3> vertex;  // input numbering, then elimination order once factorised
     // Heat gradient (eq. 3): grad u = sum_c u_c (N x e_c) / 2A, e_c the edge opposite
     // corner c; only its direction is used, so the 1 / 2A is dropped.
     std::array<Eigen::Vector2d, 3> rotated_opposite_edge;
@@ -218,7 +220,12 @@ class HeatSolver final : public GeodesicSolver {
     } catch (const std::invalid_argument&) {
       throw std::invalid_argument("heat method: the Laplacian could not be factorised");
     }
+    // From here on every vertex is numbered by its place in the factors' elimination order,
+    // the layout their solves read and write.
+    for (Face& face : faces_)
+      for (int& v : face.vertex) v = order.new_index[v];
     build_corners(divergence_weights_);
+    store_faces_in_elimination_order();
     divergence_weights_.clear();
     divergence_weights_.shrink_to_fit();
     positions_.clear();
@@ -235,62 +242,96 @@ class HeatSolver final : public GeodesicSolver {
 
   std::vector<std::vector<double>> distances_from_each(
       const std::vector<int>& sources) const override {
-    const int k = static_cast<int>(sources.size());
-    // Heat flow for time t from each source (eq. 1): (M + t L) u = delta_source.
-    Eigen::MatrixXd heat = Eigen::MatrixXd::Zero(vertex_count_, k);
-    for (int c = 0; c < k; ++c) heat(sources[c], c) = 1;
-    heat = heat_->solve(heat);
-    Eigen::MatrixXd divergence(vertex_count_, k);
-    for (int c = 0; c < k; ++c) divergence.col(c) = normalized_gradient_divergence(heat.col(c));
-    // Poisson equation L phi = div X (eq. 2), then shifted to zero at the source.
-    const Eigen::MatrixXd phi = poisson_->solve(divergence);
-    std::vector<std::vector<double>> fields(k, std::vector<double>(vertex_count_));
-    for (int c = 0; c < k; ++c) {
-      const double at_source = phi(sources[c], c);
-      for (int v = 0; v < vertex_count_; ++v)
-        fields[c][v] = phi(v, c) == at_source ? 0.0 : std::abs(phi(v, c) - at_source) * unit_;
-      fields[c] = checked_distances(std::move(fields[c]));
+    const int count = static_cast<int>(sources.size());
+    const std::vector<int>& position = heat_->order().new_index;  // the same for both
+    std::vector<std::vector<double>> fields(count, std::vector<double>(vertex_count_));
+    for (int first = 0; first < count; first += BisectedCholesky::max_block) {
+      const int k = std::min(BisectedCholesky::max_block, count - first);
+      const auto at = [k](int position, int c) {
+        return static_cast<std::size_t>(position) * k + c;
+      };
+      // Heat flow for time t from each source (eq. 1): (M + t L) u = delta_source; k
+      // right-hand sides side by side in elimination order.
+      std::vector<double> heat(static_cast<std::size_t>(vertex_count_) * k, 0.0);
+      for (int c = 0; c < k; ++c) heat[at(position[sources[first + c]], c)] = 1;
+      heat_->solve(k, heat);
+      // Poisson equation L phi = div X (eq. 2), then shifted to zero at the source.
+      std::vector<double> phi = normalized_gradient_divergence(k, heat);
+      poisson_->solve(k, phi);
+      for (int c = 0; c < k; ++c) {
+        std::vector<double>& field = fields[first + c];
+        const double at_source = phi[at(position[sources[first + c]], c)];
+        for (int v = 0; v < vertex_count_; ++v) {
+          const double value = phi[at(position[v], c)];
+          field[v] = value == at_source ? 0.0 : std::abs(value - at_source) * unit_;
+        }
+        field = checked_distances(std::move(field));
+      }
     }
     return fields;
   }
 
  private:
-  // Divergence of the normalised gradient of the heat u per vertex (eqs. 3 and 4): the
-  // direction per face (zero where no heat arrived), then gathered over each vertex's
-  // corners in a fixed order.
-  Eigen::VectorXd normalized_gradient_divergence(const Eigen::VectorXd& u) const {
-    std::vector<Eigen::Vector2d> direction(faces_.size());
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, faces_.size(), 4096), [&](const auto& range) {
-          for (std::size_t f = range.begin(); f != range.end(); ++f) {
-            const Face& face = faces_[f];
-            const auto& [i, j, k] = face.vertex;
-            double ui = std::abs(u[i]), uj = std::abs(u[j]), uk = std::abs(u[k]);
-            // Heat values of roughly unit size (they decay by orders of magnitude).
-            const double largest = std::max({ui, uj, uk});
-            if (largest > 0) {
-              ui /= largest;
-              uj /= largest;
-              uk /= largest;
-            }
-            const Eigen::Vector2d gradient = ui * face.rotated_opposite_edge[0] +
-                                             uj * face.rotated_opposite_edge[1] +
-                                             uk * face.rotated_opposite_edge[2];
-            const double magnitude = gradient.norm();
-            direction[f] =
-                magnitude > 0 ? Eigen::Vector2d(gradient / magnitude) : Eigen::Vector2d::Zero();
+  // Divergence of the normalised gradient of the heat per vertex (eqs. 3 and 4) for k heat
+  // fields side by side (u[v k + c]: field c at vertex v, in elimination order), in the
+  // same layout: the direction per face (zero where no heat arrived), then gathered over
+  // each vertex's corners in a fixed order. Each field goes through the operations of a
+  // pass of its own; the fields of a face or corner are computed together (vectorised).
+  std::vector<double> normalized_gradient_divergence(int k, const std::vector<double>& u) const {
+    std::vector<double> divergence(u.size());
+    with_block_size(k, [&](auto block) {
+      constexpr int K = decltype(block)::value;
+      using Field = Eigen::Array<double, K, 1>;  // one value per heat field
+      using FieldsAt = Eigen::Map<const Field>;
+      using FieldsTo = Eigen::Map<Field>;
+      // direction[2 K f + c] and direction[2 K f + K + c]: the x and y of field c on face f.
+      std::vector<double> direction(2 * K * faces_.size());
+      const auto face_directions = [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t f = range.begin(); f != range.end(); ++f) {
+          const Face& face = faces_[f];
+          const auto heat_at = [&](int c) {
+            return FieldsAt(&u[static_cast<std::size_t>(face.vertex[c]) * K]).abs();
+          };
+          Field a = heat_at(0), b = heat_at(1), d = heat_at(2);
+          // Heat values of roughly unit size (they decay by orders of magnitude); a
+          // division by 1 where no heat arrived leaves them as they are.
+          Field largest = a.max(b).max(d);
+          largest = (largest > 0).select(largest, 1.0);
+          a /= largest;
+          b /= largest;
+          d /= largest;
+          const auto& e = face.rotated_opposite_edge;
+          const Field gx = a * e[0].x() + b * e[1].x() + d * e[2].x();
+          const Field gy = a * e[0].y() + b * e[1].y() + d * e[2].y();
+          const Field magnitude = (gx * gx + gy * gy).sqrt();
+          const Field divisor = (magnitude > 0).select(magnitude, 1.0);
+          double* x = &direction[2 * K * f];
+          FieldsTo{x} = (magnitude > 0).select(gx / divisor, 0.0);
+          FieldsTo{x + K} = (magnitude > 0).select(gy / divisor, 0.0);
+        }
+      };
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, faces_.size(), 4096), face_directions);
+      tbb::parallel_for(tbb::blocked_range<int>(0, vertex_count_, 4096), [&](const auto& range) {
+        for (int v = range.begin(); v != range.end(); ++v) {
+          Field sum = Field::Zero();
+          for (int corner = corner_start_[v]; corner < corner_start_[v + 1]; ++corner) {
+            const double* x = &direction[2 * K * static_cast<std::size_t>(corner_face_[corner])];
+            const Eigen::Vector2d& w = corner_weight_[corner];
+            sum += FieldsAt(x) * w.x() + FieldsAt(x + K) * w.y();
           }
-        });
-    Eigen::VectorXd divergence(vertex_count_);
-    tbb::parallel_for(tbb::blocked_range<int>(0, vertex_count_, 4096), [&](const auto& range) {
-      for (int v = range.begin(); v != range.end(); ++v) {
-        double sum = 0;
-        for (int c = corner_start_[v]; c < corner_start_[v + 1]; ++c)
-          sum += direction[corner_face_[c]].dot(corner_weight_[c]);
-        divergence[v] = sum;
-      }
+          FieldsTo{&divergence[static_cast<std::size_t>(v) * K]} = sum;
+        }
+      });
     });
     return divergence;
+  }
+
+  // Calls f(std::integral_constant<int, k>) for k in [1, BisectedCholesky::max_block].
+  template <int K = BisectedCholesky::max_block, typename F>
+  static void with_block_size(int k, F&& f) {
+    if constexpr (K > 1)
+      if (k < K) return with_block_size<K - 1>(k, std::forward<F>(f));
+    f(std::integral_constant<int, K>{});
   }
 
   static double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -399,6 +440,27 @@ class HeatSolver final : public GeodesicSolver {
         corner_face_[slot] = static_cast<int>(f);
         corner_weight_[slot] = weights[f][c];
       }
+  }
+
+  // Reorders faces_ by their first vertex in elimination order, so that the pass over the
+  // faces reads the heat of nearby vertices together; each vertex keeps its corners in
+  // the order of build_corners (the sums of the divergence do not change).
+  void store_faces_in_elimination_order() {
+    std::vector<int> stored(faces_.size());
+    for (std::size_t f = 0; f < faces_.size(); ++f) stored[f] = static_cast<int>(f);
+    const auto first_vertex = [&](int f) {
+      return std::min({faces_[f].vertex[0], faces_[f].vertex[1], faces_[f].vertex[2]});
+    };
+    std::stable_sort(stored.begin(), stored.end(),
+                     [&](int a, int b) { return first_vertex(a) < first_vertex(b); });
+    std::vector<int> place(faces_.size());
+    std::vector<Face> faces(faces_.size());
+    for (std::size_t p = 0; p < stored.size(); ++p) {
+      place[stored[p]] = static_cast<int>(p);
+      faces[p] = faces_[stored[p]];
+    }
+    faces_ = std::move(faces);
+    for (int& f : corner_face_) f = place[f];
   }
 
   int vertex_count_;
