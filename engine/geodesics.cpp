@@ -244,7 +244,7 @@ class HeatSolver final : public GeodesicSolver {
       const std::vector<int>& sources) const override {
     const int count = static_cast<int>(sources.size());
     const std::vector<int>& position = heat_->order().new_index;  // the same for both
-    std::vector<std::vector<double>> fields(count, std::vector<double>(vertex_count_));
+    std::vector<std::vector<double>> fields(count);
     for (int first = 0; first < count; first += BisectedCholesky::max_block) {
       const int k = std::min(BisectedCholesky::max_block, count - first);
       const auto at = [k](int position, int c) {
@@ -258,15 +258,16 @@ class HeatSolver final : public GeodesicSolver {
       // Poisson equation L phi = div X (eq. 2), then shifted to zero at the source.
       std::vector<double> phi = normalized_gradient_divergence(k, heat);
       poisson_->solve(k, phi);
-      for (int c = 0; c < k; ++c) {
+      tbb::parallel_for(0, k, [&](int c) {
         std::vector<double>& field = fields[first + c];
+        field.resize(vertex_count_);
         const double at_source = phi[at(position[sources[first + c]], c)];
         for (int v = 0; v < vertex_count_; ++v) {
           const double value = phi[at(position[v], c)];
           field[v] = value == at_source ? 0.0 : std::abs(value - at_source) * unit_;
         }
         field = checked_distances(std::move(field));
-      }
+      });
     }
     return fields;
   }
