@@ -388,12 +388,13 @@ int main(int argc, char** argv) {
   });
   int exists = 0, chosen = 0, paper = 0, n = 0, refined_right = 0, search_failures = 0;
   std::vector<double> kappa_errors;
-  std::array<int, failure_names.size()> failures{};
+  std::array<int, failure_names.size()> failures{}, searched{};
   for (const PairLine& l : lines) {
     fmt::print("{}", l.text);
     if (!l.has_truth) continue;
     ++n;
     ++failures[static_cast<int>(l.failure)];
+    searched[static_cast<int>(l.failure)] += !l.chosen_right && l.truth_verifies_better;
     refined_right += l.right_refined;
     search_failures += !l.chosen_right && l.truth_verifies_better;
     exists += l.exists;
@@ -414,6 +415,8 @@ int main(int argc, char** argv) {
       search_failures, n - chosen - search_failures);
   fmt::print("chosen maps by kind:");
   for (std::size_t f = 0; f < failure_names.size(); ++f)
-    if (failures[f]) fmt::print(" {} {};", failure_names[f], failures[f]);
+    if (failures[f])
+      fmt::print(" {} {}{};", failure_names[f], failures[f],
+                 f == 0 ? std::string() : fmt::format(" ({} search)", searched[f]));
   fmt::print("\n");
 }
