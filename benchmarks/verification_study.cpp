@@ -66,11 +66,6 @@ constexpr std::array<const char*, 7> failure_names{
     "a right sparse map lost in screening",
     "no right sparse candidate"};
 
-// The matcher's order of verified maps (match.cpp): score times pair consistency.
-bool verified_better(const Verification& a, const Verification& b) {
-  return a.score * a.pair_consistency > b.score * b.pair_consistency;
-}
-
 struct PairLine {
   std::string text;
   bool exists = false, chosen_right = false, paper_right = false, has_truth = false;
@@ -271,7 +266,8 @@ int main(int argc, char** argv) {
                                                    params.refinement.verification);
         const RefinedMap refined = refine_dense_map(source, target, gt_pairs, true_kappa,
                                                     target.dense_radius(), params.refinement);
-        if (right(refined.pairs) && verified_better(refined.verification, truth_verification))
+        if (right(refined.pairs) &&
+            verified_merit(refined.verification) > verified_merit(truth_verification))
           truth_verification = refined.verification;
       }
       PairLine& line = lines[i];
@@ -289,19 +285,18 @@ int main(int argc, char** argv) {
         const double error = d_grd(result.dense().pairs, truth.truth);
         const double mirrored =
             truth.mirrored.empty() ? INFINITY : d_grd(result.dense().pairs, truth.mirrored);
-        const bool right_refined = std::any_of(
+        line.right_refined = std::any_of(
             result.candidates.begin(), result.candidates.end(),
             [&](const auto& m) { return m.refined && m.orientation > 0 && right(m.dense.pairs); });
-        line.right_refined = right_refined;
         line.truth_verifies_better =
-            verified_better(truth_verification, result.best().verification);
+            verified_merit(truth_verification) > verified_merit(result.best().verification);
         if (line.chosen_right)
           line.failure = Failure::none;
         else if (error <= 1.5 * bench::right_map_d_grd && error <= mirrored)
           line.failure = Failure::near_right;
         else if (mirrored <= bench::right_map_d_grd)
           line.failure = result.best().orientation > 0 ? Failure::half_turn : Failure::flip;
-        else if (right_refined)
+        else if (line.right_refined)
           line.failure = Failure::not_chosen;
         else if (line.exists)
           line.failure = Failure::lost_in_screening;
@@ -386,7 +381,7 @@ int main(int argc, char** argv) {
         }
     });
   });
-  int exists = 0, chosen = 0, paper = 0, n = 0, refined_right = 0, search_failures = 0;
+  int exists = 0, chosen = 0, paper = 0, n = 0, refined_right = 0;
   std::vector<double> kappa_errors;
   std::array<int, failure_names.size()> failures{}, searched{};
   for (const PairLine& l : lines) {
@@ -396,7 +391,6 @@ int main(int argc, char** argv) {
     ++failures[static_cast<int>(l.failure)];
     searched[static_cast<int>(l.failure)] += !l.chosen_right && l.truth_verifies_better;
     refined_right += l.right_refined;
-    search_failures += !l.chosen_right && l.truth_verifies_better;
     exists += l.exists;
     chosen += l.chosen_right;
     paper += l.paper_right;
@@ -409,6 +403,7 @@ int main(int argc, char** argv) {
       n, exists, chosen, paper, kappa_errors.empty() ? NAN : kappa_errors[kappa_errors.size() / 2]);
   fmt::print("a right orientation-preserving map among the refined candidates: {}\n",
              refined_right);
+  const int search_failures = std::accumulate(searched.begin(), searched.end(), 0);
   fmt::print(
       "wrong choices: {} where the true map verifies better (the search missed it), {} where "
       "the chosen verifies at least as well (the score prefers a wrong map)\n",

@@ -118,17 +118,13 @@ int best_candidate(const std::vector<MatchCandidate>& candidates, Better better,
 bool less_dhat(const MatchCandidate& a, const MatchCandidate& b) {
   return a.dense.dhat_iso < b.dense.dhat_iso;
 }
-// The verified order: score times pair consistency, the share of the scan a map explains
-// times the share of its pairs that agree. Ordering by the score first gave a map that
-// explains all of the scan with pairs 0.80 consistent precedence over one that explains
-// 0.98 of it with pairs 0.95 consistent (the score saturates at 1 on most candidates).
-// Measured on the real-like preset, seeds 1-6 (300 partial pairs, 240 complete): right
-// maps 155 -> 161 partial and 176 -> 179 complete, and no seed lost any.
-double verified_merit(const MatchCandidate& c) {
-  return c.verification.score * c.verification.pair_consistency;
-}
+// By verified_merit (score times pair consistency). Ordering by the score first gave a map
+// that explains all of the scan with pairs 0.80 consistent precedence over one that
+// explains 0.98 of it with pairs 0.95 consistent (the score saturates at 1 on most
+// candidates). Measured on the real-like preset, seeds 1-6 (300 partial pairs, 240
+// complete): right maps 155 -> 161 partial and 176 -> 179 complete, and no seed lost any.
 bool better_verified(const MatchCandidate& a, const MatchCandidate& b) {
-  return verified_merit(a) > verified_merit(b);
+  return verified_merit(a.verification) > verified_merit(b.verification);
 }
 
 // `c`'s sparse map with every target sample replaced by its mirror image (its dense map is

@@ -6,6 +6,10 @@
 
 namespace isopart {
 
+double verified_merit(const Verification& v) {
+  return v.score * v.pair_consistency;
+}
+
 std::vector<std::pair<int, int>> verified_pairs(const std::vector<std::pair<int, int>>& pairs,
                                                 const Verification& v) {
   std::vector<std::pair<int, int>> inliers;

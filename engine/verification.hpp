@@ -59,6 +59,10 @@ Verification verify_correspondence(const ShapeDescriptor& source, const ShapeDes
                                    const std::vector<std::pair<int, int>>& pairs, double kappa,
                                    const DenseSets& sets, const VerificationParams& params = {});
 
+// The order of verified maps: score times pair consistency, the share of the scan a map
+// explains times the share of its pairs that agree (higher is better).
+double verified_merit(const Verification& v);
+
 // The correspondences `v` marks as inliers, in their order (`v` verified `pairs`).
 std::vector<std::pair<int, int>> verified_pairs(const std::vector<std::pair<int, int>>& pairs,
                                                 const Verification& v);
