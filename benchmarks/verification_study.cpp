@@ -104,6 +104,10 @@ int main(int argc, char** argv) {
   int refine = QueryParams{}.refine;
   app.add_flag("--retrieval", retrieval, "rank the store for every partial instead");
   app.add_option("-R", refine, "stage-1 survivors verified");
+  double perturb = 0;
+  app.add_option("--perturb", perturb,
+                 "scale each scan's intrinsic lengths by 1 + this (1e-7: what near ties alone "
+                 "change)");
   CLI11_PARSE(app, argc, argv);
 
   const synth::Collection collection = synth::read_collection(collection_path);
@@ -197,6 +201,7 @@ int main(int argc, char** argv) {
       const auto& p = pairs[i];
       const Mesh scan = load_mesh(collection.path_of(p.source->file).string()).mesh;
       ShapeDescriptor source = describe_shape(scan, indexing);
+      if (perturb != 0) rescale_intrinsic(source, 1 + perturb);
       std::optional<StoredShape> stored;
       {
         const std::lock_guard lock(store_mutex);

@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 
+#include "noise_lengthening.hpp"
 #include "scan_boundary.hpp"
 
 namespace isopart {
@@ -16,6 +17,14 @@ double ShapeDescriptor::boundary_distance(int sample) const {
   return sample < static_cast<int>(sample_boundary_distances.size())
              ? sample_boundary_distances[sample]
              : std::numeric_limits<double>::infinity();
+}
+
+void rescale_intrinsic(ShapeDescriptor& shape, double factor) {
+  shape.area *= factor * factor;
+  shape.samples.geodesics *= factor;
+  for (double& r : shape.samples.insertion_radii) r *= factor;
+  shape.samples.max_geodesic *= factor;
+  for (double& d : shape.sample_boundary_distances) d *= factor;
 }
 
 ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params) {
@@ -41,6 +50,12 @@ ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params)
     shape.sample_normals.push_back(normals[v]);
   }
   shape.sample_boundary_distances = boundary_distances(mesh, shape.samples.vertices);
+  const bool open = !shape.sample_boundary_distances.empty() &&
+                    std::isfinite(shape.sample_boundary_distances.front());
+  if (open) {
+    shape.noise_lengthening = noise_lengthening(mesh);
+    rescale_intrinsic(shape, 1 / shape.noise_lengthening);
+  }
   return shape;
 }
 

@@ -10,8 +10,9 @@
 namespace isopart {
 
 // Bumped whenever a change alters the descriptor computed from the same mesh.
-inline constexpr int descriptor_algorithm_version =
-    3;  // 2: outward normals, 3: open meshes by local convexity
+// 2: outward normals, 3: open meshes by local convexity, 4: open meshes' intrinsic lengths
+// with their noise's lengthening divided out.
+inline constexpr int descriptor_algorithm_version = 4;
 
 // The extremities are a shape's first samples; the store keeps the geodesics among the
 // first min(U, stored_extremity_count) of them for the ranking scan, and the matcher maps
@@ -33,6 +34,9 @@ struct DescriptorParams {
   bool operator==(const DescriptorParams&) const = default;
 };
 
+// The intrinsic quantities (area, geodesics, sample radii) of an open mesh (a scan) are the
+// surface's, not the mesh's: its depth noise's lengthening (noise_lengthening.hpp) is divided out,
+// so that kappa is the scale of the surfaces. A closed mesh is taken as it is.
 struct ShapeDescriptor {
   int vertex_count = 0;
   int face_count = 0;
@@ -45,6 +49,9 @@ struct ShapeDescriptor {
   // Distance of each sample to the mesh boundary (scan_boundary.hpp), computed for a scan
   // and not stored: empty for a stored shape, which is complete.
   std::vector<double> sample_boundary_distances;
+  // The lengthening divided out of an open mesh's lengths (1 for a closed mesh); computed,
+  // not stored.
+  double noise_lengthening = 1;
   DescriptorParams params;
   int algorithm_version = descriptor_algorithm_version;
 
@@ -54,5 +61,10 @@ struct ShapeDescriptor {
 };
 
 ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params);
+
+// The same surface measured in another unit: the intrinsic lengths (geodesics, sample
+// radii, boundary distances, which stand for geodesic ones) times `factor`, the area times
+// its square; samples, positions and normals stay.
+void rescale_intrinsic(ShapeDescriptor& shape, double factor);
 
 }  // namespace isopart
