@@ -162,11 +162,12 @@ int main(int argc, char** argv) {
           }
         const auto& v = h.match.best().verification;
         features << fmt::format(
-            "{} {} {} {} {:.5f} {:.5f} {:.5f} {} {} {} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {}\n",
+            "{} {} {} {} {:.5f} {:.5f} {:.5f} {} {} {} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {} "
+            "{:.5f}\n",
             e.name, e.label, h.label, h.name, v.score, v.pair_consistency, h.match.dense().dhat_iso,
             v.inliers, v.unexplained, pairs.size(), t03 / count, t05 / count, t10 / count,
             one_sided / count, h.search_distortion,
-            e.cut.find("range") != std::string::npos ? "scan" : "cut");
+            e.cut.find("range") != std::string::npos ? "scan" : "cut", h.stage2_score);
       }
       for (const QueryHit& h : p.hits)
         if (h.refined)

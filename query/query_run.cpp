@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "area_balance.hpp"
 #include "stopwatch.hpp"
 
 namespace isopart {
@@ -31,8 +33,16 @@ void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   hit.refine_seconds += seconds_since(start);
 }
 
-// The stage-2 score of a survivor under isopart's rule: eq. 7 of the paper's dense map
-// (QueryHit::stage2_score), which needs no refined map.
+// Weight of the local area imbalance in the stage-2 score, chosen among 2 to 8 on real-like
+// seeds 1-3 (verification_study --retrieval, 150 partials per three seeds): P@1 69 -> 86
+// there, 67 -> 78 on seeds 4-6 and 79 -> 87 on seeds 7-9, all of it on the plane cuts (38
+// -> 55, 40 -> 51, 45 -> 53 of 90); range scans keep their ranking.
+constexpr double area_imbalance_weight = 6;
+
+// The stage-2 score of a survivor under isopart's rule (QueryHit::stage2_score): eq. 7 of
+// the paper's dense map times exp(w * its local area imbalance), which needs no refined
+// map. The imbalance tells apart shapes whose limbs have the scan's lengths but not its
+// thickness; a scan with no sample far from its boundary (a range scan) has none.
 void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params) {
   const auto start = std::chrono::steady_clock::now();
   MatchParams paper = paper_match_params();
@@ -40,7 +50,11 @@ void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   paper.measure = params.measure;
   paper.target_extremities = std::min(
       {paper.target_extremities, params.target_extremities, hit.shape.descriptor.samples.size()});
-  hit.stage2_score = match_shapes(scan, hit.shape.descriptor, paper).dense().dhat_iso;
+  const MatchResult map = match_shapes(scan, hit.shape.descriptor, paper);
+  const std::optional<double> imbalance =
+      area_imbalance(scan, hit.shape.descriptor, map.dense().pairs, map.kappa());
+  hit.stage2_score =
+      map.dense().dhat_iso * std::exp(area_imbalance_weight * imbalance.value_or(0.0));
   hit.refine_seconds += seconds_since(start);
 }
 
