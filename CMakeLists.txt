@@ -17,6 +17,13 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Threads REQUIRED)
+# METIS 5 (Debian's libmetis-dev ships no CMake package): the nested dissection ordering of
+# the heat method's sparse factorisations (engine/bisected_cholesky.cpp).
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+add_library(METIS::metis UNKNOWN IMPORTED)
+set_target_properties(METIS::metis PROPERTIES IMPORTED_LOCATION "${METIS_LIBRARY}"
+                                              INTERFACE_INCLUDE_DIRECTORIES "${METIS_INCLUDE_DIR}")
 
 # Warnings as the brief asks: zero with -Wall -Wextra (third-party headers are SYSTEM).
 option(ISOPART_WERROR "Treat warnings in isopart's own code as errors" OFF)

@@ -1,10 +1,14 @@
 #include "bisected_cholesky.hpp"
 
+#include <metis.h>
 #include <tbb/parallel_invoke.h>
 
 #include <Eigen/OrderingMethods>
 #include <algorithm>
 #include <array>
+#include <mutex>
+#include <numeric>
+#include <optional>
 #include <stdexcept>
 
 namespace isopart {
@@ -12,22 +16,126 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
+// Parts of at most this many unknowns are ordered by minimum degree alone.
+constexpr int leaf_size = 256;
+
+// Orderings of parts of the unknowns, each part given as the list of its unknowns.
+class PartOrdering {
+ public:
+  explicit PartOrdering(const SparseMatrix& pattern)
+      : pattern_(pattern), local_of_(pattern.rows(), -1) {}
+
+  // Appends `members` to `order` by approximate minimum degree (less fill than minimum
+  // degree alone on large meshes).
+  void append_minimum_degree(const std::vector<int>& members, std::vector<int>& order) {
+    const int size = static_cast<int>(members.size());
+    if (size == 0) return;
+    for (int local = 0; local < size; ++local) local_of_[members[local]] = local;
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int local = 0; local < size; ++local)
+      for (SparseMatrix::InnerIterator it(pattern_, members[local]); it; ++it) {
+        const int other = local_of_[it.row()];
+        if (other >= 0 && other < size && members[other] == it.row())
+          entries.emplace_back(other, local, 1.0);
+      }
+    SparseMatrix block(size, size);
+    block.setFromTriplets(entries.begin(), entries.end());
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> permutation;
+    Eigen::AMDOrdering<int>()(block, permutation);
+    // indices()[k] = the local unknown eliminated k-th (Eigen's convention for orderings).
+    for (int k = 0; k < size; ++k) order.push_back(members[permutation.indices()[k]]);
+    for (int v : members) local_of_[v] = -1;
+  }
+
+  // Appends `members` to `order` by METIS's nested dissection (minimum degree for a small
+  // part); false, with nothing appended, when METIS reports an error.
+  bool append_nested_dissection(const std::vector<int>& members, std::vector<int>& order) {
+    if (static_cast<int>(members.size()) <= leaf_size) {
+      append_minimum_degree(members, order);
+      return true;
+    }
+    Graph graph = graph_of(members);
+    idx_t options[METIS_NOPTIONS];
+    metis_options(options);
+    std::vector<idx_t> position_of(members.size()), member_at(members.size());
+    if (METIS_NodeND(&graph.vertices, graph.offsets.data(), graph.neighbours.data(), nullptr,
+                     options, member_at.data(), position_of.data()) != METIS_OK)
+      return false;
+    // member_at[k] = the local unknown eliminated k-th.
+    for (const idx_t local : member_at) order.push_back(members[local]);
+    return true;
+  }
+
+  // METIS's vertex separator of all unknowns: part[v] is 0 or 1 for the two halves, 2 for
+  // the separator; nothing when METIS reports an error.
+  std::optional<std::vector<idx_t>> vertex_separator() {
+    std::vector<int> all(pattern_.rows());
+    std::iota(all.begin(), all.end(), 0);
+    Graph graph = graph_of(all);
+    idx_t options[METIS_NOPTIONS];
+    metis_options(options);
+    idx_t separator_size = 0;
+    std::vector<idx_t> part(all.size());
+    if (METIS_ComputeVertexSeparator(&graph.vertices, graph.offsets.data(), graph.neighbours.data(),
+                                     nullptr, options, &separator_size, part.data()) != METIS_OK)
+      return std::nullopt;
+    return part;
+  }
+
+ private:
+  // The part's pattern without its diagonal, in local numbering and compressed rows (the
+  // neighbours of local unknown i are neighbours[offsets[i]] .. neighbours[offsets[i + 1] - 1]).
+  struct Graph {
+    idx_t vertices = 0;
+    std::vector<idx_t> offsets, neighbours;
+  };
+
+  Graph graph_of(const std::vector<int>& members) {
+    const int size = static_cast<int>(members.size());
+    for (int local = 0; local < size; ++local) local_of_[members[local]] = local;
+    Graph graph;
+    graph.vertices = size;
+    graph.offsets.reserve(size + 1);
+    graph.offsets.push_back(0);
+    for (int local = 0; local < size; ++local) {
+      for (SparseMatrix::InnerIterator it(pattern_, members[local]); it; ++it) {
+        const int other = local_of_[it.row()];
+        if (other >= 0 && other < size && members[other] == it.row() && other != local)
+          graph.neighbours.push_back(other);
+      }
+      graph.offsets.push_back(static_cast<idx_t>(graph.neighbours.size()));
+    }
+    for (int v : members) local_of_[v] = -1;
+    return graph;
+  }
+
+  // METIS's defaults but for one refinement pass per level instead of 10, and no search
+  // for unknowns with identical neighbourhoods (mesh graphs have hardly any): on 50K-vertex
+  // meshes that orders in 20-35% less time for 0.5-2% more nonzeros in the factor.
+  static void metis_options(idx_t* options) {
+    METIS_SetDefaultOptions(options);
+    options[METIS_OPTION_NUMBERING] = 0;
+    options[METIS_OPTION_NITER] = 1;
+    options[METIS_OPTION_COMPRESS] = 0;
+  }
+
+  const SparseMatrix& pattern_;
+  std::vector<int> local_of_;
+};
+
 // Geometric nested dissection: `members` split at the median along their widest axis,
 // the first half's vertices coupled to the second half moved to a separator; both halves
 // ordered recursively, then the separator. Small parts by minimum degree.
-class NestedDissection {
+class GeometricDissection {
  public:
-  NestedDissection(const SparseMatrix& pattern, const std::vector<Eigen::Vector3d>& positions)
-      : pattern_(pattern),
-        positions_(positions),
-        part_(pattern.rows(), -1),
-        local_of_(pattern.rows(), -1) {}
+  GeometricDissection(const SparseMatrix& pattern, const std::vector<Eigen::Vector3d>& positions)
+      : pattern_(pattern), positions_(positions), parts_(pattern), part_(pattern.rows(), -1) {}
 
   // Appends `members` in elimination order to `order`; returns the sizes of the first half,
   // the second half and the separator of the top split (all in the first when not split).
   std::array<int, 3> order(std::vector<int> members, std::vector<int>& order) {
     if (static_cast<int>(members.size()) <= leaf_size) {
-      append_minimum_degree(members, order);
+      parts_.append_minimum_degree(members, order);
       return {static_cast<int>(members.size()), 0, 0};
     }
     Eigen::Vector3d low = positions_[members[0]], high = low;
@@ -58,55 +166,71 @@ class NestedDissection {
     this->order(std::move(halves[1]), order);
     const int second = static_cast<int>(order.size() - before) - first;
     const int separator = static_cast<int>(halves[2].size());
-    append_minimum_degree(halves[2], order);
+    parts_.append_minimum_degree(halves[2], order);
     return {first, second, separator};
   }
 
  private:
-  static constexpr int leaf_size = 256;
-
-  void append_minimum_degree(const std::vector<int>& members, std::vector<int>& order) {
-    const int size = static_cast<int>(members.size());
-    if (size == 0) return;
-    for (int local = 0; local < size; ++local) local_of_[members[local]] = local;
-    std::vector<Eigen::Triplet<double>> entries;
-    for (int local = 0; local < size; ++local)
-      for (SparseMatrix::InnerIterator it(pattern_, members[local]); it; ++it) {
-        const int other = local_of_[it.row()];
-        if (other >= 0 && other < size && members[other] == it.row())
-          entries.emplace_back(other, local, 1.0);
-      }
-    SparseMatrix block(size, size);
-    block.setFromTriplets(entries.begin(), entries.end());
-    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> permutation;
-    Eigen::AMDOrdering<int>()(block, permutation);
-    // indices()[k] = the local unknown eliminated k-th (Eigen's convention for orderings).
-    for (int k = 0; k < size; ++k) order.push_back(members[permutation.indices()[k]]);
-    for (int v : members) local_of_[v] = -1;
-  }
-
   const SparseMatrix& pattern_;
   const std::vector<Eigen::Vector3d>& positions_;
+  PartOrdering parts_;
   std::vector<int> part_;
-  std::vector<int> local_of_;
   int next_tag_ = 0;
 };
+
+// Debian's METIS 5.1 draws its random numbers from the C library's rand() (reseeded at
+// the start of every call) and traps SIGABRT and SIGTERM for the whole process while a
+// call runs: calls from two threads at once would interleave their draws (another valid
+// order each time) and each other's signal handlers. One call at a time keeps the order a
+// function of the pattern alone.
+std::mutex metis_mutex;
+
+// The METIS order (halves, then separator) as an elimination sequence with the sizes of
+// the halves; nothing when METIS reports an error or its separator leaves the halves
+// coupled.
+std::optional<std::array<int, 2>> metis_elimination(const SparseMatrix& pattern,
+                                                    std::vector<int>& elimination) {
+  PartOrdering parts(pattern);
+  const std::lock_guard lock(metis_mutex);
+  const std::optional<std::vector<idx_t>> part = parts.vertex_separator();
+  if (!part) return std::nullopt;
+  std::vector<int> halves[3];
+  for (int v = 0; v < static_cast<int>(part->size()); ++v) {
+    if ((*part)[v] < 0 || (*part)[v] > 2) return std::nullopt;
+    halves[(*part)[v]].push_back(v);
+  }
+  for (int j : halves[1])
+    for (SparseMatrix::InnerIterator it(pattern, j); it; ++it)
+      if ((*part)[it.row()] == 0) return std::nullopt;
+  if (!parts.append_nested_dissection(halves[0], elimination) ||
+      !parts.append_nested_dissection(halves[1], elimination))
+    return std::nullopt;
+  parts.append_minimum_degree(halves[2], elimination);
+  return std::array<int, 2>{static_cast<int>(halves[0].size()), static_cast<int>(halves[1].size())};
+}
 
 }  // namespace
 
 BisectionOrder bisection_order(const SparseMatrix& pattern,
                                const std::vector<Eigen::Vector3d>& positions) {
   const int n = static_cast<int>(pattern.rows());
-  std::vector<int> all(n), elimination;
-  for (int v = 0; v < n; ++v) all[v] = v;
+  std::vector<int> elimination;
   elimination.reserve(n);
-  const auto [first, second, separator] =
-      NestedDissection(pattern, positions).order(std::move(all), elimination);
+  std::optional<std::array<int, 2>> halves;
+  if (n > leaf_size) halves = metis_elimination(pattern, elimination);
+  if (!halves) {
+    elimination.clear();
+    std::vector<int> all(n);
+    std::iota(all.begin(), all.end(), 0);
+    const auto [first, second, separator] =
+        GeometricDissection(pattern, positions).order(std::move(all), elimination);
+    halves = {first, second};
+  }
   BisectionOrder order;
   order.new_index.assign(n, -1);
   for (int k = 0; k < n; ++k) order.new_index[elimination[k]] = k;
-  order.first_end = first;
-  order.second_end = first + second;
+  order.first_end = (*halves)[0];
+  order.second_end = (*halves)[0] + (*halves)[1];
   return order;
 }
 

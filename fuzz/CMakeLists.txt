@@ -16,7 +16,7 @@ add_library(isopart_fuzzed OBJECT
   ${PROJECT_SOURCE_DIR}/engine/bisected_cholesky.cpp)
 target_include_directories(isopart_fuzzed PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 target_compile_options(isopart_fuzzed PRIVATE -fsanitize=fuzzer-no-link ${isopart_fuzz_flags})
-target_link_libraries(isopart_fuzzed PUBLIC Eigen3::Eigen CGAL::CGAL TBB::tbb PRIVATE isopart_warnings)
+target_link_libraries(isopart_fuzzed PUBLIC Eigen3::Eigen CGAL::CGAL TBB::tbb METIS::metis PRIVATE isopart_warnings)
 foreach(format off obj ply stl)
   add_executable(fuzz_${format} fuzz_mesh_reader.cpp)
   target_compile_definitions(fuzz_${format} PRIVATE ISOPART_FUZZ_FORMAT=${format})
