@@ -42,3 +42,9 @@ target_link_libraries(verification_study PRIVATE isopart_bench_measures isopart_
 # A large collection fast to index, for the sharded scaling runs (scripts/shard-scaling).
 add_executable(shard_collection shard_collection.cpp)
 target_link_libraries(shard_collection PRIVATE isopart_engine isopart_warnings fmt::fmt CLI11::CLI11)
+
+# METIS against geometric nested dissection for the heat method's factors: nonzeros,
+# order, factorisation and solve times side by side (a measurement program).
+add_executable(ordering_comparison ordering_comparison.cpp)
+target_link_libraries(ordering_comparison PRIVATE isopart_engine isopart_warnings fmt::fmt
+  CLI11::CLI11)

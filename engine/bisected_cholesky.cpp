@@ -178,6 +178,17 @@ class GeometricDissection {
   int next_tag_ = 0;
 };
 
+// The order that eliminates elimination[k] k-th, halves of the given sizes first.
+BisectionOrder from_elimination(const std::vector<int>& elimination, int first, int second) {
+  const int n = static_cast<int>(elimination.size());
+  BisectionOrder order;
+  order.new_index.assign(n, -1);
+  for (int k = 0; k < n; ++k) order.new_index[elimination[k]] = k;
+  order.first_end = first;
+  order.second_end = first + second;
+  return order;
+}
+
 // Debian's METIS 5.1 draws its random numbers from the C library's rand() (reseeded at
 // the start of every call) and traps SIGABRT and SIGTERM for the whole process while a
 // call runs: calls from two threads at once would interleave their draws (another valid
@@ -213,25 +224,24 @@ std::optional<std::array<int, 2>> metis_elimination(const SparseMatrix& pattern,
 
 BisectionOrder bisection_order(const SparseMatrix& pattern,
                                const std::vector<Eigen::Vector3d>& positions) {
-  const int n = static_cast<int>(pattern.rows());
-  std::vector<int> elimination;
-  elimination.reserve(n);
-  std::optional<std::array<int, 2>> halves;
-  if (n > leaf_size) halves = metis_elimination(pattern, elimination);
-  if (!halves) {
-    elimination.clear();
-    std::vector<int> all(n);
-    std::iota(all.begin(), all.end(), 0);
-    const auto [first, second, separator] =
-        GeometricDissection(pattern, positions).order(std::move(all), elimination);
-    halves = {first, second};
+  if (pattern.rows() > leaf_size) {
+    std::vector<int> elimination;
+    elimination.reserve(pattern.rows());
+    if (const auto halves = metis_elimination(pattern, elimination))
+      return from_elimination(elimination, (*halves)[0], (*halves)[1]);
   }
-  BisectionOrder order;
-  order.new_index.assign(n, -1);
-  for (int k = 0; k < n; ++k) order.new_index[elimination[k]] = k;
-  order.first_end = (*halves)[0];
-  order.second_end = (*halves)[0] + (*halves)[1];
-  return order;
+  return geometric_bisection_order(pattern, positions);
+}
+
+BisectionOrder geometric_bisection_order(const SparseMatrix& pattern,
+                                         const std::vector<Eigen::Vector3d>& positions) {
+  const int n = static_cast<int>(pattern.rows());
+  std::vector<int> all(n), elimination;
+  std::iota(all.begin(), all.end(), 0);
+  elimination.reserve(n);
+  const auto [first, second, separator] =
+      GeometricDissection(pattern, positions).order(std::move(all), elimination);
+  return from_elimination(elimination, first, second);
 }
 
 BisectedCholesky::BisectedCholesky(const SparseMatrix& matrix, const BisectionOrder& order)

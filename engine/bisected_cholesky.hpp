@@ -21,15 +21,20 @@ struct BisectionOrder {
 // Nested dissection by METIS: the halves and the separator of a vertex separator of
 // `pattern` (METIS_ComputeVertexSeparator), each half in METIS's nested dissection order
 // (METIS_NodeND), the separator last by approximate minimum degree. On 50K-vertex meshes
-// its factors have about 30% fewer nonzeros than the geometric dissection's below.
-// Deterministic: the same pattern gives the same order (calls from several threads take
-// turns in METIS).
-// A pattern of at most 256 unknowns is ordered by minimum degree alone, unsplit. Should
-// METIS report an error, a geometric nested dissection takes its place: halves by the
-// median of `positions` (one per unknown) along their widest axis, split again the same
-// way down to small parts ordered by minimum degree.
+// its factors have about 30% fewer nonzeros than geometric_bisection_order's
+// (benchmarks/ordering_comparison). Deterministic: the same pattern gives the same order
+// (calls from several threads take turns in METIS). A pattern of at most 256 unknowns,
+// and any pattern METIS reports an error on, is ordered by geometric_bisection_order.
 BisectionOrder bisection_order(const Eigen::SparseMatrix<double>& pattern,
                                const std::vector<Eigen::Vector3d>& positions);
+
+// Geometric nested dissection: halves by the median position along the widest axis of
+// `positions` (one per unknown), the separator being the first half's vertices coupled to
+// the second half in `pattern`; each half split again the same way down to parts of at
+// most 256 unknowns, which are ordered by approximate minimum degree (less fill than
+// minimum degree alone on large meshes). The top split gives the two halves solved at once.
+BisectionOrder geometric_bisection_order(const Eigen::SparseMatrix<double>& pattern,
+                                         const std::vector<Eigen::Vector3d>& positions);
 
 class BisectedCholesky {
  public:
