@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "geodesics.hpp"
-#include "scan_boundary.hpp"
 
 namespace isopart {
 
@@ -27,11 +26,11 @@ void umbrella_step(const EdgeGraph& graph, const std::vector<char>& fixed, doubl
 
 }  // namespace
 
-double noise_lengthening(const Mesh& mesh, int smoothing_steps) {
+double noise_lengthening(const Mesh& mesh, const std::vector<int>& boundary, int smoothing_steps) {
   if (mesh.face_count() == 0) return 1;
   const EdgeGraph graph = edge_graph(mesh);
   std::vector<char> fixed(mesh.vertex_count(), 0);
-  for (int v : boundary_vertices(mesh)) fixed[v] = 1;
+  for (int v : boundary) fixed[v] = 1;
 
   // Taubin's lambda|mu pair for the umbrella operator (pass-band about 0.1).
   constexpr double lambda = 0.5, mu = -0.53;

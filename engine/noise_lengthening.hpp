@@ -13,6 +13,8 @@
 // offsets vary slowly from vertex to vertex).
 #pragma once
 
+#include <vector>
+
 #include "mesh.hpp"
 
 namespace isopart {
@@ -23,6 +25,8 @@ namespace isopart {
 // cuts 1.001, 1.002 and 1.003.
 inline constexpr int noise_smoothing_steps = 30;
 
-double noise_lengthening(const Mesh& mesh, int smoothing_steps = noise_smoothing_steps);
+// `boundary` = boundary_vertices(mesh), held fixed by the smoothing.
+double noise_lengthening(const Mesh& mesh, const std::vector<int>& boundary,
+                         int smoothing_steps = noise_smoothing_steps);
 
 }  // namespace isopart

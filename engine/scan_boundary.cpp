@@ -28,8 +28,8 @@ std::vector<int> boundary_vertices(const Mesh& mesh) {
   return vertices;
 }
 
-std::vector<double> boundary_distances(const Mesh& mesh, const std::vector<int>& vertices) {
-  const std::vector<int> boundary = boundary_vertices(mesh);
+std::vector<double> boundary_distances(const Mesh& mesh, const std::vector<int>& boundary,
+                                       const std::vector<int>& vertices) {
   std::vector<double> distances(vertices.size(), std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < vertices.size(); ++i)
     for (const int b : boundary)

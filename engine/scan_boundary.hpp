@@ -15,7 +15,9 @@ namespace isopart {
 std::vector<int> boundary_vertices(const Mesh& mesh);
 
 // Euclidean distance (a lower bound of the geodesic one) from each given vertex to the
-// nearest boundary vertex; +infinity for every vertex of a closed mesh.
-std::vector<double> boundary_distances(const Mesh& mesh, const std::vector<int>& vertices);
+// nearest of `boundary` (boundary_vertices(mesh)); +infinity for every vertex of a closed
+// mesh.
+std::vector<double> boundary_distances(const Mesh& mesh, const std::vector<int>& boundary,
+                                       const std::vector<int>& vertices);
 
 }  // namespace isopart

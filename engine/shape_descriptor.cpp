@@ -49,11 +49,10 @@ ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params)
     shape.sample_positions.push_back(mesh.positions[v]);
     shape.sample_normals.push_back(normals[v]);
   }
-  shape.sample_boundary_distances = boundary_distances(mesh, shape.samples.vertices);
-  const bool open = !shape.sample_boundary_distances.empty() &&
-                    std::isfinite(shape.sample_boundary_distances.front());
-  if (open) {
-    shape.noise_lengthening = noise_lengthening(mesh);
+  const std::vector<int> boundary = boundary_vertices(mesh);
+  shape.sample_boundary_distances = boundary_distances(mesh, boundary, shape.samples.vertices);
+  if (!boundary.empty()) {
+    shape.noise_lengthening = noise_lengthening(mesh, boundary);
     rescale_intrinsic(shape, 1 / shape.noise_lengthening);
   }
   return shape;

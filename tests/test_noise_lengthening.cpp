@@ -6,6 +6,7 @@
 
 #include "noise_lengthening.hpp"
 #include "primitive_meshes.hpp"
+#include "scan_boundary.hpp"
 #include "shape_descriptor.hpp"
 
 using namespace isopart;
@@ -61,7 +62,7 @@ TEST_CASE("a flat mesh has no noise lengthening, however its vertices lie", "[no
   for (auto& p : disc.positions)
     if (p.norm() < 0.99) p += Eigen::Vector3d(jitter(random), jitter(random), 0);
   // Smoothing moves the jittered vertices in the plane (an edge-length ratio would see it).
-  CHECK(noise_lengthening(disc) == Approx(1.0).margin(1e-12));
+  CHECK(noise_lengthening(disc, boundary_vertices(disc)) == Approx(1.0).margin(1e-12));
 }
 
 TEST_CASE("noise lengthening measures the rise of depth noise", "[noise]") {
@@ -69,7 +70,7 @@ TEST_CASE("noise lengthening measures the rise of depth noise", "[noise]") {
   for (const double sigma : {0.003, 0.006}) {
     const Mesh noisy = raised(disc, sigma, 11);
     const double truth = summed_edge_length(noisy) / summed_edge_length(disc);
-    const double estimate = noise_lengthening(noisy);
+    const double estimate = noise_lengthening(noisy, boundary_vertices(noisy));
     INFO("sigma " << sigma << ": edges lengthened " << truth << ", estimated " << estimate);
     CHECK(truth > 1.004);  // the noise is not negligible
     CHECK(estimate - 1 == Approx(truth - 1).epsilon(0.2));
@@ -78,7 +79,7 @@ TEST_CASE("noise lengthening measures the rise of depth noise", "[noise]") {
 
 TEST_CASE("a smooth curved scan barely lengthens, a noisy one does", "[noise]") {
   const Mesh cap = hemisphere(4);  // edges about 0.08 long on the unit sphere
-  const double clean = noise_lengthening(cap);
+  const double clean = noise_lengthening(cap, boundary_vertices(cap));
   CHECK(clean >= 1.0);
   CHECK(clean < 1.002);
   Mesh noisy = cap;
@@ -86,8 +87,9 @@ TEST_CASE("a smooth curved scan barely lengthens, a noisy one does", "[noise]") 
   std::normal_distribution<double> depth(0.0, 0.01);
   for (auto& p : noisy.positions) p *= 1 + depth(random);  // noise along the normal
   const double truth = summed_edge_length(noisy) / summed_edge_length(cap);
-  INFO("edges lengthened " << truth << ", estimated " << noise_lengthening(noisy));
-  CHECK(noise_lengthening(noisy) - 1 == Approx(truth - 1).epsilon(0.3));
+  INFO("edges lengthened " << truth << ", estimated "
+                           << noise_lengthening(noisy, boundary_vertices(noisy)));
+  CHECK(noise_lengthening(noisy, boundary_vertices(noisy)) - 1 == Approx(truth - 1).epsilon(0.3));
 }
 
 TEST_CASE("a noisy scan's descriptor keeps the distances of the flat surface", "[noise]") {

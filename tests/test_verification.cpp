@@ -43,7 +43,7 @@ TEST_CASE("boundary distances: a disc's samples lie their radial gap from the ri
   CHECK(boundary.size() == 6 * 12);  // the outer ring
   std::vector<int> all(disc.vertex_count());
   for (int v = 0; v < disc.vertex_count(); ++v) all[v] = v;
-  const std::vector<double> distances = boundary_distances(disc, all);
+  const std::vector<double> distances = boundary_distances(disc, boundary, all);
   for (int v = 0; v < disc.vertex_count(); ++v) {
     const double radial = 1.0 - disc.positions[v].norm();
     // The nearest rim vertex is at least the radial gap away and at most half a rim edge
@@ -51,7 +51,8 @@ TEST_CASE("boundary distances: a disc's samples lie their radial gap from the ri
     CHECK(distances[v] >= radial - 1e-9);
     CHECK(distances[v] <= radial + std::numbers::pi / 72 + 1e-9);
   }
-  const std::vector<double> closed = boundary_distances(icosphere(2), {0, 1, 2});
+  const std::vector<double> closed =
+      boundary_distances(icosphere(2), boundary_vertices(icosphere(2)), {0, 1, 2});
   for (const double d : closed) CHECK(std::isinf(d));
 }
 
