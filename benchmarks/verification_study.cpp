@@ -17,6 +17,7 @@
 #include <mutex>
 #include <numeric>
 
+#include "chord_balance.hpp"
 #include "collection_reader.hpp"
 #include "correspondence_evaluation.hpp"
 #include "evaluation.hpp"
@@ -240,6 +241,7 @@ int main(int argc, char** argv) {
       // scores.
       double truth_orientation = NAN;
       Verification truth_verification;
+      double truth_chord = 0;          // chord imbalance of the map truth_verification verifies
       double truth_kappa_error = NAN;  // of the robust kappa of the true map
       if (!truth.truth.empty()) {
         const std::vector<int> internal = internal_vertex_of_file_vertex(target_mesh);
@@ -270,11 +272,15 @@ int main(int argc, char** argv) {
             1;
         truth_verification = verify_correspondence(source, target, gt_pairs, true_kappa, sets,
                                                    params.refinement.verification);
+        truth_chord = chord_imbalance(source, target, gt_pairs).value_or(0);
         const RefinedMap refined = refine_dense_map(source, target, gt_pairs, true_kappa,
                                                     target.dense_radius(), params.refinement);
-        if (right(refined.pairs) &&
-            verified_merit(refined.verification) > verified_merit(truth_verification))
+        const double refined_chord = chord_imbalance(source, target, refined.pairs).value_or(0);
+        if (right(refined.pairs) && candidate_merit(refined.verification, refined_chord, params) >
+                                        candidate_merit(truth_verification, truth_chord, params)) {
           truth_verification = refined.verification;
+          truth_chord = refined_chord;
+        }
       }
       PairLine& line = lines[i];
       line.has_truth = !truth.truth.empty();
@@ -295,7 +301,8 @@ int main(int argc, char** argv) {
             result.candidates.begin(), result.candidates.end(),
             [&](const auto& m) { return m.refined && m.orientation > 0 && right(m.dense.pairs); });
         line.truth_verifies_better =
-            verified_merit(truth_verification) > verified_merit(result.best().verification);
+            candidate_merit(truth_verification, truth_chord, params) >
+            candidate_merit(result.best().verification, result.best().chord_imbalance, params);
         if (line.chosen_right)
           line.failure = Failure::none;
         else if (error <= 1.5 * bench::right_map_d_grd && error <= mirrored)

@@ -21,6 +21,7 @@ add_library(isopart_engine STATIC
   orientation.cpp
   mirror_symmetry.cpp
   area_balance.cpp
+  chord_balance.cpp
 )
 target_include_directories(isopart_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_engine

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <numeric>
 #include <optional>
 #include <stdexcept>
 
+#include "chord_balance.hpp"
 #include "dense_matching.hpp"
 #include "distortion.hpp"
 #include "mirror_symmetry.hpp"
@@ -42,6 +44,19 @@ FileVertexCorrespondence to_file_vertices(const SampleCorrespondence& pairs,
   for (const auto& [s, t] : pairs)
     file_pairs.emplace_back(source.sample_file_vertex_ids[s], target.sample_file_vertex_ids[t]);
   return file_pairs;
+}
+
+// A candidate's merit: verified_merit (score times pair consistency) times
+// exp(-w x chord imbalance). Ordering by the score first gave a map that explains all of
+// the scan with pairs 0.80 consistent precedence over one that explains 0.98 of it with
+// pairs 0.95 consistent (the score saturates at 1 on most candidates). Measured on the
+// real-like preset, seeds 1-6 (300 partial pairs, 240 complete): right maps 155 -> 161
+// partial and 176 -> 179 complete, and no seed lost any. The chord term (MatchParams)
+// sees what geodesics between samples cannot: a map whose pairs bend unlike the target's
+// is folded, or on the wrong limb of two of one length.
+double candidate_merit(const Verification& verification, double chord_imbalance,
+                       const MatchParams& params) {
+  return verified_merit(verification) * std::exp(-params.chord_imbalance_weight * chord_imbalance);
 }
 
 namespace {
@@ -83,6 +98,7 @@ void set_dense(MatchCandidate& c, const PairContext& pair, SampleCorrespondence 
   const SampleCorrespondence inliers = verified_pairs(pairs, c.verification);
   c.orientation =
       orientation_consistency(pair.source, pair.target, inliers.size() >= 3 ? inliers : pairs);
+  c.chord_imbalance = chord_imbalance(pair.source, pair.target, pairs).value_or(0);
   c.dense.pairs = std::move(pairs);
 }
 
@@ -118,15 +134,6 @@ int best_candidate(const std::vector<MatchCandidate>& candidates, Better better,
 bool less_dhat(const MatchCandidate& a, const MatchCandidate& b) {
   return a.dense.dhat_iso < b.dense.dhat_iso;
 }
-// By verified_merit (score times pair consistency). Ordering by the score first gave a map
-// that explains all of the scan with pairs 0.80 consistent precedence over one that
-// explains 0.98 of it with pairs 0.95 consistent (the score saturates at 1 on most
-// candidates). Measured on the real-like preset, seeds 1-6 (300 partial pairs, 240
-// complete): right maps 155 -> 161 partial and 176 -> 179 complete, and no seed lost any.
-bool better_verified(const MatchCandidate& a, const MatchCandidate& b) {
-  return verified_merit(a.verification) > verified_merit(b.verification);
-}
-
 // `c`'s sparse map with every target sample replaced by its mirror image (its dense map is
 // made afresh from it); nullopt when the mirror of a sparse target is unknown.
 std::optional<MatchCandidate> mirror_composed(const MatchCandidate& c,
@@ -211,6 +218,10 @@ int choose_by_verification(std::vector<MatchCandidate>& candidates, const PairCo
   const MatchParams& params = pair.params;
   for (MatchCandidate& c : candidates)
     densify_refined(c, pair, sample_pairs(c.sparse), params.screening_rounds);
+  const auto better_verified = [&](const MatchCandidate& a, const MatchCandidate& b) {
+    return candidate_merit(a.verification, a.chord_imbalance, params) >
+           candidate_merit(b.verification, b.chord_imbalance, params);
+  };
   std::vector<int> order(candidates.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(),

@@ -45,6 +45,12 @@ struct MatchParams {
   bool verify = true;
   int screening_rounds = 1;  // refinement rounds of every candidate before the shortlist
   int shortlist = 3;         // candidates refined fully
+  // Candidates are ordered by verified merit (score times pair consistency) times
+  // exp(-w x chord imbalance). Chosen among 0, 5, 10, 15, 25 on the real-like preset
+  // (verification_study, seeds 1-9, 450 partial pairs): right maps 232 -> 259 at w = 10
+  // (260 at 5, 262 at 15; 234 -> 261 with lengths perturbed by 1e-7), complete pairs
+  // 268 -> 270 of 360.
+  double chord_imbalance_weight = 10;
   RefinementParams refinement;
 };
 
@@ -64,6 +70,9 @@ struct MatchCandidate {
   Verification verification;     // of the dense map
   bool mirror_composed = false;  // a reversing candidate composed with the target's mirror
   bool refined = false;          // went through the full refinement (the shortlist)
+  // Chord imbalance of the dense map (chord_balance.hpp): how far its bending between
+  // matched samples differs from the target's; 0 when it cannot be measured.
+  double chord_imbalance = 0;
 };
 
 struct MatchResult {
@@ -81,6 +90,11 @@ struct MatchResult {
 
 // N for a run: `requested` when > 0, else the paper's 10 with its rule, else the default.
 int target_extremities_for(int requested, bool paper_rule);
+
+// What isopart's rule orders candidates by: verified_merit (verification.hpp) times
+// exp(-params.chord_imbalance_weight x chord_imbalance).
+double candidate_merit(const Verification& verification, double chord_imbalance,
+                       const MatchParams& params);
 
 // Throws std::invalid_argument when a sequence is shorter than M or N.
 MatchResult match_shapes(const ShapeDescriptor& source, const ShapeDescriptor& target,

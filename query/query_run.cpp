@@ -9,6 +9,7 @@
 #include <tbb/task_arena.h>
 
 #include "area_balance.hpp"
+#include "chord_balance.hpp"
 #include "stopwatch.hpp"
 
 namespace isopart {
@@ -39,10 +40,18 @@ void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
 // -> 55, 40 -> 51, 45 -> 53 of 90); range scans keep their ranking.
 constexpr double area_imbalance_weight = 6;
 
+// Weight of the chord imbalance (chord_balance.hpp), chosen among 10 to 45 with the pair
+// length (4 to all pairs) and clamp (0.15 to 0.6) on real-like seeds 1-3 on top of the area
+// term: P@1 86 -> 94 there, 78 -> 83 on seeds 4-6 and 87 -> 92 on seeds 7-9, no seed lower;
+// range scans 92 -> 101 of 180, plane cuts 159 -> 168 of 270. Any weight 15-35 at pair
+// lengths 6-9 r scored 266-270 of 450 against 251.
+constexpr double chord_imbalance_weight = 25;
+
 // The stage-2 score of a survivor under isopart's rule (QueryHit::stage2_score): eq. 7 of
-// the paper's dense map times exp(w * its local area imbalance), which needs no refined
-// map. The imbalance tells apart shapes whose limbs have the scan's lengths but not its
-// thickness; a scan with no sample far from its boundary (a range scan) has none.
+// the paper's dense map times exp(w_a * its local area imbalance + w_c * its chord
+// imbalance), which needs no refined map. The area term tells apart shapes whose limbs
+// have the scan's lengths but not its thickness where a scan has samples far from its
+// boundary; the chord term sees thickness (and bending) on any scan, a range scan too.
 void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params) {
   const auto start = std::chrono::steady_clock::now();
   MatchParams paper = paper_match_params();
@@ -53,8 +62,10 @@ void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   const MatchResult map = match_shapes(scan, hit.shape.descriptor, paper);
   const std::optional<double> imbalance =
       area_imbalance(scan, hit.shape.descriptor, map.dense().pairs, map.kappa());
-  hit.stage2_score =
-      map.dense().dhat_iso * std::exp(area_imbalance_weight * imbalance.value_or(0.0));
+  const std::optional<double> bend = chord_imbalance(scan, hit.shape.descriptor, map.dense().pairs);
+  hit.stage2_score = map.dense().dhat_iso * std::exp(area_imbalance_weight * imbalance.value_or(0) +
+                                                     chord_imbalance_weight * bend.value_or(0));
+
   hit.refine_seconds += seconds_since(start);
 }
 
