@@ -17,6 +17,7 @@
 #include <mutex>
 #include <numeric>
 
+#include "area_balance.hpp"
 #include "chord_balance.hpp"
 #include "collection_reader.hpp"
 #include "correspondence_evaluation.hpp"
@@ -168,11 +169,13 @@ int main(int argc, char** argv) {
         const auto& v = h.match.best().verification;
         features << fmt::format(
             "{} {} {} {} {:.5f} {:.5f} {:.5f} {} {} {} {:.5f} {:.5f} {:.5f} {:.5f} {:.5f} {} "
-            "{:.5f}\n",
+            "{:.5f} {:.5f} {:.5f}\n",
             e.name, e.label, h.label, h.name, v.score, v.pair_consistency, h.match.dense().dhat_iso,
             v.inliers, v.unexplained, pairs.size(), t03 / count, t05 / count, t10 / count,
             one_sided / count, h.search_distortion,
-            e.cut.find("range") != std::string::npos ? "scan" : "cut", h.stage2_score);
+            e.cut.find("range") != std::string::npos ? "scan" : "cut", h.stage2_score,
+            h.match.best().chord_imbalance,
+            area_imbalance(r.scan_shape, h.shape.descriptor, pairs, h.match.kappa()).value_or(-1));
       }
       for (const QueryHit& h : p.hits)
         if (h.refined)
@@ -321,13 +324,13 @@ int main(int argc, char** argv) {
       line.text = fmt::format(
           "{:<22} -> {:<10} first right sparse {:>3} | chosen {:>2} {} score {:.3f} D_grd {:.3f} "
           "kappa err {:.3f} | paper {} D_grd {:.3f} | truth orient {:+.2f} score {:.3f} pairs "
-          "{:.3f} kappa err {:+.3f}  [{}]\n",
+          "{:.3f} kappa err {:+.3f}  [{}] {{{}}}\n",
           p.source->name, p.target->name, first_right, result.chosen,
           line.chosen_right ? "RIGHT" : "wrong", result.score(),
           d_grd(result.dense().pairs, truth.truth), line.kappa_error,
           line.paper_right ? "RIGHT" : "wrong", d_grd(paper_result.dense().pairs, truth.truth),
           truth_orientation, truth_verification.score, truth_verification.pair_consistency,
-          truth_kappa_error, p.source->cut);
+          truth_kappa_error, p.source->cut, failure_names[static_cast<int>(line.failure)]);
       const auto error_profile = [&](const MatchCandidate& m) {
         std::string out;
         const auto& gs = source.samples.geodesics;

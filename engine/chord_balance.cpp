@@ -2,36 +2,58 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace isopart {
 
-std::optional<double> chord_imbalance(const ShapeDescriptor& scan, const ShapeDescriptor& target,
+Eigen::MatrixXd log_chord_ratios(const ShapeDescriptor& shape) {
+  const Eigen::MatrixXd& g = shape.samples.geodesics;
+  const int n = std::min<int>(g.rows(), shape.sample_positions.size());
+  if (n < static_cast<int>(g.rows())) return {};
+  Eigen::MatrixXd ratios(n, n);
+  for (int i = 0; i < n; ++i) {
+    ratios(i, i) = std::numeric_limits<double>::quiet_NaN();
+    for (int k = i + 1; k < n; ++k) {
+      const double chord = (shape.sample_positions[i] - shape.sample_positions[k]).norm();
+      const double geodesic = g(i, k);  // symmetric
+      ratios(i, k) = ratios(k, i) = chord > 0 && geodesic > 0
+                                        ? std::log(chord / geodesic)
+                                        : std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  return ratios;
+}
+
+std::optional<double> chord_imbalance(const Eigen::MatrixXd& scan_ratios,
+                                      const Eigen::MatrixXd& target_ratios,
+                                      const ShapeDescriptor& target,
                                       const std::vector<std::pair<int, int>>& pairs,
                                       const ChordBalanceParams& params) {
-  const auto has_position = [](const ShapeDescriptor& shape, int sample) {
-    return sample < static_cast<int>(shape.sample_positions.size());
-  };
+  if (scan_ratios.size() == 0 || target_ratios.size() == 0) return std::nullopt;
+  const Eigen::MatrixXd& g_target = target.samples.geodesics;
   const double longest = params.max_pair_length * target.dense_radius();
   double sum = 0;
   long long count = 0;
   for (std::size_t a = 0; a < pairs.size(); ++a) {
     const auto [i, j] = pairs[a];
-    if (!has_position(scan, i) || !has_position(target, j)) return std::nullopt;
     for (std::size_t b = a + 1; b < pairs.size(); ++b) {
       const auto [k, l] = pairs[b];
-      const double g_target = target.samples.geodesics(j, l);
-      const double g_scan = scan.samples.geodesics(i, k);
-      if (g_target <= 0 || g_target > longest || g_scan <= 0) continue;
-      if (!has_position(scan, k) || !has_position(target, l)) return std::nullopt;
-      const double c_scan = (scan.sample_positions[i] - scan.sample_positions[k]).norm();
-      const double c_target = (target.sample_positions[j] - target.sample_positions[l]).norm();
-      if (c_scan <= 0 || c_target <= 0) continue;
-      sum += std::min(std::abs(std::log((c_scan / g_scan) / (c_target / g_target))), params.clamp);
+      if (g_target(j, l) > longest) continue;
+      // NaN (a zero chord or geodesic) fails the comparison and is skipped.
+      const double difference = std::abs(scan_ratios(i, k) - target_ratios(j, l));
+      if (!(difference >= 0)) continue;
+      sum += std::min(difference, params.clamp);
       ++count;
     }
   }
   if (count == 0) return std::nullopt;
   return sum / static_cast<double>(count);
+}
+
+std::optional<double> chord_imbalance(const ShapeDescriptor& scan, const ShapeDescriptor& target,
+                                      const std::vector<std::pair<int, int>>& pairs,
+                                      const ChordBalanceParams& params) {
+  return chord_imbalance(log_chord_ratios(scan), log_chord_ratios(target), target, pairs, params);
 }
 
 }  // namespace isopart

@@ -66,6 +66,7 @@ struct PairContext {
   const ShapeDescriptor& target;
   const MatchParams& params;
   double radius;  // the target's dense radius; kappa times it on the source
+  Eigen::MatrixXd source_chord_ratios, target_chord_ratios;  // log_chord_ratios
 };
 
 // The target's symmetric self-maps, found the first time they are needed.
@@ -98,7 +99,9 @@ void set_dense(MatchCandidate& c, const PairContext& pair, SampleCorrespondence 
   const SampleCorrespondence inliers = verified_pairs(pairs, c.verification);
   c.orientation =
       orientation_consistency(pair.source, pair.target, inliers.size() >= 3 ? inliers : pairs);
-  c.chord_imbalance = chord_imbalance(pair.source, pair.target, pairs).value_or(0);
+  c.chord_imbalance =
+      chord_imbalance(pair.source_chord_ratios, pair.target_chord_ratios, pair.target, pairs)
+          .value_or(0);
   c.dense.pairs = std::move(pairs);
 }
 
@@ -294,7 +297,12 @@ MatchResult match_shapes(const ShapeDescriptor& source, const ShapeDescriptor& t
   result.seconds_combinatorial = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
-  const PairContext pair{source, target, params, target.dense_radius()};
+  const PairContext pair{source,
+                         target,
+                         params,
+                         target.dense_radius(),
+                         log_chord_ratios(source),
+                         log_chord_ratios(target)};
   LazySymmetries symmetries(target);
   if (params.verify) {
     result.chosen = choose_by_verification(result.candidates, pair, symmetries);
