@@ -47,6 +47,15 @@ constexpr double area_imbalance_weight = 6;
 // lengths 6-9 r scored 266-270 of 450 against 251.
 constexpr double chord_imbalance_weight = 25;
 
+// The first hits by stage-2 score are re-ranked once isopart's matcher has refined their
+// maps: the score times exp(w x the refined map's chord imbalance), which sees the bending
+// of a map better than the paper's five-anchor map does. Chosen among the first 3, 5, 10,
+// 20 and w = 5, 10, 25 on real-like seeds 1-9 (verification_study --retrieval): P@1 269 ->
+// 276 of 450 at 3 and 10 (seeds 1-3 94 -> 94, 4-6 83 -> 87, 7-9 92 -> 95), and any of them
+// gave 275-277. Only the first 3, so that reporting fewer hits costs at most 3 matches.
+constexpr int verified_rerank = 3;
+constexpr double verified_chord_weight = 10;
+
 // The stage-2 score of a survivor under isopart's rule (QueryHit::stage2_score): eq. 7 of
 // the paper's dense map times exp(w_a * its local area imbalance + w_c * its chord
 // imbalance), which needs no refined map. The area term tells apart shapes whose limbs
@@ -168,9 +177,24 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
   std::stable_sort(hits.begin(), refined_end, [&](const QueryHit& a, const QueryHit& b) {
     return a.stage2_score < b.stage2_score;
   });
+  if (!score_first) {
+    if (static_cast<int>(hits.size()) > params.top) hits.resize(params.top);
+    return scored;
+  }
+  // The reported survivors (and at least the first verified_rerank) matched by isopart's
+  // matcher; the first verified_rerank re-ranked with their refined maps' chord imbalance.
+  const int matched = std::max(params.top, verified_rerank);
+  if (static_cast<int>(hits.size()) > matched) hits.resize(matched);
+  const auto matched_end =
+      for_each_refined([&](QueryHit& hit) { match_hit(hit, scan_shape, params.match); });
+  const auto rerank_end =
+      hits.begin() + std::min<std::ptrdiff_t>(verified_rerank, matched_end - hits.begin());
+  for (auto hit = hits.begin(); hit != rerank_end; ++hit)
+    hit->stage2_score *= std::exp(verified_chord_weight * hit->match.best().chord_imbalance);
+  std::stable_sort(hits.begin(), rerank_end, [&](const QueryHit& a, const QueryHit& b) {
+    return a.stage2_score < b.stage2_score;
+  });
   if (static_cast<int>(hits.size()) > params.top) hits.resize(params.top);
-  if (score_first)
-    for_each_refined([&](QueryHit& hit) { match_hit(hit, scan_shape, params.match); });
   return scored;
 }
 
