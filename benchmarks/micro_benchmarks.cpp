@@ -8,7 +8,9 @@
 //               the K best maps (distortions and target indices) are identical.
 //   assignment  min_cost_assignment (Hungarian) against every injective map at n = 6..8:
 //               same optimal cost and assignment; then time per solve at the dense-stage
-//               sizes 50x50 .. 400x400 (uniform random costs, fixed seed) against n^2 m.
+//               sizes 50x50 .. 400x400 (uniform random costs, fixed seed) against n^2 m;
+//               then against the Hungarian method it replaced (reference_hungarian) at
+//               40x40 .. 150x150, uniform and anchor-shaped (eq. 5-like) costs: speed-up.
 //   geodesics   GeodesicBackend::dijkstra and ::heat on unit icospheres (2.5K, 10K, 40K
 //               vertices): setup and per-source time, relative error against the
 //               great-circle distance (vertices farther than 0.1), heat/Dijkstra ratios.
@@ -385,6 +387,89 @@ BruteForceAssignment brute_force_assignment(const Eigen::MatrixXd& cost) {
   return best;
 }
 
+// The Hungarian method of isopart before the Jonker-Volgenant start (potentials, one
+// O(m) relaxation and one O(m) potential update per path step, rows <= columns after an
+// optional transpose): the reference the engine's min_cost_assignment is timed against.
+std::vector<int> reference_hungarian(const Eigen::MatrixXd& full_cost) {
+  const bool transposed = full_cost.rows() > full_cost.cols();
+  const Eigen::MatrixXd cost = transposed ? Eigen::MatrixXd(full_cost.transpose()) : full_cost;
+  const int n = static_cast<int>(cost.rows()), m = static_cast<int>(cost.cols());
+  constexpr double infinity = std::numeric_limits<double>::infinity();
+  std::vector<double> by_row(static_cast<std::size_t>(n) * (m + 1));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < m; ++j) by_row[static_cast<std::size_t>(i) * (m + 1) + j + 1] = cost(i, j);
+  std::vector<double> u(n + 1, 0), v(m + 1, 0), min_reduced(m + 1);
+  std::vector<int> row_of_column(m + 1, 0), way(m + 1, 0);
+  std::vector<char> visited(m + 1);
+  for (int i = 1; i <= n; ++i) {
+    row_of_column[0] = i;
+    int j0 = 0;
+    std::fill(min_reduced.begin(), min_reduced.end(), infinity);
+    std::fill(visited.begin(), visited.end(), 0);
+    do {
+      visited[j0] = 1;
+      const int i0 = row_of_column[j0];
+      const double* row = &by_row[static_cast<std::size_t>(i0 - 1) * (m + 1)];
+      const double u0 = u[i0];
+      double delta = infinity;
+      int j1 = 0;
+      for (int j = 1; j <= m; ++j) {
+        if (visited[j]) continue;
+        const double reduced = row[j] - u0 - v[j];
+        if (reduced < min_reduced[j]) min_reduced[j] = reduced, way[j] = j0;
+        if (min_reduced[j] < delta) delta = min_reduced[j], j1 = j;
+      }
+      for (int j = 0; j <= m; ++j) {
+        if (visited[j]) {
+          u[row_of_column[j]] += delta;
+          v[j] -= delta;
+        } else {
+          min_reduced[j] -= delta;
+        }
+      }
+      j0 = j1;
+    } while (row_of_column[j0] != 0);
+    do {
+      const int j1 = way[j0];
+      row_of_column[j0] = row_of_column[j1];
+      j0 = j1;
+    } while (j0 != 0);
+  }
+  std::vector<int> column_of_row(full_cost.rows(), -1);
+  for (int j = 1; j <= m; ++j) {
+    if (row_of_column[j] == 0) continue;
+    if (transposed)
+      column_of_row[j - 1] = row_of_column[j] - 1;
+    else
+      column_of_row[row_of_column[j] - 1] = j - 1;
+  }
+  return column_of_row;
+}
+
+// Costs shaped like the dense stage's (eq. 5): c_ij = mean over anchor pairs (a, b) of
+// |d(p_i, p_a) - d(q_j, q_b)|, p and q two independent samplings of one unit square, the
+// anchors `anchors` random pairs of nearby points (most query candidates are wrong maps).
+Eigen::MatrixXd anchor_costs(int rows, int columns, int anchors, std::mt19937_64& random) {
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  const auto points = [&](int count) {
+    Eigen::MatrixXd p(count, 2);
+    for (int i = 0; i < count; ++i) p(i, 0) = uniform(random), p(i, 1) = uniform(random);
+    return p;
+  };
+  const Eigen::MatrixXd p = points(rows), q = points(columns);
+  Eigen::MatrixXd cost = Eigen::MatrixXd::Zero(rows, columns);
+  std::uniform_int_distribution<int> source_anchor(0, rows - 1), target_anchor(0, columns - 1);
+  for (int k = 0; k < anchors; ++k) {
+    const int a = source_anchor(random), b = target_anchor(random);
+    for (int i = 0; i < rows; ++i) {
+      const double source_distance = (p.row(i) - p.row(a)).norm();
+      for (int j = 0; j < columns; ++j)
+        cost(i, j) += std::abs(source_distance - (q.row(j) - q.row(b)).norm()) / anchors;
+    }
+  }
+  return cost;
+}
+
 struct AssignmentCase {
   int rows, columns;
   bool integer_costs;
@@ -485,6 +570,54 @@ Json run_assignment_timings(const RunSettings& settings) {
   return rows;
 }
 
+// The engine's solver against reference_hungarian on the same matrices, interleaved: the
+// dense-stage sizes (a few tens to ~150 per side, both orientations), uniform and
+// anchor-shaped costs.
+Json run_assignment_against_reference(const RunSettings& settings) {
+  const std::vector<std::pair<int, int>> sizes = {{40, 40},   {80, 80},   {150, 150},
+                                                  {120, 150}, {150, 120}, {60, 150}};
+  const int instances = settings.quick ? 3 : 5;
+  fmt::print("{:<9} {:<9} {:>10} {:>10} {:>9} {:>10}\n", "size", "costs", "old us", "new us",
+             "speed-up", "same cost");
+  Json rows = Json::array();
+  for (const bool anchored : {false, true})
+    for (const auto& [rows_count, columns_count] : sizes) {
+      std::mt19937_64 random(assignment_seed + 7 * rows_count + columns_count + anchored);
+      std::vector<double> old_seconds, new_seconds;
+      int same_cost = 0;
+      for (int instance = 0; instance < instances; ++instance) {
+        const Eigen::MatrixXd cost = anchored
+                                         ? anchor_costs(rows_count, columns_count, 5, random)
+                                         : random_costs(rows_count, columns_count, random, false);
+        std::vector<int> old_sink, new_sink;
+        for (int round = 0; round < 2; ++round) {  // interleaved
+          old_seconds.push_back(
+              median_seconds(settings.repeats, [&] { old_sink = reference_hungarian(cost); }));
+          new_seconds.push_back(
+              median_seconds(settings.repeats, [&] { new_sink = min_cost_assignment(cost); }));
+        }
+        const double old_total = assignment_cost(cost, old_sink);
+        same_cost += is_valid_assignment(cost, new_sink) &&
+                     std::abs(assignment_cost(cost, new_sink) - old_total) <=
+                         1e-12 * std::max(1.0, std::abs(old_total));
+      }
+      const double old_us = 1e6 * mean(old_seconds), new_us = 1e6 * mean(new_seconds);
+      const std::string costs = anchored ? "anchors" : "uniform";
+      fmt::print("{:<9} {:<9} {:>10.1f} {:>10.1f} {:>8.2f}x {:>7}/{:<2}\n",
+                 fmt::format("{}x{}", rows_count, columns_count), costs, old_us, new_us,
+                 old_us / new_us, same_cost, instances);
+      rows.push_back({{"rows", rows_count},
+                      {"columns", columns_count},
+                      {"costs", costs},
+                      {"instances", instances},
+                      {"reference_us", old_us},
+                      {"engine_us", new_us},
+                      {"speed_up", old_us / new_us},
+                      {"same_optimal_cost", same_cost}});
+    }
+  return rows;
+}
+
 Json run_assignment_section(const RunSettings& settings) {
   print_section_header("assignment",
                        "min_cost_assignment (Hungarian) vs brute force over every injective "
@@ -497,8 +630,15 @@ Json run_assignment_section(const RunSettings& settings) {
       "them of the median of {} runs:\n",
       timing_instances, settings.repeats);
   Json timings = run_assignment_timings(settings);
+  fmt::print(
+      "against the Hungarian method before the Jonker-Volgenant start (mean over instances of "
+      "the median of {} runs, interleaved):\n",
+      settings.repeats);
+  Json against_reference = run_assignment_against_reference(settings);
   fmt::print("section time {:.1f} s\n", seconds_since(start));
-  return {{"against_brute_force", correctness}, {"timings", timings}};
+  return {{"against_brute_force", correctness},
+          {"timings", timings},
+          {"against_reference", against_reference}};
 }
 
 // ---------------------------------------------------------------------------------------

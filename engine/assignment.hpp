@@ -1,5 +1,6 @@
-// Exact minimum-cost rectangular assignment (Hungarian method with shortest augmenting
-// paths and potentials, O(n^2 m)): every row of the smaller side is matched.
+// Exact minimum-cost rectangular assignment (Jonker & Volgenant 1987: column reduction and
+// reduction transfer on square problems, augmenting row reduction, then shortest augmenting
+// paths with potentials, O(n^2 m)): every row of the smaller side is matched.
 #pragma once
 
 #include <Eigen/Core>
