@@ -10,7 +10,8 @@
 //               same optimal cost and assignment; then time per solve at the dense-stage
 //               sizes 50x50 .. 400x400 (uniform random costs, fixed seed) against n^2 m;
 //               then against the Hungarian method it replaced (reference_hungarian) at
-//               40x40 .. 150x150, uniform and anchor-shaped (eq. 5-like) costs: speed-up.
+//               40x40 .. 150x150 (75x60 typical), uniform and anchor-shaped (eq. 5-like) costs:
+//               speed-up.
 //   geodesics   GeodesicBackend::dijkstra and ::heat on unit icospheres (2.5K, 10K, 40K
 //               vertices): setup and per-source time, relative error against the
 //               great-circle distance (vertices farther than 0.1), heat/Dijkstra ratios.
@@ -574,8 +575,9 @@ Json run_assignment_timings(const RunSettings& settings) {
 // dense-stage sizes (a few tens to ~150 per side, both orientations), uniform and
 // anchor-shaped costs.
 Json run_assignment_against_reference(const RunSettings& settings) {
-  const std::vector<std::pair<int, int>> sizes = {{40, 40},   {80, 80},   {150, 150},
-                                                  {120, 150}, {150, 120}, {60, 150}};
+  // 75x60: a query's typical matrix (measured: 73 x 61 on average, at most 94 x 64).
+  const std::vector<std::pair<int, int>> sizes = {{40, 40},   {75, 60},   {60, 75},  {80, 80},
+                                                  {150, 150}, {120, 150}, {150, 120}};
   const int instances = settings.quick ? 3 : 5;
   fmt::print("{:<9} {:<9} {:>10} {:>10} {:>9} {:>10}\n", "size", "costs", "old us", "new us",
              "speed-up", "same cost");
