@@ -70,8 +70,8 @@ void reduce_columns(const RowMajorCosts& c, AssignmentState& state) {
 // A heuristic start for the exact phase below: one pass (Jonker & Volgenant run two), cut
 // off after as many steps as rows past its queue. On the dense stage's flat costs a
 // displaced row mostly displaces another, and longer passes cost more than the path search
-// they save (measured on a query's matrices: 26.9 us per solve for this, 28.8 with two
-// passes, 36 with none, 43 with two passes of five times the rows).
+// they save (measured on 400 matrices of one query, CPU time per solve: 27-28 us for this,
+// 29 us with two such passes, 37 us with two passes of four times the rows, 36 us without).
 void reduce_rows(const RowMajorCosts& c, AssignmentState& state) {
   const int m = c.columns;
   std::vector<double>& v = state.v;
