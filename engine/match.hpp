@@ -33,9 +33,12 @@ struct MatchParams {
   // K best sparse maps kept. The paper keeps 5; a right map is far more often among the
   // best hundred, and the verification finds it there. Measured on the real-like preset's
   // 50 partials (isopart bench): K = 40 had a right candidate for 42 and chose 27 right
-  // maps, K = 120 46 and 30 (verification_study: K = 80, 160, 200, 320 chose 27, 30, 29,
-  // 26); complete pairs 27 of 40 at both. Stage 2 costs about twice as much as at 40.
-  int candidates = 120;
+  // maps, K = 120 46 and 30. With the chord term in the merit, over seeds 1-9
+  // (verification_study, 450 partial pairs): K = 120, 160, 200, 300 chose 259, 263, 268,
+  // 267 right maps (200: 269 with lengths perturbed by 1e-7, against 261 at 120); complete
+  // pairs 270 and 269 of 360 at 120 and 200. Stage 2's matching costs about 1.3 times as
+  // much at 200 as at 120 (with the Jonker-Volgenant assignment).
+  int candidates = 200;
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
   // Choose among candidates by surface orientation first, and add the best candidate
   // composed with the target's mirror self-map when it is reversing.
