@@ -9,7 +9,6 @@
 #include <tbb/task_arena.h>
 
 #include "area_balance.hpp"
-#include "chord_balance.hpp"
 #include "stopwatch.hpp"
 
 namespace isopart {
@@ -71,10 +70,10 @@ void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   const MatchResult map = match_shapes(scan, hit.shape.descriptor, paper);
   const std::optional<double> imbalance =
       area_imbalance(scan, hit.shape.descriptor, map.dense().pairs, map.kappa());
-  const std::optional<double> bend = chord_imbalance(scan, hit.shape.descriptor, map.dense().pairs);
-  hit.stage2_score = map.dense().dhat_iso * std::exp(area_imbalance_weight * imbalance.value_or(0) +
-                                                     chord_imbalance_weight * bend.value_or(0));
-
+  // The matcher measured the chord imbalance of every dense map it made (0 when none).
+  hit.stage2_score =
+      map.dense().dhat_iso * std::exp(area_imbalance_weight * imbalance.value_or(0) +
+                                      chord_imbalance_weight * map.best().chord_imbalance);
   hit.refine_seconds += seconds_since(start);
 }
 
