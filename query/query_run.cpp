@@ -47,13 +47,17 @@ constexpr double area_imbalance_weight = 6;
 constexpr double chord_imbalance_weight = 25;
 
 // The first hits by stage-2 score are re-ranked once isopart's matcher has refined their
-// maps: the score times exp(w x the refined map's chord imbalance), which sees the bending
-// of a map better than the paper's five-anchor map does. Chosen among the first 3, 5, 10,
-// 20 and w = 5, 10, 25 on real-like seeds 1-9 (verification_study --retrieval): P@1 269 ->
-// 276 of 450 at 3 and 10 (seeds 1-3 94 -> 94, 4-6 83 -> 87, 7-9 92 -> 95), and any of them
-// gave 275-277. Only the first 3, so that reporting fewer hits costs at most 3 matches.
+// maps, which see the scan better than the paper's five-anchor map does: the score is
+// (stage-2 score)^(1 - a) (eq. 7 of the refined map)^a exp(w_c x its chord imbalance + w_a x
+// its area imbalance). Only the first 3, so that reporting fewer hits costs at most 3
+// matches. The chord term alone (a = 0, w_a = 0, w_c = 10, chosen among the first 3 to 20
+// and w_c = 5 to 25 on real-like seeds 1-9) gave P@1 269 -> 276 of 450. a and w_a were
+// chosen on seeds 1-9 (a 0-0.5, w_c 5-25, w_a 0-9: 278 -> 286 of 450) and held on six
+// seeds never used for choosing (10-15: 178 -> 192 of 300, one seed one lower).
 constexpr int verified_rerank = 3;
-constexpr double verified_chord_weight = 10;
+constexpr double verified_distortion_exponent = 0.3;  // a
+constexpr double verified_chord_weight = 10;          // w_c
+constexpr double verified_area_weight = 6;            // w_a
 
 // The stage-2 score of a survivor under isopart's rule (QueryHit::stage2_score): eq. 7 of
 // the paper's dense map times exp(w_a * its local area imbalance + w_c * its chord
@@ -181,15 +185,23 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
     return scored;
   }
   // The reported survivors (and at least the first verified_rerank) matched by isopart's
-  // matcher; the first verified_rerank re-ranked with their refined maps' chord imbalance.
+  // matcher; the first verified_rerank re-ranked with their refined maps' scores.
   const int matched = std::max(params.top, verified_rerank);
   if (static_cast<int>(hits.size()) > matched) hits.resize(matched);
   const auto matched_end =
       for_each_refined([&](QueryHit& hit) { match_hit(hit, scan_shape, params.match); });
   const auto rerank_end =
       hits.begin() + std::min<std::ptrdiff_t>(verified_rerank, matched_end - hits.begin());
-  for (auto hit = hits.begin(); hit != rerank_end; ++hit)
-    hit->stage2_score *= std::exp(verified_chord_weight * hit->match.best().chord_imbalance);
+  for (auto hit = hits.begin(); hit != rerank_end; ++hit) {
+    const MatchResult& map = hit->match;
+    const double area =
+        area_imbalance(scan_shape, hit->shape.descriptor, map.dense().pairs, map.kappa())
+            .value_or(0);
+    hit->stage2_score =
+        std::pow(hit->stage2_score, 1 - verified_distortion_exponent) *
+        std::pow(map.dense().dhat_iso, verified_distortion_exponent) *
+        std::exp(verified_chord_weight * map.best().chord_imbalance + verified_area_weight * area);
+  }
   std::stable_sort(hits.begin(), rerank_end, [&](const QueryHit& a, const QueryHit& b) {
     return a.stage2_score < b.stage2_score;
   });
