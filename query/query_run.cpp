@@ -49,14 +49,15 @@ constexpr double chord_imbalance_weight = 25;
 // The first hits by stage-2 score are re-ranked once isopart's matcher has refined their
 // maps, which see the scan better than the paper's five-anchor map does: the score is
 // (stage-2 score)^(1 - a) (eq. 7 of the refined map)^a exp(w_c x its chord imbalance + w_a x
-// its area imbalance). Only the first 3, so that reporting fewer hits costs at most 3
-// matches. The chord term alone (a = 0, w_a = 0, w_c = 10, chosen among the first 3 to 20
-// and w_c = 5 to 25 on real-like seeds 1-9) gave P@1 269 -> 276 of 450. a and w_a were
-// chosen on seeds 1-9 (a 0-0.5, w_c 5-25, w_a 0-9: 278 -> 286 of 450) and held on six
-// seeds never used for choosing (10-15: 178 -> 192 of 300, one seed one lower).
-constexpr int verified_rerank = 3;
-constexpr double verified_distortion_exponent = 0.3;  // a
-constexpr double verified_chord_weight = 10;          // w_c
+// its area imbalance). The default --top 10 matches them anyway; a shorter list still
+// matches the first 5, so that its hits are those of a longer one. The chord term alone
+// (the first 3, a = 0, w_a = 0, w_c = 10) gave P@1 269 -> 276 of 450 on real-like seeds 1-9
+// (verification_study --retrieval). The first 3, 5 or 10 and a 0.2-0.5, w_c 5-25, w_a 3-9
+// were chosen on seeds 1-9 (from 278 of 450: 286 at best for 3, 292 for 5, 294 for 10) and
+// checked on six seeds never used for choosing (10-15: 178 of 300 -> 192, 198, 198).
+constexpr int verified_rerank = 5;
+constexpr double verified_distortion_exponent = 0.5;  // a
+constexpr double verified_chord_weight = 15;          // w_c
 constexpr double verified_area_weight = 6;            // w_a
 
 // The stage-2 score of a survivor under isopart's rule (QueryHit::stage2_score): eq. 7 of

@@ -39,7 +39,7 @@ struct QueryHit {
   // exp(6 x its local area imbalance, area_balance.hpp). Eq. 7 alone separated shapes
   // better than any verification score measured (P@1 27/50 against 20-24/50 on the
   // real-like preset); the imbalance adds thickness relative to length, which eq. 7
-  // hardly sees. isopart ranks by it and reports `match`'s map (the first 3 re-scored with
+  // hardly sees. isopart ranks by it and reports `match`'s map (the first 5 re-scored with
   // `match`'s refined maps, query_run.cpp); under the paper's rule
   // (and --no-verify) it is eq. 7 of `match`'s map.
   double stage2_score = 0;
