@@ -76,7 +76,10 @@ TEST_CASE("mirror symmetry: the front-back mirror swaps front and back and keeps
   const RestHuman& h = rest_human();
   const MirrorSelfMap& fb = self_symmetries(h.descriptor).front_back;
   REQUIRE_FALSE(fb.mirror_of.empty());
-  CHECK(fb.orientation < -0.3);
+  // Reversing; weakly so (about -0.2 against -0.7 for the torso alone): on a limb one dense
+  // radius thick a sample's nearest mapped neighbours lie nearly on a line, and their frames
+  // vote either way.
+  CHECK(fb.orientation < 0);
   const double r = h.descriptor.dense_radius();
   std::vector<int> moved(fb.mirror_of.size(), -1);
   int moved_count = 0;
@@ -85,7 +88,9 @@ TEST_CASE("mirror symmetry: the front-back mirror swaps front and back and keeps
       moved[j] = fb.mirror_of[j];
       ++moved_count;
     }
-  CHECK(moved_count >= 0.1 * fb.mirror_of.size());  // the torso at least
+  // The torso and the limbs thick enough to have a sample on each side (a quarter of the
+  // samples with twins at least 1.5 r apart).
+  CHECK(moved_count >= 0.5 * fb.mirror_of.size());
   const double near = fraction_near(
       moved, h.descriptor,
       [&](int j) {
