@@ -158,7 +158,8 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
                 const QueryParams& params) {
   // Stage 2 on `threads` workers (each hit is independent): the survivors scored and
   // re-ranked by their stage-2 score (stable, so ties keep the ranking order), the list cut
-  // to --top, and the reported survivors matched. Under isopart's rule the score needs no
+  // to --top, and the reported survivors matched (at least verified_rerank, re-scored with
+  // their refined maps). Under isopart's rule the score needs no
   // refined map, so survivors cut from the list are never matched; under the paper's rule
   // (and --no-verify) the score is the match's own, so every survivor is matched first.
   tbb::task_arena workers(std::max(1, params.threads));
@@ -178,17 +179,20 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
       match_hit(hit, scan_shape, params.match);
   });
   const auto scored = static_cast<int>(refined_end - hits.begin());
-  std::stable_sort(hits.begin(), refined_end, [&](const QueryHit& a, const QueryHit& b) {
+  const auto by_stage2_score = [](const QueryHit& a, const QueryHit& b) {
     return a.stage2_score < b.stage2_score;
-  });
+  };
+  const auto keep_first = [&](int count) {
+    if (static_cast<int>(hits.size()) > count) hits.resize(count);
+  };
+  std::stable_sort(hits.begin(), refined_end, by_stage2_score);
   if (!score_first) {
-    if (static_cast<int>(hits.size()) > params.top) hits.resize(params.top);
+    keep_first(params.top);
     return scored;
   }
   // The reported survivors (and at least the first verified_rerank) matched by isopart's
   // matcher; the first verified_rerank re-ranked with their refined maps' scores.
-  const int matched = std::max(params.top, verified_rerank);
-  if (static_cast<int>(hits.size()) > matched) hits.resize(matched);
+  keep_first(std::max(params.top, verified_rerank));
   const auto matched_end =
       for_each_refined([&](QueryHit& hit) { match_hit(hit, scan_shape, params.match); });
   const auto rerank_end =
@@ -203,10 +207,8 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
         std::pow(map.dense().dhat_iso, verified_distortion_exponent) *
         std::exp(verified_chord_weight * map.best().chord_imbalance + verified_area_weight * area);
   }
-  std::stable_sort(hits.begin(), rerank_end, [&](const QueryHit& a, const QueryHit& b) {
-    return a.stage2_score < b.stage2_score;
-  });
-  if (static_cast<int>(hits.size()) > params.top) hits.resize(params.top);
+  std::stable_sort(hits.begin(), rerank_end, by_stage2_score);
+  keep_first(params.top);
   return scored;
 }
 

@@ -1,6 +1,6 @@
 // One query against a store: prepare the scan (load, samples), rank every stored shape
 // (ranking.hpp), refine the top R with dense matching from stored data only, and re-rank
-// those by D̂_iso and their local area balance (QueryHit::stage2_score).
+// those by D̂_iso and their local area and chord balance (QueryHit::stage2_score).
 #pragma once
 
 #include <optional>
@@ -36,9 +36,10 @@ struct QueryHit {
   bool refined = false;
   MatchResult match;
   // Stage-2 score, lower is better: eq. 7 of the paper's dense map (K = 5, N = 10) times
-  // exp(6 x its local area imbalance, area_balance.hpp). Eq. 7 alone separated shapes
+  // exp(6 x its local area imbalance + 25 x its chord imbalance; area_balance.hpp,
+  // chord_balance.hpp). Eq. 7 alone separated shapes
   // better than any verification score measured (P@1 27/50 against 20-24/50 on the
-  // real-like preset); the imbalance adds thickness relative to length, which eq. 7
+  // real-like preset); the imbalances add thickness relative to length, which eq. 7
   // hardly sees. isopart ranks by it and reports `match`'s map (the first 5 re-scored with
   // `match`'s refined maps, query_run.cpp); under the paper's rule
   // (and --no-verify) it is eq. 7 of `match`'s map.

@@ -88,8 +88,8 @@ TEST_CASE("mirror symmetry: the front-back mirror swaps front and back and keeps
       moved[j] = fb.mirror_of[j];
       ++moved_count;
     }
-  // The torso and the limbs thick enough to have a sample on each side (a quarter of the
-  // samples with twins at least 1.5 r apart).
+  // The torso and the limbs thick enough to have a sample on each side (22 % of the samples
+  // with twins at least 1.5 r apart).
   CHECK(moved_count >= 0.5 * fb.mirror_of.size());
   const double near = fraction_near(
       moved, h.descriptor,
