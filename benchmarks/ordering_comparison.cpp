@@ -1,8 +1,8 @@
 // The elimination orders of BisectedCholesky side by side: METIS's nested dissection
 // (bisection_order) against the geometric one it falls back on (geometric_bisection_order),
-// on the heat method's first operator M + t L_c (lumped mass, cotan Laplacian of the mesh
-// itself, t = mean edge length squared; the heat solver's own L_c is on the intrinsic
-// Delaunay triangulation, whose pattern differs by the flipped edges). Per mesh and order:
+// on the heat method's first operator M + t L_c, the heat solver's own (heat_method_operators:
+// lumped mass, cotan Laplacian on the intrinsic Delaunay triangulation, t = mean edge
+// length squared). Per mesh and order:
 // time to order, nonzeros of L, factorisation time, one back-substitution pass for 8
 // right-hand sides, and the largest difference between the two orders' solutions. Rounds
 // alternate the two orders; each figure is the median over the rounds.
@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bisected_cholesky.hpp"
+#include "heat_operators.hpp"
 #include "mesh_io.hpp"
 #include "stopwatch.hpp"
 #include "summary_statistics.hpp"
@@ -29,36 +30,6 @@ using namespace isopart;
 using bench::median_of;
 using SparseMatrix = Eigen::SparseMatrix<double>;
 using Clock = std::chrono::steady_clock;
-
-// M + t L_c on the mesh (eq. 1 of the heat method), with the 1e-8 I the heat solver adds
-// to L_c.
-SparseMatrix heat_operator(const Mesh& mesh) {
-  std::vector<Eigen::Triplet<double>> cotan, mass;
-  double edge_sum = 0;
-  for (const auto& t : mesh.triangles) {
-    const Eigen::Vector3d p[3] = {mesh.positions[t[0]], mesh.positions[t[1]], mesh.positions[t[2]]};
-    const double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
-    for (int c = 0; c < 3; ++c) {
-      // cot of the angle at corner c couples the two other corners (eq. 5).
-      const Eigen::Vector3d u = p[(c + 1) % 3] - p[c], v = p[(c + 2) % 3] - p[c];
-      const double half_cot = 0.5 * u.dot(v) / u.cross(v).norm();
-      const int a = t[(c + 1) % 3], b = t[(c + 2) % 3];
-      cotan.emplace_back(a, b, -half_cot);
-      cotan.emplace_back(b, a, -half_cot);
-      cotan.emplace_back(a, a, half_cot);
-      cotan.emplace_back(b, b, half_cot);
-      cotan.emplace_back(t[c], t[c], 1e-8);
-      mass.emplace_back(t[c], t[c], area / 3);
-      edge_sum += u.norm();
-    }
-  }
-  const int n = mesh.vertex_count();
-  SparseMatrix cotan_matrix(n, n), mass_matrix(n, n);
-  cotan_matrix.setFromTriplets(cotan.begin(), cotan.end());
-  mass_matrix.setFromTriplets(mass.begin(), mass.end());
-  const double mean_edge = edge_sum / (3.0 * static_cast<double>(mesh.triangles.size()));
-  return mass_matrix + mean_edge * mean_edge * cotan_matrix;
-}
 
 struct Figures {
   std::vector<double> order_ms, factor_ms, pass_ms;
@@ -106,7 +77,7 @@ int main(int argc, char** argv) {
              "nnz(L)", "sep", "order ms", "factor ms", "pass8 ms");
   for (const std::string& path : paths) try {
       const Mesh mesh = load_mesh(path).mesh;
-      const SparseMatrix matrix = heat_operator(mesh);
+      const SparseMatrix matrix = heat_method_operators(mesh).heat;
       Figures geometric, metis;
       for (int r = 0; r < rounds; ++r) {
         measure(matrix, mesh.positions, r % 2 != 0, r % 2 != 0 ? metis : geometric);

@@ -1,6 +1,7 @@
 #include "geodesics.hpp"
 
 #include "bisected_cholesky.hpp"
+#include "heat_operators.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -146,92 +147,196 @@ class DijkstraSolver final : public GeodesicSolver {
   std::vector<double> lengths_;  // per entry of graph_.neighbours
 };
 
-// The heat method (Crane, Weischedel & Wardetzky 2013) on the intrinsic Delaunay
-// triangulation built by CGAL's Heat_method_3, with the same operators CGAL uses
-// (lumped mass M, cotan Laplacian L_c + 1e-8 I, t = mean edge length squared), factorised
-// once (in an order whose back-substitutions run on two threads); each source then costs
-// two back-substitutions, a pass over the faces and one over the vertices. Every per-face
-// constant of the gradient and divergence is precomputed at build time.
-class HeatSolver final : public GeodesicSolver {
-  using Kernel = HeatKernel;
-  using SurfaceMesh = HeatSurfaceMesh;
-  using VertexIndex = SurfaceMesh::Vertex_index;
-  using Idt = CGAL::Heat_method_3::Intrinsic_Delaunay_triangulation_3<SurfaceMesh, Kernel>;
-  using SparseMatrix = Eigen::SparseMatrix<double>;
+using HeatVertex = HeatSurfaceMesh::Vertex_index;
+using HeatIdt =
+    CGAL::Heat_method_3::Intrinsic_Delaunay_triangulation_3<HeatSurfaceMesh, HeatKernel>;
 
-  // One intrinsic triangle (i, j, k) laid out in its own plane.
-  struct Face {
-    std::array<int, 3> vertex;  // input numbering, then elimination order once factorised
-    // Heat gradient (eq. 3): grad u = sum_c u_c (N x e_c) / 2A, e_c the edge opposite
-    // corner c; only its direction is used, so the 1 / 2A is dropped.
-    std::array<Eigen::Vector2d, 3> rotated_opposite_edge;
-  };
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+// cot of the angle at q in the triangle (p, q, r).
+double cotangent(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r) {
+  const Eigen::Vector2d a = r - q, b = p - q;
+  const double sine = std::abs(cross(a, b));
+  return sine != 0 ? a.dot(b) / sine : 0.0;
+}
+
+// The power of two nearest above the largest bounding-box side.
+double power_of_two_extent(const Mesh& mesh) {
+  const auto box = bounding_box(mesh);
+  const double extent = (box[1] - box[0]).maxCoeff();
+  if (!(extent > 0)) return 1.0;
+  return std::ldexp(1.0, std::ilogb(extent) + 1);
+}
+
+HeatSurfaceMesh to_surface_mesh(const Mesh& mesh, double scale) {
+  HeatSurfaceMesh surface;
+  surface.reserve(mesh.vertex_count(), 3 * mesh.face_count() / 2 + mesh.vertex_count(),
+                  mesh.face_count());
+  for (const auto& p : mesh.positions)
+    surface.add_vertex(HeatKernel::Point_3(p.x() * scale, p.y() * scale, p.z() * scale));
+  for (const auto& t : mesh.triangles)
+    if (surface.add_face(HeatVertex(t[0]), HeatVertex(t[1]), HeatVertex(t[2])) ==
+        HeatSurfaceMesh::null_face())
+      throw std::invalid_argument("heat method: mesh is not an oriented 2-manifold");
+  // A generous bound on the Delaunay flipping that the method's constructor runs next.
+  delaunay_checks_left = 64 * static_cast<long long>(surface.number_of_edges()) + 1'000'000;
+  return surface;
+}
+
+// One intrinsic triangle (i, j, k) laid out in its own plane.
+struct HeatFace {
+  std::array<int, 3> vertex;  // input numbering, then elimination order once factorised
+  // Heat gradient (eq. 3): grad u = sum_c u_c (N x e_c) / 2A, e_c the edge opposite
+  // corner c; only its direction is used, so the 1 / 2A is dropped.
+  std::array<Eigen::Vector2d, 3> rotated_opposite_edge;
+};
+
+// The intrinsic Delaunay triangulation face by face: vertices, planar layout, which edges
+// are on the border, and each corner's divergence weight.
+struct IntrinsicLayout {
+  std::vector<HeatFace> faces;
+  std::vector<std::array<Eigen::Vector2d, 3>> positions;
+  std::vector<std::array<bool, 3>> border;
+  std::vector<std::array<Eigen::Vector2d, 3>> divergence_weights;
+  int edge_count = 0;  // of the input mesh
+};
+
+// Reads every intrinsic triangle: its vertices (input numbering), its planar layout and
+// which of its edges are on the border; then the per-face constants.
+IntrinsicLayout intrinsic_layout(const HeatIdt& idt, const HeatSurfaceMesh& surface) {
+  const HeatSurfaceMesh& intrinsic = idt.triangle_mesh();
+  // The intrinsic mesh is a copy of the input: map its vertices back through CGAL's own
+  // correspondence (its distance map writes to the input vertex of an intrinsic one).
+  std::vector<int> input_of(intrinsic.number_of_vertices(), -1);
+  {
+    HeatSurfaceMesh probe = surface;
+    auto ids = probe.add_property_map<HeatVertex, double>("v:isopart_id", -1).first;
+    auto writer = idt.vertex_distance_map(ids);
+    for (auto v : vertices(idt)) put(writer, v, static_cast<double>(target(v.hd, intrinsic).idx()));
+    for (HeatVertex v : probe.vertices())
+      if (ids[v] >= 0) input_of[static_cast<std::size_t>(ids[v])] = static_cast<int>(v);
+  }
+  const auto& coordinates = idt.hcmap();
+  IntrinsicLayout layout;
+  layout.edge_count = static_cast<int>(surface.number_of_edges());
+  layout.faces.reserve(intrinsic.number_of_faces());
+  layout.positions.reserve(intrinsic.number_of_faces());
+  layout.border.reserve(intrinsic.number_of_faces());
+  for (auto f : intrinsic.faces()) {
+    HeatFace face;
+    std::array<Eigen::Vector2d, 3> p;
+    std::array<bool, 3> on_border{};
+    auto h = intrinsic.halfedge(f);
+    for (int c = 0; c < 3; ++c) {
+      const int intrinsic_vertex = static_cast<int>(intrinsic.target(h));
+      face.vertex[c] = input_of[intrinsic_vertex];
+      if (face.vertex[c] < 0) throw std::logic_error("heat method: unmapped intrinsic vertex");
+      const auto& xy = get(coordinates, h);
+      p[c] = Eigen::Vector2d(xy.first, xy.second);
+      h = intrinsic.next(h);
+      // Edge (c, c+1) is the halfedge after the one ending at c.
+      on_border[c] = intrinsic.is_border(intrinsic.opposite(h));
+    }
+    const double orientation = cross(p[1] - p[0], p[2] - p[0]) >= 0 ? 1.0 : -1.0;
+    const auto rotate = [&](const Eigen::Vector2d& e) {  // N x e, N the face normal
+      return Eigen::Vector2d(-orientation * e.y(), orientation * e.x());
+    };
+    std::array<Eigen::Vector2d, 3> weight;
+    for (int c = 0; c < 3; ++c) {
+      const int a = (c + 1) % 3, b = (c + 2) % 3;
+      face.rotated_opposite_edge[c] = rotate(p[b] - p[a]);
+      // Edges leaving c: towards a (opposite angle at b) and towards b (angle at a).
+      weight[c] = 0.5 * ((p[a] - p[c]) * cotangent(p[a], p[b], p[c]) +
+                         (p[b] - p[c]) * cotangent(p[c], p[a], p[b]));
+    }
+    layout.faces.push_back(face);
+    layout.divergence_weights.push_back(weight);
+    layout.positions.push_back(p);
+    layout.border.push_back(on_border);
+  }
+  return layout;
+}
+
+// The two operators of the heat method on the intrinsic layout (CGAL's choices): lumped
+// mass M, cotan Laplacian L_c + 1e-8 I, t = mean edge length squared.
+HeatOperators heat_operators(const IntrinsicLayout& layout, int vertex_count) {
+  using SparseMatrix = Eigen::SparseMatrix<double>;
+  std::vector<Eigen::Triplet<double>> cotan, mass;
+  cotan.reserve(12 * layout.faces.size());
+  mass.reserve(3 * layout.faces.size());
+  double edge_sum = 0;
+  for (std::size_t f = 0; f < layout.faces.size(); ++f) {
+    const auto& [i, j, k] = layout.faces[f].vertex;
+    const std::array<int, 3> corner{i, j, k};
+    const auto& p = layout.positions[f];
+    const double twice_area = std::abs(cross(p[1] - p[0], p[2] - p[0]));
+    for (int c = 0; c < 3; ++c) {
+      // cot of the angle at corner c couples the two other corners (eq. 5).
+      const int a = corner[(c + 1) % 3], b = corner[(c + 2) % 3];
+      const double half_cot = 0.5 * cotangent(p[(c + 2) % 3], p[c], p[(c + 1) % 3]);
+      cotan.emplace_back(a, b, -half_cot);
+      cotan.emplace_back(b, a, -half_cot);
+      cotan.emplace_back(a, a, half_cot);
+      cotan.emplace_back(b, b, half_cot);
+      cotan.emplace_back(corner[c], corner[c], 1e-8);
+      mass.emplace_back(corner[c], corner[c], twice_area / 6);
+      const double length = (p[(c + 1) % 3] - p[c]).norm();
+      edge_sum += layout.border[f][c] ? length : 0.5 * length;
+    }
+  }
+  const int n = vertex_count;
+  SparseMatrix cotan_matrix(n, n), mass_matrix(n, n);
+  cotan_matrix.setFromTriplets(cotan.begin(), cotan.end());
+  mass_matrix.setFromTriplets(mass.begin(), mass.end());
+  const double mean_edge = edge_sum / static_cast<double>(layout.edge_count);
+  const double time_step = mean_edge * mean_edge;
+  return {SparseMatrix(mass_matrix + time_step * cotan_matrix), std::move(cotan_matrix)};
+}
+
+// The intrinsic layout of `mesh` divided by `unit`. CGAL reports a failed construction (a
+// badly conditioned mesh) with its own assertion exception; it becomes the
+// std::invalid_argument the interface promises.
+IntrinsicLayout intrinsic_layout(const Mesh& mesh, double unit) {
+  const HeatSurfaceMesh surface = to_surface_mesh(mesh, 1.0 / unit);
+  try {
+    const HeatIdt idt(surface);
+    return intrinsic_layout(idt, surface);
+  } catch (const CGAL::Failure_exception& e) {
+    throw std::invalid_argument(std::string("heat method: ") + e.message() +
+                                " (badly conditioned mesh)");
+  }
+}
+
+// The heat method (Crane, Weischedel & Wardetzky 2013) on the intrinsic Delaunay
+// triangulation built by CGAL's Heat_method_3, with the operators of heat_operators,
+// factorised once (in an order whose back-substitutions run on two threads); each source
+// then costs two back-substitutions, a pass over the faces and one over the vertices.
+// Every per-face constant of the gradient and divergence is precomputed at build time.
+class HeatSolver final : public GeodesicSolver {
+  using Face = HeatFace;
 
  public:
   // The mesh is brought to unit size by a power of two (exact: distances scale back
-  // exactly). CGAL reports a failed construction (a badly conditioned mesh) with its own
-  // assertion exception; it becomes the std::invalid_argument the interface promises.
+  // exactly).
   explicit HeatSolver(const Mesh& mesh)
       : vertex_count_(mesh.vertex_count()), unit_(power_of_two_extent(mesh)) {
-    const SurfaceMesh surface = to_surface_mesh(mesh, 1.0 / unit_);
+    IntrinsicLayout layout = intrinsic_layout(mesh, unit_);
+    const HeatOperators operators = heat_operators(layout, vertex_count_);
+    const BisectionOrder order = bisection_order(operators.laplacian, mesh.positions);
     try {
-      const Idt idt(surface);
-      build_faces(idt, surface);
-    } catch (const CGAL::Failure_exception& e) {
-      throw std::invalid_argument(std::string("heat method: ") + e.message() +
-                                  " (badly conditioned mesh)");
-    }
-    const int n = vertex_count_;
-
-    std::vector<Eigen::Triplet<double>> cotan, mass;
-    cotan.reserve(12 * faces_.size());
-    mass.reserve(3 * faces_.size());
-    double edge_sum = 0;
-    for (std::size_t f = 0; f < faces_.size(); ++f) {
-      const auto& [i, j, k] = faces_[f].vertex;
-      const std::array<int, 3> corner{i, j, k};
-      const auto& p = positions_[f];
-      const double twice_area = std::abs(cross(p[1] - p[0], p[2] - p[0]));
-      for (int c = 0; c < 3; ++c) {
-        // cot of the angle at corner c couples the two other corners (eq. 5).
-        const int a = corner[(c + 1) % 3], b = corner[(c + 2) % 3];
-        const double half_cot = 0.5 * cotangent(p[(c + 2) % 3], p[c], p[(c + 1) % 3]);
-        cotan.emplace_back(a, b, -half_cot);
-        cotan.emplace_back(b, a, -half_cot);
-        cotan.emplace_back(a, a, half_cot);
-        cotan.emplace_back(b, b, half_cot);
-        cotan.emplace_back(corner[c], corner[c], 1e-8);
-        mass.emplace_back(corner[c], corner[c], twice_area / 6);
-        const double length = (p[(c + 1) % 3] - p[c]).norm();
-        edge_sum += border_[f][c] ? length : 0.5 * length;
-      }
-    }
-    SparseMatrix cotan_matrix(n, n), mass_matrix(n, n);
-    cotan_matrix.setFromTriplets(cotan.begin(), cotan.end());
-    mass_matrix.setFromTriplets(mass.begin(), mass.end());
-    const double mean_edge = edge_sum / static_cast<double>(surface.number_of_edges());
-    const double time_step = mean_edge * mean_edge;
-
-    const BisectionOrder order = bisection_order(cotan_matrix, mesh.positions);
-    try {
-      tbb::parallel_invoke(
-          [&] { heat_.emplace(SparseMatrix(mass_matrix + time_step * cotan_matrix), order); },
-          [&] { poisson_.emplace(cotan_matrix, order); });
+      tbb::parallel_invoke([&] { heat_.emplace(operators.heat, order); },
+                           [&] { poisson_.emplace(operators.laplacian, order); });
     } catch (const std::invalid_argument&) {
       throw std::invalid_argument("heat method: the Laplacian could not be factorised");
     }
     // From here on every vertex is numbered by its place in the factors' elimination order,
     // the layout their solves read and write.
+    faces_ = std::move(layout.faces);
     for (Face& face : faces_)
       for (int& v : face.vertex) v = order.new_index[v];
-    build_corners(divergence_weights_);
+    build_corners(layout.divergence_weights);
     store_faces_in_elimination_order();
-    divergence_weights_.clear();
-    divergence_weights_.shrink_to_fit();
-    positions_.clear();
-    positions_.shrink_to_fit();
-    border_.clear();
-    border_.shrink_to_fit();
   }
 
   std::vector<double> distances_from(int source) const override {
@@ -335,94 +440,6 @@ class HeatSolver final : public GeodesicSolver {
     f(std::integral_constant<int, K>{});
   }
 
-  static double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() * b.y() - a.y() * b.x();
-  }
-  // cot of the angle at q in the triangle (p, q, r).
-  static double cotangent(const Eigen::Vector2d& p, const Eigen::Vector2d& q,
-                          const Eigen::Vector2d& r) {
-    const Eigen::Vector2d a = r - q, b = p - q;
-    const double sine = std::abs(cross(a, b));
-    return sine != 0 ? a.dot(b) / sine : 0.0;
-  }
-
-  // The power of two nearest above the largest bounding-box side.
-  static double power_of_two_extent(const Mesh& mesh) {
-    const auto box = bounding_box(mesh);
-    const double extent = (box[1] - box[0]).maxCoeff();
-    if (!(extent > 0)) return 1.0;
-    return std::ldexp(1.0, std::ilogb(extent) + 1);
-  }
-
-  static SurfaceMesh to_surface_mesh(const Mesh& mesh, double scale) {
-    SurfaceMesh surface;
-    surface.reserve(mesh.vertex_count(), 3 * mesh.face_count() / 2 + mesh.vertex_count(),
-                    mesh.face_count());
-    for (const auto& p : mesh.positions)
-      surface.add_vertex(Kernel::Point_3(p.x() * scale, p.y() * scale, p.z() * scale));
-    for (const auto& t : mesh.triangles)
-      if (surface.add_face(VertexIndex(t[0]), VertexIndex(t[1]), VertexIndex(t[2])) ==
-          SurfaceMesh::null_face())
-        throw std::invalid_argument("heat method: mesh is not an oriented 2-manifold");
-    // A generous bound on the Delaunay flipping that the method's constructor runs next.
-    delaunay_checks_left = 64 * static_cast<long long>(surface.number_of_edges()) + 1'000'000;
-    return surface;
-  }
-
-  // Reads every intrinsic triangle: its vertices (input numbering), its planar layout and
-  // which of its edges are on the border; then the per-face constants.
-  void build_faces(const Idt& idt, const SurfaceMesh& surface) {
-    const SurfaceMesh& intrinsic = idt.triangle_mesh();
-    // The intrinsic mesh is a copy of the input: map its vertices back through CGAL's own
-    // correspondence (its distance map writes to the input vertex of an intrinsic one).
-    std::vector<int> input_of(intrinsic.number_of_vertices(), -1);
-    {
-      SurfaceMesh probe = surface;
-      auto ids = probe.add_property_map<VertexIndex, double>("v:isopart_id", -1).first;
-      auto writer = idt.vertex_distance_map(ids);
-      for (auto v : vertices(idt))
-        put(writer, v, static_cast<double>(target(v.hd, intrinsic).idx()));
-      for (VertexIndex v : probe.vertices())
-        if (ids[v] >= 0) input_of[static_cast<std::size_t>(ids[v])] = static_cast<int>(v);
-    }
-    const auto& coordinates = idt.hcmap();
-    faces_.reserve(intrinsic.number_of_faces());
-    positions_.reserve(intrinsic.number_of_faces());
-    border_.reserve(intrinsic.number_of_faces());
-    for (auto f : intrinsic.faces()) {
-      Face face;
-      std::array<Eigen::Vector2d, 3> p;
-      std::array<bool, 3> on_border{};
-      auto h = intrinsic.halfedge(f);
-      for (int c = 0; c < 3; ++c) {
-        const int intrinsic_vertex = static_cast<int>(intrinsic.target(h));
-        face.vertex[c] = input_of[intrinsic_vertex];
-        if (face.vertex[c] < 0) throw std::logic_error("heat method: unmapped intrinsic vertex");
-        const auto& xy = get(coordinates, h);
-        p[c] = Eigen::Vector2d(xy.first, xy.second);
-        h = intrinsic.next(h);
-        // Edge (c, c+1) is the halfedge after the one ending at c.
-        on_border[c] = intrinsic.is_border(intrinsic.opposite(h));
-      }
-      const double orientation = cross(p[1] - p[0], p[2] - p[0]) >= 0 ? 1.0 : -1.0;
-      const auto rotate = [&](const Eigen::Vector2d& e) {  // N x e, N the face normal
-        return Eigen::Vector2d(-orientation * e.y(), orientation * e.x());
-      };
-      std::array<Eigen::Vector2d, 3> weight;
-      for (int c = 0; c < 3; ++c) {
-        const int a = (c + 1) % 3, b = (c + 2) % 3;
-        face.rotated_opposite_edge[c] = rotate(p[b] - p[a]);
-        // Edges leaving c: towards a (opposite angle at b) and towards b (angle at a).
-        weight[c] = 0.5 * ((p[a] - p[c]) * cotangent(p[a], p[b], p[c]) +
-                           (p[b] - p[c]) * cotangent(p[c], p[a], p[b]));
-      }
-      faces_.push_back(face);
-      divergence_weights_.push_back(weight);
-      positions_.push_back(p);
-      border_.push_back(on_border);
-    }
-  }
-
   // The corners at vertex v are [corner_start_[v], corner_start_[v + 1]), in face order:
   // the face of each and its divergence weight (eq. 4): div X at corner c = 1/2 sum of
   // cot(opposite angle) (e . X) over the two edges e leaving c, as one vector w with
@@ -469,13 +486,16 @@ class HeatSolver final : public GeodesicSolver {
   std::vector<Face> faces_;
   std::vector<int> corner_start_, corner_face_;
   std::vector<Eigen::Vector2d> corner_weight_;
-  std::vector<std::array<Eigen::Vector2d, 3>> positions_;           // build time only
-  std::vector<std::array<bool, 3>> border_;                         // build time only
-  std::vector<std::array<Eigen::Vector2d, 3>> divergence_weights_;  // build time only
   std::optional<BisectedCholesky> heat_, poisson_;
 };
 
 }  // namespace
+
+HeatOperators heat_method_operators(const Mesh& mesh) {
+  if (mesh.vertex_count() == 0 || mesh.face_count() == 0)
+    throw std::invalid_argument("geodesics: empty mesh");
+  return heat_operators(intrinsic_layout(mesh, power_of_two_extent(mesh)), mesh.vertex_count());
+}
 
 std::unique_ptr<GeodesicSolver> make_geodesic_solver(const Mesh& mesh, GeodesicBackend backend) {
   if (mesh.vertex_count() == 0 || mesh.face_count() == 0)

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "geodesics.hpp"
+#include "heat_operators.hpp"
 #include "primitive_meshes.hpp"
 
 using namespace isopart;
@@ -184,4 +185,28 @@ TEST_CASE("distances from many sources at once equal one source at a time", "[ge
     for (std::size_t s = 0; s < sources.size(); ++s)
       CHECK(fields[s] == solver->distances_from(sources[s]));
   }
+}
+
+TEST_CASE(
+    "heat operators: a symmetric Laplacian that annihilates constants, lumped mass "
+    "summing to the area",
+    "[geodesics]") {
+  // The unit sphere, brought to unit size by a power of two: radius 1/4.
+  const Mesh sphere = icosphere(4);
+  const HeatOperators operators = heat_method_operators(sphere);
+  const Eigen::SparseMatrix<double>& laplacian = operators.laplacian;
+  REQUIRE(laplacian.rows() == sphere.vertex_count());
+  const Eigen::SparseMatrix<double> transposed = laplacian.transpose();
+  CHECK((laplacian - transposed).norm() <= 1e-12 * laplacian.norm());
+  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(sphere.vertex_count());
+  // L_c 1 = 0 up to the 1e-8 the solver adds at every corner: 3 F of them in all (the
+  // intrinsic flips change which vertex gets how many, not the face count).
+  const Eigen::VectorXd row_sums = laplacian * ones;
+  CHECK(row_sums.minCoeff() > 0);
+  CHECK(std::abs(row_sums.sum() - 3e-8 * sphere.face_count()) <= 1e-12);
+  // (M + t L_c) 1 = M 1 up to t times those: the lumped masses, which sum to the area.
+  const double area = (operators.heat * ones).sum();
+  const double sphere_area = 4 * std::numbers::pi / 16;
+  CHECK(std::abs(area - sphere_area) <= 0.01 * sphere_area);
+  CHECK(area < sphere_area);  // inscribed triangles
 }
