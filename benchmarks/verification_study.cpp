@@ -131,6 +131,9 @@ int main(int argc, char** argv) {
       QueryParams params;
       params.refine = refine;
       params.top = refine;
+      params.match.shortlist = shortlist;
+      params.match.screening_rounds = screening;
+      params.match.refinement.rounds = rounds;
       params.threads = threads;
       const QueryResult r = run_query(store, collection.path_of(e.file).string(), params);
       QueryParams paper;
