@@ -201,18 +201,26 @@ isopart::IndexOptions index_options_of(const IndexCommandOptions& options) {
   return index_options;
 }
 
+// Notes and failures go to stderr unless --json or --quiet; the progress line too when
+// stderr is a terminal and this process may draw it (`may_draw`: not one rank of many).
+Reporter reporter_of(const IndexCommandOptions& options, bool may_draw) {
+  const bool talk = !options.json && !options.quiet;
+  return Reporter(talk && may_draw && isatty(STDERR_FILENO) == 1, talk);
+}
+
+std::optional<std::string> label_of(const IndexCommandOptions& options) {
+  return options.has_label ? std::optional<std::string>(options.label) : std::nullopt;
+}
+
 void run_index(IndexCommandOptions& options) {
   options.params.backend = isopart::parse_geodesic_backend(options.backend);
   std::optional<isopart::Store> open_store = isopart::Store::open(options.database);
   isopart::Store& store = *open_store;
 
-  const bool terminal = isatty(STDERR_FILENO) == 1;
-  Reporter reporter(terminal && !options.json && !options.quiet, !options.json && !options.quiet);
+  Reporter reporter = reporter_of(options, true);
   const isopart::IndexCallbacks callbacks = reporter_callbacks(reporter);
-
   const isopart::IndexOptions index_options = index_options_of(options);
-  const std::optional<std::string> label =
-      options.has_label ? std::optional<std::string>(options.label) : std::nullopt;
+  const std::optional<std::string> label = label_of(options);
 
   IndexSummary summary;
   {
@@ -325,14 +333,11 @@ void sharded_index_on_rank(IndexCommandOptions& options, isopart::RankGroup& gro
   }
   isopart::agree(group, failure);
 
-  const bool terminal = isatty(STDERR_FILENO) == 1;
   const bool alone = group.size() == 1;
-  Reporter reporter(terminal && alone && !options.json && !options.quiet,
-                    !options.json && !options.quiet);
+  Reporter reporter = reporter_of(options, alone);
   const isopart::IndexCallbacks callbacks = reporter_callbacks(reporter);
   const isopart::IndexOptions index_options = index_options_of(options);
-  const std::optional<std::string> label =
-      options.has_label ? std::optional<std::string>(options.label) : std::nullopt;
+  const std::optional<std::string> label = label_of(options);
 
   IndexSummary mine;
   {
