@@ -89,6 +89,8 @@ int main(int argc, char** argv) {
   app.add_option("COLLECTION", collection_path)->required();
   app.add_option("DB", database, "index of the collection's complete shapes")->required();
   app.add_option("-K", k);
+  int source_samples = MatchParams{}.source_samples;
+  app.add_option("-M", source_samples, "query samples matched (M)");
   int shortlist = MatchParams{}.shortlist, screening = MatchParams{}.screening_rounds;
   app.add_option("--shortlist", shortlist, "candidates refined fully");
   app.add_option("--screening-rounds", screening, "refinement rounds of every candidate");
@@ -131,6 +133,8 @@ int main(int argc, char** argv) {
       QueryParams params;
       params.refine = refine;
       params.top = refine;
+      params.match.source_samples = source_samples;
+      params.match.candidates = k;
       params.match.shortlist = shortlist;
       params.match.screening_rounds = screening;
       params.match.refinement.rounds = rounds;
@@ -234,6 +238,7 @@ int main(int argc, char** argv) {
 
       MatchParams params;
       params.candidates = k;
+      params.source_samples = source_samples;
       params.shortlist = shortlist;
       params.screening_rounds = screening;
       params.refinement.rounds = rounds;
