@@ -39,6 +39,10 @@ add_executable(verification_study verification_study.cpp)
 target_link_libraries(verification_study PRIVATE isopart_bench_measures isopart_query
   isopart_warnings fmt::fmt CLI11::CLI11 TBB::tbb)
 
+add_executable(stage1_study stage1_study.cpp)
+target_link_libraries(stage1_study PRIVATE isopart_bench_measures isopart_query isopart_warnings
+  fmt::fmt CLI11::CLI11 TBB::tbb)
+
 # A large collection fast to index, for the sharded scaling runs (scripts/shard-scaling).
 add_executable(shard_collection shard_collection.cpp)
 target_link_libraries(shard_collection PRIVATE isopart_engine isopart_warnings fmt::fmt CLI11::CLI11)
