@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -94,12 +95,10 @@ int main(int argc, char** argv) {
   const synth::Collection collection = synth::read_collection(collection_path);
   Store store = Store::open(database, {.create_if_missing = false});
   const DescriptorParams indexing = indexing_params(store);
+  std::vector<std::string> databases{database};
+  databases.insert(databases.end(), extra.begin(), extra.end());
   std::vector<Stored> stored;
-  for (const std::string& path : [&] {
-         std::vector<std::string> all{database};
-         all.insert(all.end(), extra.begin(), extra.end());
-         return all;
-       }())
+  for (const std::string& path : databases)
     Store::open(path, {.create_if_missing = false}).for_each_shape([&](const StoredShape& s) {
       const Eigen::MatrixXd& g = s.descriptor.samples.geodesics;
       if (g.rows() < n) return;
@@ -125,7 +124,7 @@ int main(int argc, char** argv) {
       for (int which = 0; which < 2; ++which) {
         const std::vector<double>& score = which == 0 ? plain : relative;
         const auto right = [&](std::size_t s) { return stored[s].label == partials[i]->label; };
-        double best_right = INFINITY;
+        double best_right = std::numeric_limits<double>::infinity();
         for (std::size_t s = 0; s < stored.size(); ++s)
           if (right(s)) best_right = std::min(best_right, score[s]);
         int rank = 0;
