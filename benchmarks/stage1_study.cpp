@@ -29,6 +29,7 @@
 #include "mesh_io.hpp"
 #include "query_run.hpp"
 #include "store.hpp"
+#include "summary_statistics.hpp"
 
 namespace {
 
@@ -45,21 +46,18 @@ double least_distortion(const Eigen::MatrixXd& source, const Eigen::MatrixXd& ta
 }
 
 // The median least distortion of the shape's generic M-sample sets into its N
-// extremities; 0 when the sequence is too short for one set.
+// extremities; NaN when the sequence is too short for one set.
 double baseline(const Eigen::MatrixXd& g, int n, int m) {
   std::vector<double> values;
   for (int first = n; first + m <= std::min<int>(g.rows(), n + generic_sets * m); first += m)
     values.push_back(least_distortion(g.block(first, first, m, m), g.topLeftCorner(n, n)));
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  const std::size_t h = values.size() / 2;
-  return values.size() % 2 ? values[h] : 0.5 * (values[h - 1] + values[h]);
+  return bench::median_of(values);
 }
 
 struct Stored {
   std::string label;
   Eigen::MatrixXd extremities;  // N x N
-  double baseline = 0;
+  double baseline = 0;          // NaN: too few samples, ranked by D_iso^(1) alone
 };
 
 struct Tally {

@@ -113,6 +113,13 @@ int main(int argc, char** argv) {
                  "scale each scan's intrinsic lengths by 1 + this (1e-7: what near ties alone "
                  "change)");
   CLI11_PARSE(app, argc, argv);
+  // The matcher both modes run, with the options given.
+  MatchParams matcher;
+  matcher.candidates = k;
+  matcher.source_samples = source_samples;
+  matcher.shortlist = shortlist;
+  matcher.screening_rounds = screening;
+  matcher.refinement.rounds = rounds;
 
   const synth::Collection collection = synth::read_collection(collection_path);
   Store store = Store::open(database, {.create_if_missing = false});
@@ -133,11 +140,7 @@ int main(int argc, char** argv) {
       QueryParams params;
       params.refine = refine;
       params.top = refine;
-      params.match.source_samples = source_samples;
-      params.match.candidates = k;
-      params.match.shortlist = shortlist;
-      params.match.screening_rounds = screening;
-      params.match.refinement.rounds = rounds;
+      params.match = matcher;
       params.threads = threads;
       const QueryResult r = run_query(store, collection.path_of(e.file).string(), params);
       QueryParams paper;
@@ -236,12 +239,7 @@ int main(int argc, char** argv) {
                (truth.mirrored.empty() || e <= d_grd(c, truth.mirrored));
       };
 
-      MatchParams params;
-      params.candidates = k;
-      params.source_samples = source_samples;
-      params.shortlist = shortlist;
-      params.screening_rounds = screening;
-      params.refinement.rounds = rounds;
+      MatchParams params = matcher;
       params.target_extremities = std::min(params.target_extremities, target.samples.size());
       const MatchResult result = match_shapes(source, target, params);
       MatchParams paper = paper_match_params();

@@ -489,19 +489,23 @@ class HeatSolver final : public GeodesicSolver {
   std::optional<BisectedCholesky> heat_, poisson_;
 };
 
-}  // namespace
-
-HeatOperators heat_method_operators(const Mesh& mesh) {
-  if (mesh.vertex_count() == 0 || mesh.face_count() == 0)
-    throw std::invalid_argument("geodesics: empty mesh");
-  return heat_operators(intrinsic_layout(mesh, power_of_two_extent(mesh)), mesh.vertex_count());
-}
-
-std::unique_ptr<GeodesicSolver> make_geodesic_solver(const Mesh& mesh, GeodesicBackend backend) {
+// What every geodesic computation refuses: an empty mesh, a non-finite position.
+void check_geodesic_input(const Mesh& mesh) {
   if (mesh.vertex_count() == 0 || mesh.face_count() == 0)
     throw std::invalid_argument("geodesics: empty mesh");
   for (const auto& p : mesh.positions)
     if (!p.allFinite()) throw std::invalid_argument("geodesics: non-finite vertex position");
+}
+
+}  // namespace
+
+HeatOperators heat_method_operators(const Mesh& mesh) {
+  check_geodesic_input(mesh);
+  return heat_operators(intrinsic_layout(mesh, power_of_two_extent(mesh)), mesh.vertex_count());
+}
+
+std::unique_ptr<GeodesicSolver> make_geodesic_solver(const Mesh& mesh, GeodesicBackend backend) {
+  check_geodesic_input(mesh);
   if (backend == GeodesicBackend::dijkstra) return std::make_unique<DijkstraSolver>(mesh);
   return std::make_unique<HeatSolver>(mesh);
 }

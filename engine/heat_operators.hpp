@@ -16,6 +16,7 @@ struct HeatOperators {
   Eigen::SparseMatrix<double> heat;       // M + t L_c
   Eigen::SparseMatrix<double> laplacian;  // L_c
 };
+// Throws std::invalid_argument for an empty mesh or a non-finite position.
 HeatOperators heat_method_operators(const Mesh& mesh);
 
 }  // namespace isopart
