@@ -17,6 +17,9 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(TBB REQUIRED)
 find_package(Threads REQUIRED)
+# meshoptimizer (Debian's libmeshoptimizer-dev): decimating meshes finer than the
+# descriptor needs (engine/decimation.cpp).
+find_package(meshoptimizer REQUIRED)
 # METIS 5 (Debian's libmetis-dev ships no CMake package): the nested dissection ordering of
 # the heat method's sparse factorisations (engine/bisected_cholesky.cpp).
 find_path(METIS_INCLUDE_DIR metis.h REQUIRED)

@@ -7,6 +7,7 @@ add_library(isopart_engine STATIC
   geodesics.cpp
   farthest_point_sampling.cpp
   shape_descriptor.cpp
+  decimation.cpp
   distortion.cpp
   combinatorial_search.cpp
   assignment.cpp
@@ -26,5 +27,5 @@ add_library(isopart_engine STATIC
 target_include_directories(isopart_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_engine
   PUBLIC Eigen3::Eigen
-  PRIVATE CGAL::CGAL TBB::tbb METIS::metis isopart_warnings)
+  PRIVATE CGAL::CGAL TBB::tbb METIS::metis meshoptimizer::meshoptimizer isopart_warnings)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_engine)

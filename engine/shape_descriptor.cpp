@@ -3,7 +3,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
+#include "decimation.hpp"
 #include "noise_lengthening.hpp"
 #include "scan_boundary.hpp"
 
@@ -27,33 +29,43 @@ void rescale_intrinsic(ShapeDescriptor& shape, double factor) {
   for (double& d : shape.sample_boundary_distances) d *= factor;
 }
 
-ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params) {
+ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params,
+                               int vertex_budget) {
   ShapeDescriptor shape;
   shape.params = params;
   shape.vertex_count = mesh.vertex_count();
   shape.face_count = mesh.face_count();
-  shape.area = surface_area(mesh);
   const auto box = bounding_box(mesh);
   shape.bounding_box = {box[0].x(), box[0].y(), box[0].z(), box[1].x(), box[1].y(), box[1].z()};
 
-  const auto solver = make_geodesic_solver(mesh, params.backend);
+  // The intrinsic quantities (area, geodesics, boundary distances, noise) of a mesh above
+  // the budget come from a decimated copy; the samples are then vertices of both.
+  const std::optional<DecimatedMesh> coarse =
+      mesh.vertex_count() > vertex_budget ? decimated(mesh, vertex_budget) : std::nullopt;
+  const Mesh& surface = coarse ? coarse->mesh : mesh;
+  shape.area = surface_area(surface);
+
+  const auto solver = make_geodesic_solver(surface, params.backend);
   SamplingParams sampling;
   sampling.base_vertices = params.base_vertices;
   sampling.max_samples = params.max_samples;
   sampling.stop_radius = params.sampling_margin * shape.dense_radius();
-  shape.samples = farthest_point_sequence(mesh, *solver, sampling);
+  shape.samples = farthest_point_sequence(surface, *solver, sampling);
 
+  const std::vector<int> boundary = boundary_vertices(surface);
+  shape.sample_boundary_distances = boundary_distances(surface, boundary, shape.samples.vertices);
+  if (!boundary.empty()) {
+    shape.noise_lengthening = noise_lengthening(surface, boundary);
+    rescale_intrinsic(shape, 1 / shape.noise_lengthening);
+  }
+
+  if (coarse)
+    for (int& v : shape.samples.vertices) v = coarse->fine_vertex[v];
   const std::vector<Eigen::Vector3d> normals = vertex_normals(mesh);
   for (int v : shape.samples.vertices) {
     shape.sample_file_vertex_ids.push_back(mesh.file_vertex_id(v));
     shape.sample_positions.push_back(mesh.positions[v]);
     shape.sample_normals.push_back(normals[v]);
-  }
-  const std::vector<int> boundary = boundary_vertices(mesh);
-  shape.sample_boundary_distances = boundary_distances(mesh, boundary, shape.samples.vertices);
-  if (!boundary.empty()) {
-    shape.noise_lengthening = noise_lengthening(mesh, boundary);
-    rescale_intrinsic(shape, 1 / shape.noise_lengthening);
   }
   return shape;
 }

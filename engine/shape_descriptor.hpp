@@ -11,8 +11,14 @@ namespace isopart {
 
 // Bumped whenever a change alters the descriptor computed from the same mesh.
 // 2: outward normals, 3: open meshes by local convexity, 4: open meshes' intrinsic lengths
-// with their noise's lengthening divided out.
-inline constexpr int descriptor_algorithm_version = 4;
+// with their noise's lengthening divided out, 5: meshes above describe_vertex_budget
+// described on a decimated copy.
+inline constexpr int descriptor_algorithm_version = 5;
+
+// Vertices above which describe_shape measures a decimated copy (decimation.hpp) of the
+// mesh: about 10 edges per dense radius, twice what the synthetic benchmark's 3,500-vertex
+// shapes have, and geodesics on it cost a tenth of those on a 50K-vertex mesh.
+inline constexpr int describe_vertex_budget = 12000;
 
 // The extremities are a shape's first samples; the store keeps the geodesics among the
 // first min(U, stored_extremity_count) of them for the ranking scan, and the matcher maps
@@ -60,7 +66,11 @@ struct ShapeDescriptor {
   double boundary_distance(int sample) const;
 };
 
-ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params);
+// Samples, geodesics and what a scan needs; a mesh of more than `vertex_budget` vertices is
+// measured on a decimated copy (the default budget is the stored shapes'; a larger one is
+// for measuring what the budget costs).
+ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params,
+                               int vertex_budget = describe_vertex_budget);
 
 // The same surface measured in another unit: the intrinsic lengths (geodesics, sample
 // radii, boundary distances, which stand for geodesic ones) times `factor`, the area times
