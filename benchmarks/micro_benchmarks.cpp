@@ -775,15 +775,18 @@ double paper_seconds(double vertices) {
   return paper_small_seconds * std::pow(vertices / paper_small_vertices, exponent);
 }
 
+// The budget the decimation was measured at against the whole mesh (docs/ARCHITECTURE.md,
+// negative results): 4-9x faster, fewer right maps.
+constexpr int explored_vertex_budget = 12000;
+
 struct FeatureMeasurement {
   std::string mesh;
   int vertices = 0;
   int samples = 0;
-  double seconds = 0;
-  // Above describe_vertex_budget: the same mesh described whole, without decimation.
-  int full_resolution_samples = 0;
-  double full_resolution_seconds = 0;
-  // |decimated - whole| / whole geodesic between the samples: median and 95th percentile.
+  double seconds = 0;  // describe_shape as indexing runs it
+  // Above explored_vertex_budget: described on a copy decimated to it, and |decimated -
+  // default| / default of the geodesics between its samples (median, 95th percentile).
+  double decimated_seconds = 0;
   double geodesic_deviation_median = 0, geodesic_deviation_p95 = 0;
 };
 
@@ -792,48 +795,42 @@ FeatureMeasurement measure_features(const std::string& name, const Mesh& mesh, i
   result.mesh = name;
   result.vertices = mesh.vertex_count();
   ShapeDescriptor descriptor;
-  const auto time_describe = [&](int budget, double& seconds, int& samples) {
-    seconds = median_seconds(
-        repeats, [&] { descriptor = describe_shape(mesh, {}, budget); }, 0);
-    samples = descriptor.samples.size();
-  };
-  if (mesh.vertex_count() > describe_vertex_budget)
-    time_describe(std::numeric_limits<int>::max(), result.full_resolution_seconds,
-                  result.full_resolution_samples);
-  time_describe(describe_vertex_budget, result.seconds, result.samples);
-  if (mesh.vertex_count() > describe_vertex_budget) {
-    // The decimated copy's geodesics among the samples against the whole mesh's between
-    // the same vertices (heat method on both), over pairs farther apart than the dense
-    // radius.
-    const std::vector<std::vector<double>> whole =
-        make_geodesic_solver(mesh, GeodesicBackend::heat)
-            ->distances_from_each(descriptor.samples.vertices);
-    std::vector<double> deviations;
-    for (int i = 0; i < descriptor.samples.size(); ++i)
-      for (int j = 0; j < i; ++j) {
-        const double exact = whole[i][descriptor.samples.vertices[j]];
-        if (exact > descriptor.dense_radius())
-          deviations.push_back(std::abs(descriptor.samples.geodesics(i, j) - exact) / exact);
-      }
-    std::sort(deviations.begin(), deviations.end());
-    result.geodesic_deviation_median = deviations[deviations.size() / 2];
-    result.geodesic_deviation_p95 = deviations[deviations.size() * 95 / 100];
-  }
+  result.seconds = median_seconds(
+      repeats, [&] { descriptor = describe_shape(mesh, {}); }, 0);
+  result.samples = descriptor.samples.size();
+  if (mesh.vertex_count() <= explored_vertex_budget) return result;
+  result.decimated_seconds = median_seconds(
+      repeats, [&] { descriptor = describe_shape(mesh, {}, explored_vertex_budget); }, 0);
+  // The decimated copy's geodesics among its samples against the mesh's own between the
+  // same vertices (heat method on both), over pairs farther apart than the dense radius.
+  const std::vector<std::vector<double>> whole =
+      make_geodesic_solver(mesh, GeodesicBackend::heat)
+          ->distances_from_each(descriptor.samples.vertices);
+  std::vector<double> deviations;
+  for (int i = 0; i < descriptor.samples.size(); ++i)
+    for (int j = 0; j < i; ++j) {
+      const double exact = whole[i][descriptor.samples.vertices[j]];
+      if (exact > descriptor.dense_radius())
+        deviations.push_back(std::abs(descriptor.samples.geodesics(i, j) - exact) / exact);
+    }
+  std::sort(deviations.begin(), deviations.end());
+  result.geodesic_deviation_median = deviations[deviations.size() / 2];
+  result.geodesic_deviation_p95 = deviations[deviations.size() * 95 / 100];
   return result;
 }
 
 void print_feature_row(const FeatureMeasurement& m, int base_vertices) {
   const double fields = base_vertices + m.samples;  // distance fields computed, roughly
   const double reference = paper_seconds(m.vertices);
-  const std::string whole =
-      m.full_resolution_seconds > 0
-          ? fmt::format("{:>9.3f} {:>6.1f}x {:>5.2f}% {:>5.2f}%", m.full_resolution_seconds,
-                        m.full_resolution_seconds / m.seconds, 100 * m.geodesic_deviation_median,
+  const std::string decimated =
+      m.decimated_seconds > 0
+          ? fmt::format("{:>9.3f} {:>6.1f}x {:>5.2f}% {:>5.2f}%", m.decimated_seconds,
+                        m.seconds / m.decimated_seconds, 100 * m.geodesic_deviation_median,
                         100 * m.geodesic_deviation_p95)
           : fmt::format("{:>9} {:>7} {:>6} {:>6}", "-", "-", "-", "-");
-  fmt::print("{:<18} {:>8} {:>8} {:>9.3f} {} {:>10.0f} {:>11.2f} {:>11.2f} {:>9.1f}x\n", m.mesh,
-             m.vertices, m.samples, m.seconds, whole, m.vertices / m.seconds,
-             1e3 * m.seconds / fields, reference, reference / m.seconds);
+  fmt::print("{:<18} {:>8} {:>8} {:>9.3f} {:>10.0f} {:>11.2f} {:>11.2f} {:>9.1f}x {}\n", m.mesh,
+             m.vertices, m.samples, m.seconds, m.vertices / m.seconds, 1e3 * m.seconds / fields,
+             reference, reference / m.seconds, decimated);
 }
 
 Json run_features_section(const RunSettings& settings) {
@@ -865,14 +862,13 @@ Json run_features_section(const RunSettings& settings) {
       std::log(paper_large_seconds / paper_small_seconds) /
           std::log(paper_large_vertices / paper_small_vertices));
   fmt::print(
-      "above {} vertices describe_shape measures a decimated copy: 'whole s' describes the "
-      "mesh itself, 'whole/' is the ratio; 'dev' and 'dev95' are |decimated - whole| / whole "
-      "of the geodesics between the samples (pairs beyond the dense radius), median and 95th "
-      "percentile\n",
-      describe_vertex_budget);
-  fmt::print("{:<18} {:>8} {:>8} {:>9} {:>9} {:>7} {:>6} {:>6} {:>10} {:>11} {:>11} {:>10}\n",
-             "mesh", "vertices", "samples", "seconds", "whole s", "whole/", "dev", "dev95",
-             "vertices/s", "ms / field", "paper s", "paper/this");
+      "'12K s': the same mesh described on a copy decimated to {} vertices (not the "
+      "default: fewer right maps), 'ratio' = seconds / 12K s; 'dev', 'dev95': |decimated - "
+      "default| / default of the geodesics between its samples, median and 95th percentile\n",
+      explored_vertex_budget);
+  fmt::print("{:<18} {:>8} {:>8} {:>9} {:>10} {:>11} {:>11} {:>10} {:>9} {:>7} {:>6} {:>6}\n",
+             "mesh", "vertices", "samples", "seconds", "vertices/s", "ms / field", "paper s",
+             "paper/this", "12K s", "ratio", "dev", "dev95");
   Json rows = Json::array();
   for (const auto& [name, mesh] : meshes) {
     const int repeats =
@@ -883,8 +879,7 @@ Json run_features_section(const RunSettings& settings) {
                     {"vertices", m.vertices},
                     {"samples", m.samples},
                     {"seconds", m.seconds},
-                    {"whole_mesh_seconds", m.full_resolution_seconds},
-                    {"whole_mesh_samples", m.full_resolution_samples},
+                    {"decimated_to_12k_seconds", m.decimated_seconds},
                     {"geodesic_deviation_median", m.geodesic_deviation_median},
                     {"geodesic_deviation_p95", m.geodesic_deviation_p95},
                     {"vertices_per_second", m.vertices / m.seconds},

@@ -16,9 +16,11 @@ namespace isopart {
 inline constexpr int descriptor_algorithm_version = 5;
 
 // Vertices above which describe_shape measures a decimated copy (decimation.hpp) of the
-// mesh: about 10 edges per dense radius, twice what the synthetic benchmark's 3,500-vertex
-// shapes have, and geodesics on it cost a tenth of those on a 50K-vertex mesh.
-inline constexpr int describe_vertex_budget = 12000;
+// mesh: a bound on the cost of very large meshes (a 655K-vertex sphere takes 52 s whole).
+// Not lower: decimating the synthetic benchmark's 40K-vertex shapes to 12K or 20K made
+// describe 4-9x faster but chose fewer right maps (231 against 246 of 400 partial pairs;
+// docs/ARCHITECTURE.md, negative results).
+inline constexpr int describe_vertex_budget = 100000;
 
 // The extremities are a shape's first samples; the store keeps the geodesics among the
 // first min(U, stored_extremity_count) of them for the ranking scan, and the matcher maps

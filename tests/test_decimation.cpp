@@ -131,9 +131,8 @@ TEST_CASE("a mesh within the budget comes back whole", "[decimation]") {
 
 TEST_CASE("describe_shape above its vertex budget samples the input mesh, on great circles",
           "[decimation]") {
-  const Mesh sphere = icosphere(6);
-  REQUIRE(sphere.vertex_count() > describe_vertex_budget);
-  const ShapeDescriptor shape = describe_shape(sphere, DescriptorParams{});
+  const Mesh sphere = icosphere(6);  // 40,962 vertices, described on 12,000
+  const ShapeDescriptor shape = describe_shape(sphere, DescriptorParams{}, 12000);
   CHECK(shape.vertex_count == sphere.vertex_count());
   const int u = shape.samples.size();
   REQUIRE(u > 50);

@@ -39,9 +39,8 @@ TEST_CASE("indexer: Ctrl-C during a long file ends the run within a second", "[i
   TempDir dir;
   const fs::path folder = dir.path() / "shapes";
   isopart_test::write_test_collection(folder, 2, 1);
-  // A file that takes seconds to load and describe (655K vertices, 70 MB: about 1 s to
-  // read, then the decimation and the heat method).
-  write_off(icosphere(8), (folder / "zz_large.off").string());
+  // A file that takes seconds to describe (about 40K vertices with the heat method).
+  write_off(icosphere(6), (folder / "zz_large.off").string());
   const std::string db = dir / "shapes.db";
   const pid_t child =
       isopart_test::spawn_isopart({"index", db, folder.string(), "-j1"}, dir / "out", dir / "err");
