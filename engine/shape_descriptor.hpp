@@ -18,8 +18,8 @@ inline constexpr int descriptor_algorithm_version = 5;
 // Vertices above which describe_shape measures a decimated copy (decimation.hpp) of the
 // mesh: a bound on the cost of very large meshes (a 655K-vertex sphere takes 52 s whole).
 // Not lower: decimating the synthetic benchmark's 40K-vertex shapes to 12K or 20K made
-// describe 4-9x faster but chose fewer right maps (231 against 246 of 400 partial pairs;
-// docs/ARCHITECTURE.md, negative results).
+// describe about 4x faster but chose fewer right maps (231 against 246 of 400 partial
+// pairs; docs/ARCHITECTURE.md, design notes).
 inline constexpr int describe_vertex_budget = 100000;
 
 // The extremities are a shape's first samples; the store keeps the geodesics among the
@@ -69,8 +69,8 @@ struct ShapeDescriptor {
 };
 
 // Samples, geodesics and what a scan needs; a mesh of more than `vertex_budget` vertices is
-// measured on a decimated copy (the default budget is the stored shapes'; a larger one is
-// for measuring what the budget costs).
+// measured on a decimated copy. Indexing and queries use the default; another budget is
+// for measuring what decimation costs (benchmarks/micro_benchmarks).
 ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params,
                                int vertex_budget = describe_vertex_budget);
 
