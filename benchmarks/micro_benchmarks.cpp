@@ -776,7 +776,7 @@ double paper_seconds(double vertices) {
 }
 
 // The budget the decimation was measured at against the whole mesh (docs/ARCHITECTURE.md,
-// negative results): 4-9x faster, fewer right maps.
+// design notes): about 4x faster, fewer right maps.
 constexpr int explored_vertex_budget = 12000;
 
 struct FeatureMeasurement {

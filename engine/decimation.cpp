@@ -9,10 +9,10 @@
 
 #include <algorithm>
 #include <numeric>
-#include <string>
 #include <unordered_map>
 
 #include "mesh_io.hpp"
+#include "position_key.hpp"
 
 namespace isopart {
 
@@ -61,7 +61,8 @@ int euler_characteristic(const Mesh& mesh) {
 // on a plane can line three vertices up, is dropped and opens a hole) and nearly all of
 // the area (the cleaning keeps the largest component: a pinched-off bubble of a few
 // triangles may go, a part may not; border collapses cut the corners of a jagged rim).
-std::optional<DecimatedMesh> cleaned(const Mesh& mesh,
+std::optional<DecimatedMesh> cleaned(const Mesh& mesh, int mesh_euler_characteristic,
+                                     double mesh_area,
                                      const std::vector<std::array<int, 3>>& triangles) {
   // The kept vertices, numbered in their order in `mesh`, as a soup.
   const int n = mesh.vertex_count();
@@ -86,8 +87,8 @@ std::optional<DecimatedMesh> cleaned(const Mesh& mesh,
   } catch (const MeshError&) {
     return std::nullopt;
   }
-  if (euler_characteristic(result.mesh) != euler_characteristic(mesh) ||
-      surface_area(result.mesh) < 0.97 * surface_area(mesh))
+  if (euler_characteristic(result.mesh) != mesh_euler_characteristic ||
+      surface_area(result.mesh) < 0.97 * mesh_area)
     return std::nullopt;
   for (int& id : result.mesh.file_vertex_ids) {
     id = vertex_of_point[id];
@@ -143,18 +144,18 @@ std::vector<std::array<int, 3>> cgal_collapses(const Mesh& mesh, std::size_t tri
                      CGAL::parameters::get_cost(SMS::Edge_length_cost<SurfaceMesh>())
                          .get_placement(EndpointPlacement()));
   // Every position left is an input vertex's: find which by its exact coordinates.
-  std::unordered_map<std::string, int> vertex_at;
-  const auto key = [](const Point& p) {
-    return std::string(reinterpret_cast<const char*>(&p), sizeof(Point));
-  };
+  std::unordered_map<PositionKey, int, PositionHash> vertex_at;
+  vertex_at.reserve(mesh.positions.size());
   for (int v = mesh.vertex_count() - 1; v >= 0; --v)
-    vertex_at[key(Point(mesh.positions[v].x(), mesh.positions[v].y(), mesh.positions[v].z()))] = v;
+    vertex_at[key_of(mesh.positions[v].x(), mesh.positions[v].y(), mesh.positions[v].z())] = v;
   std::vector<std::array<int, 3>> triangles;
   for (const auto face : surface.faces()) {
     std::array<int, 3> t{};
     int k = 0;
-    for (const auto v : CGAL::vertices_around_face(surface.halfedge(face), surface))
-      if (k < 3) t[k++] = vertex_at.at(key(surface.point(v)));
+    for (const auto v : CGAL::vertices_around_face(surface.halfedge(face), surface)) {
+      const Point& p = surface.point(v);
+      if (k < 3) t[k++] = vertex_at.at(key_of(p.x(), p.y(), p.z()));
+    }
     triangles.push_back(t);
   }
   return triangles;
@@ -173,8 +174,10 @@ std::optional<DecimatedMesh> decimated(const Mesh& mesh, int vertex_budget) {
   // surface (its collapses are not checked against the link condition); when cleaning
   // refuses its result, CGAL's checked collapses are taken.
   const std::size_t triangle_count = 2 * static_cast<std::size_t>(vertex_budget);
-  if (auto fast = cleaned(mesh, meshopt_collapses(mesh, triangle_count))) return fast;
-  if (auto sure = cleaned(mesh, cgal_collapses(mesh, triangle_count))) return sure;
+  const int euler = euler_characteristic(mesh);
+  const double area = surface_area(mesh);
+  if (auto fast = cleaned(mesh, euler, area, meshopt_collapses(mesh, triangle_count))) return fast;
+  if (auto sure = cleaned(mesh, euler, area, cgal_collapses(mesh, triangle_count))) return sure;
   return std::nullopt;
 }
 

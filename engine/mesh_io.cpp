@@ -6,7 +6,6 @@
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 
 #include <algorithm>
-#include <bit>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +16,7 @@
 #include <unordered_map>
 
 #include "outward_orientation.hpp"
+#include "position_key.hpp"
 
 namespace isopart {
 namespace {
@@ -104,23 +104,6 @@ bool is_degenerate(const PolygonSoup& soup, const Triangle& t) {
   const double ab = (pb - pa).norm(), bc = (pc - pb).norm(), ca = (pa - pc).norm();
   return !(ab + bc > ca && bc + ca > ab && ca + ab > bc) ||
          !((pb - pa).cross(pc - pa).squaredNorm() > 0);
-}
-
-// An exact position as a hash key (-0 and +0 are the same point).
-struct PositionKey {
-  std::array<std::uint64_t, 3> bits;
-  bool operator==(const PositionKey&) const = default;
-};
-struct PositionHash {
-  std::size_t operator()(const PositionKey& key) const {
-    std::uint64_t h = 0x9e3779b97f4a7c15ull;
-    for (const std::uint64_t b : key.bits) h = (h ^ b) * 0xff51afd7ed558ccdull, h ^= h >> 32;
-    return h;
-  }
-};
-PositionKey key_of(double x, double y, double z) {
-  return {{std::bit_cast<std::uint64_t>(x + 0.0), std::bit_cast<std::uint64_t>(y + 0.0),
-           std::bit_cast<std::uint64_t>(z + 0.0)}};
 }
 
 // For every point, the lowest-numbered point at the same exact position.
