@@ -23,7 +23,7 @@ struct MatchOptions {
   std::string source_path, target_path, ground_truth_path, html;
   isopart_cli::MatchOptions match;
   std::string backend = "heat";
-  double radius_factor = isopart::DescriptorParams{}.dense_radius_factor;
+  std::optional<double> radius_factor;  // unset: pair_match_radius_factor, or the paper's
   bool json = false;
 };
 
@@ -55,10 +55,18 @@ isopart::ShapeDescriptor described(const isopart::Mesh& mesh, const std::string&
   }
 }
 
+// isopart's pipeline describes the pair more densely than a store does; --paper with the
+// paper's 0.17 (DescriptorParams' default).
+double radius_factor_of(const MatchOptions& options) {
+  if (options.radius_factor) return *options.radius_factor;
+  return options.match.paper ? isopart::DescriptorParams{}.dense_radius_factor
+                             : isopart::pair_match_radius_factor;
+}
+
 isopart::DescriptorParams descriptor_params(const MatchOptions& options) {
   isopart::DescriptorParams params;
   params.backend = isopart::parse_geodesic_backend(options.backend);
-  params.dense_radius_factor = options.radius_factor;
+  params.dense_radius_factor = radius_factor_of(options);
   return params;
 }
 
@@ -145,7 +153,7 @@ nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
       {"M", r.params.source_samples}, {"N", r.params.target_extremities},
       {"K", r.params.candidates},     {"measure", options.match.measure},
       {"verify", r.params.verify},    {"orientation_step", r.params.use_orientation},
-      {"geodesics", options.backend}, {"radius_factor", options.radius_factor}};
+      {"geodesics", options.backend}, {"radius_factor", radius_factor_of(options)}};
   nlohmann::json candidates = nlohmann::json::array();
   for (std::size_t i = 0; i < r.candidates.size(); ++i) {
     const MatchCandidate& c = r.result.candidates[i];
@@ -258,7 +266,11 @@ void add_match_command(CLI::App& app) {
   cmd->add_option("--geodesics", options->backend, "geodesic backend: heat or dijkstra")
       ->check(CLI::IsMember({"heat", "dijkstra"}));
   cmd->add_option("--radius-factor", options->radius_factor,
-                  "dense radius r = f sqrt(A/pi) of both descriptors");
+                  fmt::format("dense radius r = f sqrt(A/pi) of both descriptors (default {}, the "
+                              "paper's {} with --paper)",
+                              isopart::pair_match_radius_factor,
+                              isopart::DescriptorParams{}.dense_radius_factor))
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--gt", options->ground_truth_path,
                   "ground truth: line i = target vertex of source vertex i");
   cmd->add_option("--html", options->html,

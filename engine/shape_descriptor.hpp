@@ -42,6 +42,17 @@ struct DescriptorParams {
   bool operator==(const DescriptorParams&) const = default;
 };
 
+// The dense radius factor `isopart match` describes a pair with (the store keeps 0.17, the
+// paper's). Denser samples make the screening of the sparse candidates see more of each
+// map, so a right one is lost there less often, but they cost ranking: measured on the
+// real-like preset (verification_study; the same collections indexed with --radius-factor
+// 0.17 and 0.12), right partial maps 274 -> 298 of 450 on seeds 1-9 ("a right sparse map
+// lost in screening" 26 -> 12), 186 -> 194 of 300 on seeds 10-15 and 182 -> 192 of 300 on
+// seeds 16-21, complete pairs 271 -> 270 of 360 (seeds 1-9), against retrieval P@1 290 ->
+// 276 of 450 (--retrieval), three times the bytes per stored shape and 3.8 times the
+// query time. 0.14 gave 277 of 450 and 191 of 300; 0.10 260 against 264 for 0.12 (seeds 1-8).
+inline constexpr double pair_match_radius_factor = 0.12;
+
 // The intrinsic quantities (area, geodesics, sample radii) of an open mesh (a scan) are the
 // surface's, not the mesh's: its depth noise's lengthening (noise_lengthening.hpp) is divided out,
 // so that kappa is the scale of the surfaces. A closed mesh is taken as it is.

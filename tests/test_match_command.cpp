@@ -1,0 +1,67 @@
+// `isopart match`: the radius its descriptors are made with (isopart's pipeline denser than
+// a store, the paper's with --paper, any other when asked), and a right map at each.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "match.hpp"
+#include "mesh_io.hpp"
+#include "shape_descriptor.hpp"
+#include "test_indexer_support.hpp"
+
+using namespace isopart;
+using namespace isopart_test;
+
+namespace {
+
+struct MatchRun {
+  double radius_factor = 0;
+  int source_samples = 0;
+  double kappa = 0;
+  double d_grd_dense = 1;
+};
+
+MatchRun run_match(const std::vector<std::string>& arguments) {
+  const ProcessResult run = run_isopart(arguments);
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const nlohmann::json out = nlohmann::json::parse(run.out);
+  return {out["parameters"]["radius_factor"].get<double>(), out["source"]["samples"].get<int>(),
+          out["kappa"].get<double>(), out["d_grd_dense"].get<double>()};
+}
+
+}  // namespace
+
+TEST_CASE("isopart match describes the pair at its own radius, the paper's with --paper",
+          "[cli][pipeline]") {
+  const std::string bunny = std::string(ISOPART_TEST_DATA) + "/bunny.off";
+  TempDir scratch;
+  // The bunny scaled by 0.37 against itself: vertex v of the scaled copy (written as
+  // loaded) is the file's vertex file_vertex_id(v).
+  const Mesh mesh = load_mesh(bunny).mesh;
+  const std::string small = scratch / "small.off", truth = scratch / "truth.txt";
+  write_off(scaled(mesh, 0.37), small);
+  std::string lines;
+  for (int v = 0; v < mesh.vertex_count(); ++v)
+    lines += std::to_string(mesh.file_vertex_id(v)) + "\n";
+  write_text(truth, lines);
+
+  const MatchRun isopart_run = run_match({"match", small, bunny, "--gt", truth, "--json"});
+  const MatchRun paper_run = run_match({"match", small, bunny, "--gt", truth, "--json", "--paper"});
+  const MatchRun asked = run_match(
+      {"match", small, bunny, "--gt", truth, "--json", "--paper", "--radius-factor", "0.2"});
+
+  CHECK(isopart_run.radius_factor == pair_match_radius_factor);
+  CHECK(paper_run.radius_factor == DescriptorParams{}.dense_radius_factor);
+  CHECK(asked.radius_factor == 0.2);
+  // Samples run down to a fixed fraction of the radius, so their count goes as 1 / f^2:
+  // (0.17 / 0.12)^2 = 2.0 times the paper's, (0.17 / 0.2)^2 = 0.72 times.
+  INFO("samples " << isopart_run.source_samples << ", paper's " << paper_run.source_samples
+                  << ", at 0.2 " << asked.source_samples);
+  CHECK(isopart_run.source_samples >= 1.6 * paper_run.source_samples);
+  CHECK(asked.source_samples < paper_run.source_samples);
+  // Each is the right map, at the right scale.
+  for (const MatchRun& r : {isopart_run, paper_run, asked}) {
+    CHECK(r.kappa == Approx(0.37).epsilon(0.01));
+    CHECK(r.d_grd_dense < 0.01);
+  }
+}
