@@ -1,4 +1,5 @@
-// `isopart match SOURCE TARGET`: the paper's pipeline on one pair of mesh files.
+// `isopart match SOURCE TARGET`: isopart's pipeline (the paper's with --paper) on one pair of
+// mesh files.
 #include <fmt/core.h>
 
 #include <algorithm>
@@ -55,12 +56,9 @@ isopart::ShapeDescriptor described(const isopart::Mesh& mesh, const std::string&
   }
 }
 
-// isopart's pipeline describes the pair more densely than a store does; --paper with the
-// paper's 0.17 (DescriptorParams' default).
+// isopart's pipeline describes the pair more densely than a store does (pair_radius_factor).
 double radius_factor_of(const MatchOptions& options) {
-  if (options.radius_factor) return *options.radius_factor;
-  return options.match.paper ? isopart::DescriptorParams{}.dense_radius_factor
-                             : isopart::pair_match_radius_factor;
+  return options.radius_factor.value_or(isopart::pair_radius_factor(options.match.paper));
 }
 
 isopart::DescriptorParams descriptor_params(const MatchOptions& options) {

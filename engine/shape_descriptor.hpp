@@ -53,6 +53,12 @@ struct DescriptorParams {
 // query time. 0.14 gave 277 of 450 and 191 of 300; 0.10 260 against 264 for 0.12 (seeds 1-8).
 inline constexpr double pair_match_radius_factor = 0.12;
 
+// The radius factor of a pair described for matching alone (`isopart match`, the Python
+// module's match): pair_match_radius_factor, or the paper's 0.17 for the paper's pipeline.
+inline double pair_radius_factor(bool paper) {
+  return paper ? DescriptorParams{}.dense_radius_factor : pair_match_radius_factor;
+}
+
 // The intrinsic quantities (area, geodesics, sample radii) of an open mesh (a scan) are the
 // surface's, not the mesh's: its depth noise's lengthening (noise_lengthening.hpp) is divided out,
 // so that kappa is the scale of the surfaces. A closed mesh is taken as it is.

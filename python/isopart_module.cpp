@@ -97,8 +97,11 @@ py::dict match(const py::handle& source_argument, const py::handle& target_argum
   MatchParams params;
   {
     py::gil_scoped_release release;
-    source_shape = describe_named(source, DescriptorParams{});
-    target_shape = describe_named(target, DescriptorParams{});
+    // Described as `isopart match` describes a pair (denser than a store's samples).
+    DescriptorParams pair;
+    pair.dense_radius_factor = pair_radius_factor(paper);
+    source_shape = describe_named(source, pair);
+    target_shape = describe_named(target, pair);
     params = match_params(paper, verify, candidates, target_shape.samples.size());
     if (source_shape.samples.size() < params.source_samples)
       throw std::invalid_argument(

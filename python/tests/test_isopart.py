@@ -109,6 +109,18 @@ def test_match_recovers_scale_and_identity_of_a_scaled_shuffled_copy():
     assert result["verification"] > 0.8 and result["orientation"] > 0
 
 
+def test_match_describes_the_pair_denser_than_the_papers_pipeline():
+    # As `isopart match`: r = 0.12 sqrt(A / pi) against the paper's 0.17, so about
+    # (0.17 / 0.12)^2 = 2 times the samples in each dense map; both maps right.
+    source, order, bunny = scaled_shuffled_bunny(0.37, seed=5)
+    ours, papers = isopart.match(source, BUNNY), isopart.match(source, BUNNY, paper=True)
+    assert len(ours["dense"]) >= 1.6 * len(papers["dense"])
+    for result in (ours, papers):
+        dense = result["dense"]
+        error = np.linalg.norm(bunny[order[dense[:, 0]]] - bunny[dense[:, 1]], axis=1)
+        assert error.mean() < 0.02 * diagonal(bunny)
+
+
 def test_gil_is_released_while_describing():
     # One long call (heat-method geodesics on a 20k-vertex ellipsoid, about a second): were
     # the GIL held, this thread would stand still for all of it.
