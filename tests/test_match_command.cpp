@@ -3,7 +3,6 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
-#include "match.hpp"
 #include "mesh_io.hpp"
 #include "shape_descriptor.hpp"
 #include "test_indexer_support.hpp"
