@@ -25,7 +25,9 @@ inline constexpr int paper_target_extremities = 10;
 inline constexpr int paper_candidates = 5;
 
 struct MatchParams {
-  int source_samples = 5;  // M: first M samples of the source (query) sequence
+  // M: first M samples of the source (query) sequence. M = 6 chose 269 right partial maps
+  // of 450 against 274 (real-like seeds 1-9, verification_study -M).
+  int source_samples = 5;
   // N: first N samples of the target sequence. The paper uses 10 and suggests more for
   // partial queries (§8); 16, the stored extremity block, was better on every synthetic
   // benchmark preset (partial flips and D_grd, P@1 and mAP; complete pairs unchanged).
@@ -46,8 +48,11 @@ struct MatchParams {
   // Refine every candidate's dense map and choose by its verification score; false: the
   // paper's one-shot dense map and least D̂_iso (eq. 7).
   bool verify = true;
-  int screening_rounds = 1;  // refinement rounds of every candidate before the shortlist
-  int shortlist = 3;         // candidates refined fully
+  // Refinement rounds of every candidate before the shortlist, and candidates refined
+  // fully. On real-like seeds 1-9 (450 partial pairs) 2 screening rounds chose the same
+  // 274 right maps and a shortlist of 5 chose 267.
+  int screening_rounds = 1;
+  int shortlist = 3;
   // Candidates are ordered by verified merit (score times pair consistency) times
   // exp(-w x chord imbalance). Chosen among 0, 5, 10, 15, 25 on the real-like preset
   // (verification_study, seeds 1-9, 450 partial pairs): right maps 232 -> 259 at w = 10
