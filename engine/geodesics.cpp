@@ -259,39 +259,105 @@ IntrinsicLayout intrinsic_layout(const HeatIdt& idt, const HeatSurfaceMesh& surf
 }
 
 // The two operators of the heat method on the intrinsic layout (CGAL's choices): lumped
-// mass M, cotan Laplacian L_c + 1e-8 I, t = mean edge length squared.
+// mass M, cotan Laplacian L_c + 1e-8 I, t = mean edge length squared. Assembled column by
+// column (a vertex: itself and its intrinsic neighbours, rows in increasing order), each
+// entry summing its terms in the order a triplet list of the faces would, so that the
+// operators are those of Eigen's setFromTriplets bit for bit, without the list.
 HeatOperators heat_operators(const IntrinsicLayout& layout, int vertex_count) {
   using SparseMatrix = Eigen::SparseMatrix<double>;
-  std::vector<Eigen::Triplet<double>> cotan, mass;
-  cotan.reserve(12 * layout.faces.size());
-  mass.reserve(3 * layout.faces.size());
+  const int n = vertex_count;
+  const std::size_t face_count = layout.faces.size();
+  // Per face: half the cot of the angle at each corner (eq. 5), twice the area.
+  std::vector<std::array<double, 3>> half_cot(face_count);
+  std::vector<double> twice_area(face_count);
   double edge_sum = 0;
-  for (std::size_t f = 0; f < layout.faces.size(); ++f) {
-    const auto& [i, j, k] = layout.faces[f].vertex;
-    const std::array<int, 3> corner{i, j, k};
+  for (std::size_t f = 0; f < face_count; ++f) {
     const auto& p = layout.positions[f];
-    const double twice_area = std::abs(cross(p[1] - p[0], p[2] - p[0]));
+    twice_area[f] = std::abs(cross(p[1] - p[0], p[2] - p[0]));
     for (int c = 0; c < 3; ++c) {
-      // cot of the angle at corner c couples the two other corners (eq. 5).
-      const int a = corner[(c + 1) % 3], b = corner[(c + 2) % 3];
-      const double half_cot = 0.5 * cotangent(p[(c + 2) % 3], p[c], p[(c + 1) % 3]);
-      cotan.emplace_back(a, b, -half_cot);
-      cotan.emplace_back(b, a, -half_cot);
-      cotan.emplace_back(a, a, half_cot);
-      cotan.emplace_back(b, b, half_cot);
-      cotan.emplace_back(corner[c], corner[c], 1e-8);
-      mass.emplace_back(corner[c], corner[c], twice_area / 6);
+      half_cot[f][c] = 0.5 * cotangent(p[(c + 2) % 3], p[c], p[(c + 1) % 3]);
       const double length = (p[(c + 1) % 3] - p[c]).norm();
       edge_sum += layout.border[f][c] ? length : 0.5 * length;
     }
   }
-  const int n = vertex_count;
-  SparseMatrix cotan_matrix(n, n), mass_matrix(n, n);
-  cotan_matrix.setFromTriplets(cotan.begin(), cotan.end());
-  mass_matrix.setFromTriplets(mass.begin(), mass.end());
   const double mean_edge = edge_sum / static_cast<double>(layout.edge_count);
   const double time_step = mean_edge * mean_edge;
-  return {SparseMatrix(mass_matrix + time_step * cotan_matrix), std::move(cotan_matrix)};
+
+  // The faces at each vertex, in increasing order.
+  std::vector<int> face_start(n + 1, 0);
+  for (const HeatFace& face : layout.faces)
+    for (int v : face.vertex) ++face_start[v + 1];
+  for (int v = 0; v < n; ++v) face_start[v + 1] += face_start[v];
+  std::vector<int> faces_at(face_start.back());
+  {
+    std::vector<int> fill(face_start.begin(), face_start.end() - 1);
+    for (std::size_t f = 0; f < face_count; ++f)
+      for (int v : layout.faces[f].vertex) faces_at[fill[v]++] = static_cast<int>(f);
+  }
+
+  std::vector<int> column_start(n + 1, 0), rows;
+  std::vector<double> cotan, heat;
+  rows.reserve(7 * static_cast<std::size_t>(n));
+  cotan.reserve(rows.capacity());
+  heat.reserve(rows.capacity());
+  std::vector<int> slot_of(n, -1);  // of a row in the current column
+  std::vector<double> value;        // of the current column's entries
+  std::vector<char> started;
+  for (int v = 0; v < n; ++v) {
+    const auto first = static_cast<std::ptrdiff_t>(rows.size());
+    rows.push_back(v);
+    for (int k = face_start[v]; k < face_start[v + 1]; ++k)
+      for (int w : layout.faces[faces_at[k]].vertex)
+        if (w != v) rows.push_back(w);
+    std::sort(rows.begin() + first, rows.end());
+    rows.erase(std::unique(rows.begin() + first, rows.end()), rows.end());
+    const auto size = static_cast<std::ptrdiff_t>(rows.size()) - first;
+    for (std::ptrdiff_t at = 0; at < size; ++at) slot_of[rows[first + at]] = static_cast<int>(at);
+    // The column's terms in the triplet list's order: faces in order, and in each face the
+    // corners c with (a, b) the other two: (a, b, -h), (b, a, -h), (a, a, h), (b, b, h),
+    // (c, c, 1e-8); the first term of an entry is its value, the others are added.
+    value.assign(size, 0.0);
+    started.assign(size, 0);
+    const auto add = [&](int row, double term) {
+      const int at = slot_of[row];
+      value[at] = started[at] ? value[at] + term : term;
+      started[at] = 1;
+    };
+    double mass = 0;
+    bool mass_started = false;
+    for (int k = face_start[v]; k < face_start[v + 1]; ++k) {
+      const int f = faces_at[k];
+      if (k > face_start[v] && f == faces_at[k - 1]) continue;  // v at two of its corners
+      const std::array<int, 3>& corner = layout.faces[f].vertex;
+      for (int c = 0; c < 3; ++c) {
+        const int a = corner[(c + 1) % 3], b = corner[(c + 2) % 3];
+        const double h = half_cot[f][c];
+        if (b == v) add(a, -h);
+        if (a == v) add(b, -h);
+        if (a == v) add(a, h);
+        if (b == v) add(b, h);
+        if (corner[c] == v) {
+          add(v, 1e-8);
+          mass = mass_started ? mass + twice_area[f] / 6 : twice_area[f] / 6;
+          mass_started = true;
+        }
+      }
+    }
+    // M + t L_c as Eigen's sum of the two sparse matrices: m + t l on the diagonal, 0 + t l
+    // elsewhere.
+    for (std::ptrdiff_t at = 0; at < size; ++at) {
+      cotan.push_back(value[at]);
+      heat.push_back((rows[first + at] == v ? mass : 0.0) + time_step * value[at]);
+      slot_of[rows[first + at]] = -1;
+    }
+    column_start[v + 1] = static_cast<int>(rows.size());
+  }
+  const auto matrix = [&](const std::vector<double>& values) {
+    return SparseMatrix(Eigen::Map<const SparseMatrix>(n, n, static_cast<Eigen::Index>(rows.size()),
+                                                       column_start.data(), rows.data(),
+                                                       values.data()));
+  };
+  return {matrix(heat), matrix(cotan)};
 }
 
 // The intrinsic layout of `mesh` divided by `unit`. CGAL reports a failed construction (a
