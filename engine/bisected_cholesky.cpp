@@ -6,6 +6,7 @@
 #include <Eigen/OrderingMethods>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <mutex>
 #include <numeric>
 #include <optional>
@@ -16,8 +17,23 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
+// Debian's METIS 5.1 draws its random numbers from the C library's rand() (reseeded at
+// the start of every call) and traps SIGABRT and SIGTERM for the whole process while a
+// call runs: calls from two threads at once would interleave their draws (another valid
+// order each time) and each other's signal handlers. One call at a time keeps the order a
+// function of the pattern alone.
+std::mutex metis_mutex;
+
 // Parts of at most this many unknowns are ordered by minimum degree alone.
 constexpr int leaf_size = 256;
+
+// A half is ordered by minimum degree unless its factor then has more than this times
+// log2(n) nonzeros per unknown, n the half's size; then by METIS's nested dissection, which
+// gives about 2.0 log2(n) on closed meshes of 2-100K vertices (2.4 on a sphere) but takes
+// about five times as long. Minimum degree gives 2.0-2.3 on bodies, limbs and plane cuts,
+// 0.7-1.1 on range scans (less than nested dissection) and 2.9-3.1 on a sphere's halves
+// (benchmarks/ordering_comparison).
+constexpr double most_fill_per_log_size = 2.5;
 
 // Orderings of parts of the unknowns, each part given as the list of its unknowns.
 class PartOrdering {
@@ -48,7 +64,7 @@ class PartOrdering {
   }
 
   // Appends `members` to `order` by METIS's nested dissection (minimum degree for a small
-  // part); false, with nothing appended, when METIS reports an error.
+  // part); false, with nothing appended, when METIS reports an error. Takes METIS's turn.
   bool append_nested_dissection(const std::vector<int>& members, std::vector<int>& order) {
     if (static_cast<int>(members.size()) <= leaf_size) {
       append_minimum_degree(members, order);
@@ -58,12 +74,39 @@ class PartOrdering {
     idx_t options[METIS_NOPTIONS];
     metis_options(options);
     std::vector<idx_t> position_of(members.size()), member_at(members.size());
-    if (METIS_NodeND(&graph.vertices, graph.offsets.data(), graph.neighbours.data(), nullptr,
-                     options, member_at.data(), position_of.data()) != METIS_OK)
-      return false;
+    {
+      const std::lock_guard lock(metis_mutex);
+      if (METIS_NodeND(&graph.vertices, graph.offsets.data(), graph.neighbours.data(), nullptr,
+                       options, member_at.data(), position_of.data()) != METIS_OK)
+        return false;
+    }
     // member_at[k] = the local unknown eliminated k-th.
     for (const idx_t local : member_at) order.push_back(members[local]);
     return true;
+  }
+
+  // Nonzeros below the diagonal of the factor of the part's pattern with its unknowns
+  // eliminated in the order given: each row's count by a walk up the elimination tree from
+  // the row's entries (Liu 1986; what a symbolic factorisation counts).
+  long long factor_nonzeros(const std::vector<int>& order) {
+    const int size = static_cast<int>(order.size());
+    for (int k = 0; k < size; ++k) local_of_[order[k]] = k;
+    std::vector<int> parent(size, -1), mark(size, -1);
+    long long count = 0;
+    for (int k = 0; k < size; ++k) {
+      mark[k] = k;
+      for (SparseMatrix::InnerIterator it(pattern_, order[k]); it; ++it) {
+        int i = local_of_[it.row()];
+        if (i < 0 || i >= k || order[i] != it.row()) continue;
+        for (; mark[i] != k; i = parent[i]) {
+          if (parent[i] == -1) parent[i] = k;
+          ++count;
+          mark[i] = k;
+        }
+      }
+    }
+    for (int v : order) local_of_[v] = -1;
+    return count;
   }
 
   // METIS's vertex separator of all unknowns: part[v] is 0 or 1 for the two halves, 2 for
@@ -111,7 +154,8 @@ class PartOrdering {
 
   // METIS's defaults but for one refinement pass per level instead of 10, and no search
   // for unknowns with identical neighbourhoods (mesh graphs have hardly any): on 50K-vertex
-  // meshes that orders in 20-35% less time for 0.5-2% more nonzeros in the factor.
+  // meshes that ordered in 20-35% less time for 0.5-2% more nonzeros in the factor (measured
+  // with METIS's nested dissection of the halves, before minimum degree replaced it).
   static void metis_options(idx_t* options) {
     METIS_SetDefaultOptions(options);
     options[METIS_OPTION_NUMBERING] = 0;
@@ -189,21 +233,17 @@ BisectionOrder from_elimination(const std::vector<int>& elimination, int first, 
   return order;
 }
 
-// Debian's METIS 5.1 draws its random numbers from the C library's rand() (reseeded at
-// the start of every call) and traps SIGABRT and SIGTERM for the whole process while a
-// call runs: calls from two threads at once would interleave their draws (another valid
-// order each time) and each other's signal handlers. One call at a time keeps the order a
-// function of the pattern alone.
-std::mutex metis_mutex;
-
 // The METIS order (halves, then separator) as an elimination sequence with the sizes of
 // the halves; nothing when METIS reports an error or its separator leaves the halves
-// coupled.
+// coupled. Each half is ordered by minimum degree, or by nested dissection where that fills
+// too much (most_fill_per_log_size); both halves at once.
 std::optional<std::array<int, 2>> metis_elimination(const SparseMatrix& pattern,
                                                     std::vector<int>& elimination) {
-  PartOrdering parts(pattern);
-  const std::lock_guard lock(metis_mutex);
-  const std::optional<std::vector<idx_t>> part = parts.vertex_separator();
+  std::optional<std::vector<idx_t>> part;
+  {
+    const std::lock_guard lock(metis_mutex);
+    part = PartOrdering(pattern).vertex_separator();
+  }
   if (!part) return std::nullopt;
   std::vector<int> halves[3];
   for (int v = 0; v < static_cast<int>(part->size()); ++v) {
@@ -213,10 +253,21 @@ std::optional<std::array<int, 2>> metis_elimination(const SparseMatrix& pattern,
   for (int j : halves[1])
     for (SparseMatrix::InnerIterator it(pattern, j); it; ++it)
       if ((*part)[it.row()] == 0) return std::nullopt;
-  if (!parts.append_nested_dissection(halves[0], elimination) ||
-      !parts.append_nested_dissection(halves[1], elimination))
-    return std::nullopt;
-  parts.append_minimum_degree(halves[2], elimination);
+  std::vector<int> ordered[3];
+  const auto order_half = [&](int h) {
+    PartOrdering part_ordering(pattern);
+    part_ordering.append_minimum_degree(halves[h], ordered[h]);
+    const double n = static_cast<double>(halves[h].size());
+    if (n <= leaf_size ||
+        part_ordering.factor_nonzeros(ordered[h]) <= most_fill_per_log_size * n * std::log2(n))
+      return;
+    std::vector<int> nested;
+    if (part_ordering.append_nested_dissection(halves[h], nested)) ordered[h] = std::move(nested);
+  };
+  tbb::parallel_invoke([&] { order_half(0); }, [&] { order_half(1); });
+  PartOrdering(pattern).append_minimum_degree(halves[2], ordered[2]);
+  for (const std::vector<int>& members : ordered)
+    elimination.insert(elimination.end(), members.begin(), members.end());
   return std::array<int, 2>{static_cast<int>(halves[0].size()), static_cast<int>(halves[1].size())};
 }
 

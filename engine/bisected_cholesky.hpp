@@ -18,13 +18,18 @@ struct BisectionOrder {
   int first_end = 0, second_end = 0;
 };
 
-// Nested dissection by METIS: the halves and the separator of a vertex separator of
-// `pattern` (METIS_ComputeVertexSeparator), each half in METIS's nested dissection order
-// (METIS_NodeND), the separator last by approximate minimum degree. On 50K-vertex meshes
-// its factors have about 30% fewer nonzeros than geometric_bisection_order's
-// (benchmarks/ordering_comparison). Deterministic: the same pattern gives the same order
-// (calls from several threads take turns in METIS). A pattern of at most 256 unknowns,
-// and any pattern METIS reports an error on, is ordered by geometric_bisection_order.
+// The two halves of a vertex separator of `pattern` by METIS (METIS_ComputeVertexSeparator),
+// then the separator. Each half is ordered by approximate minimum degree, unless its factor
+// then has more than 2.5 log2(n) nonzeros per unknown, n its size (a compact half, such as a
+// sphere's); then by METIS's nested dissection (METIS_NodeND), which every half used until
+// stop 28 and which took most of the time. On a real-like collection meshed at 40K vertices
+// (10 complete shapes, 10 plane cuts, 10 range scans; benchmarks/ordering_comparison) it
+// orders in a quarter of the time for 5.5% more nonzeros in the factors (fewer on the range
+// scans); on a 41K-vertex sphere as METIS did. geometric_bisection_order's factors have
+// 1.2-2.5 times as many nonzeros. Deterministic: the same pattern gives the same
+// order (calls from several threads take turns in METIS). A pattern of at most 256
+// unknowns, and any pattern METIS reports an error on, is ordered by
+// geometric_bisection_order.
 BisectionOrder bisection_order(const Eigen::SparseMatrix<double>& pattern,
                                const std::vector<Eigen::Vector3d>& positions);
 
