@@ -20,8 +20,9 @@ find_package(Threads REQUIRED)
 # meshoptimizer (Debian's libmeshoptimizer-dev): decimating meshes finer than the
 # descriptor needs (engine/decimation.cpp).
 find_package(meshoptimizer REQUIRED)
-# METIS 5 (Debian's libmetis-dev ships no CMake package): the nested dissection ordering of
-# the heat method's sparse factorisations (engine/bisected_cholesky.cpp).
+# METIS 5 (Debian's libmetis-dev ships no CMake package): the vertex separator (and, for
+# compact halves, the nested dissection) that orders the heat method's sparse
+# factorisations (engine/bisected_cholesky.cpp).
 find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
 find_library(METIS_LIBRARY metis REQUIRED)
 add_library(METIS::metis UNKNOWN IMPORTED)

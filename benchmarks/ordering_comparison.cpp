@@ -1,10 +1,12 @@
 // The elimination orders of BisectedCholesky side by side: METIS's vertex separator with
-// minimum-degree halves (bisection_order) against the geometric one it falls back on
-// (geometric_bisection_order), on the heat method's first operator M + t L_c, the heat solver's own
-// (heat_method_operators: lumped mass, cotan Laplacian on the intrinsic Delaunay triangulation, t =
-// mean edge length squared). Per mesh and order: time to order, nonzeros of L, factorisation time,
-// one back-substitution pass for 8 right-hand sides, and the largest difference between the two
-// orders' solutions. Rounds alternate the two orders; each figure is the median over the rounds.
+// minimum-degree halves, nested dissection where those fill too much (bisection_order),
+// against the geometric one it falls back on (geometric_bisection_order), on the heat
+// method's first operator M + t L_c, the heat solver's own (heat_method_operators: lumped
+// mass, cotan Laplacian on the intrinsic Delaunay triangulation, t = mean edge length
+// squared). Per mesh and order: time to order, nonzeros of L, factorisation time, one
+// back-substitution pass for 8 right-hand sides, and the largest difference between the
+// two orders' solutions. Rounds alternate the two orders; each figure is the median over
+// the rounds.
 //
 // Usage: ordering_comparison [--rounds R] MESH...
 #include <fmt/core.h>

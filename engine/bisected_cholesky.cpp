@@ -64,7 +64,8 @@ class PartOrdering {
   }
 
   // Appends `members` to `order` by METIS's nested dissection (minimum degree for a small
-  // part); false, with nothing appended, when METIS reports an error. Takes METIS's turn.
+  // part); false, with nothing appended, when METIS reports an error. Holds metis_mutex while
+  // METIS runs.
   bool append_nested_dissection(const std::vector<int>& members, std::vector<int>& order) {
     if (static_cast<int>(members.size()) <= leaf_size) {
       append_minimum_degree(members, order);
@@ -110,7 +111,7 @@ class PartOrdering {
   }
 
   // METIS's vertex separator of all unknowns: part[v] is 0 or 1 for the two halves, 2 for
-  // the separator; nothing when METIS reports an error.
+  // the separator; nothing when METIS reports an error. Holds metis_mutex while METIS runs.
   std::optional<std::vector<idx_t>> vertex_separator() {
     std::vector<int> all(pattern_.rows());
     std::iota(all.begin(), all.end(), 0);
@@ -119,6 +120,7 @@ class PartOrdering {
     metis_options(options);
     idx_t separator_size = 0;
     std::vector<idx_t> part(all.size());
+    const std::lock_guard lock(metis_mutex);
     if (METIS_ComputeVertexSeparator(&graph.vertices, graph.offsets.data(), graph.neighbours.data(),
                                      nullptr, options, &separator_size, part.data()) != METIS_OK)
       return std::nullopt;
@@ -234,16 +236,13 @@ BisectionOrder from_elimination(const std::vector<int>& elimination, int first, 
 }
 
 // The METIS order (halves, then separator) as an elimination sequence with the sizes of
-// the halves; nothing when METIS reports an error or its separator leaves the halves
-// coupled. Each half is ordered by minimum degree, or by nested dissection where that fills
-// too much (most_fill_per_log_size); both halves at once.
+// the halves; nothing when METIS's separator fails or leaves the halves coupled. Each half
+// is ordered by minimum degree, or by nested dissection where that fills too much
+// (most_fill_per_log_size; a half whose nested dissection fails keeps its minimum-degree
+// order); both halves at once.
 std::optional<std::array<int, 2>> metis_elimination(const SparseMatrix& pattern,
                                                     std::vector<int>& elimination) {
-  std::optional<std::vector<idx_t>> part;
-  {
-    const std::lock_guard lock(metis_mutex);
-    part = PartOrdering(pattern).vertex_separator();
-  }
+  const std::optional<std::vector<idx_t>> part = PartOrdering(pattern).vertex_separator();
   if (!part) return std::nullopt;
   std::vector<int> halves[3];
   for (int v = 0; v < static_cast<int>(part->size()); ++v) {

@@ -20,16 +20,17 @@ struct BisectionOrder {
 
 // The two halves of a vertex separator of `pattern` by METIS (METIS_ComputeVertexSeparator),
 // then the separator. Each half is ordered by approximate minimum degree, unless its factor
-// then has more than 2.5 log2(n) nonzeros per unknown, n its size (a compact half, such as a
-// sphere's); then by METIS's nested dissection (METIS_NodeND), which every half used until
-// stop 28 and which took most of the time. On a real-like collection meshed at 40K vertices
-// (10 complete shapes, 10 plane cuts, 10 range scans; benchmarks/ordering_comparison) it
-// orders in a quarter of the time for 5.5% more nonzeros in the factors (fewer on the range
-// scans); on a 41K-vertex sphere as METIS did. geometric_bisection_order's factors have
-// 1.2-2.5 times as many nonzeros. Deterministic: the same pattern gives the same
-// order (calls from several threads take turns in METIS). A pattern of at most 256
-// unknowns, and any pattern METIS reports an error on, is ordered by
-// geometric_bisection_order.
+// then has more than most_fill_per_log_size (2.5) log2(n) nonzeros per unknown, n its size
+// (a compact half, such as a sphere's); then by METIS's nested dissection (METIS_NodeND),
+// which every half used before and which took most of the time. On a real-like collection
+// meshed at 40K vertices (10 complete shapes, 10 plane cuts, 10 range scans;
+// benchmarks/ordering_comparison) this orders in a quarter of the time for 5.5% more
+// nonzeros in the factors (fewer on the range scans); a 41K-vertex sphere as before.
+// geometric_bisection_order's factors have 1.2-2.5 times as many nonzeros. Deterministic:
+// the same pattern gives the same order (calls from several threads take turns in METIS).
+// A pattern of at most 256 unknowns, and any pattern whose METIS separator fails, is
+// ordered by geometric_bisection_order; a half whose nested dissection fails keeps its
+// minimum-degree order.
 BisectionOrder bisection_order(const Eigen::SparseMatrix<double>& pattern,
                                const std::vector<Eigen::Vector3d>& positions);
 

@@ -260,9 +260,10 @@ IntrinsicLayout intrinsic_layout(const HeatIdt& idt, const HeatSurfaceMesh& surf
 
 // The two operators of the heat method on the intrinsic layout (CGAL's choices): lumped
 // mass M, cotan Laplacian L_c + 1e-8 I, t = mean edge length squared. Assembled column by
-// column (a vertex: itself and its intrinsic neighbours, rows in increasing order), each
-// entry summing its terms in the order a triplet list of the faces would, so that the
-// operators are those of Eigen's setFromTriplets bit for bit, without the list.
+// column (a vertex: itself and its intrinsic neighbours, rows in increasing order; a vertex
+// on no face has an empty column), each entry summing its terms in the order a triplet
+// list of the faces would, so that the operators are those of Eigen's setFromTriplets bit
+// for bit, without the list.
 HeatOperators heat_operators(const IntrinsicLayout& layout, int vertex_count) {
   using SparseMatrix = Eigen::SparseMatrix<double>;
   const int n = vertex_count;
@@ -305,7 +306,7 @@ HeatOperators heat_operators(const IntrinsicLayout& layout, int vertex_count) {
   std::vector<char> started;
   for (int v = 0; v < n; ++v) {
     const auto first = static_cast<std::ptrdiff_t>(rows.size());
-    rows.push_back(v);
+    if (face_start[v] < face_start[v + 1]) rows.push_back(v);  // no face, no entry (as before)
     for (int k = face_start[v]; k < face_start[v + 1]; ++k)
       for (int w : layout.faces[faces_at[k]].vertex)
         if (w != v) rows.push_back(w);

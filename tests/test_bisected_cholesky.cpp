@@ -1,10 +1,11 @@
 // BisectedCholesky and its two orders against their contracts: the order is a permutation
-// whose two halves share no entry of the pattern, and the bisected solve of k right-hand
-// sides at once equals Eigen's own sparse LDL^T solve of each (a reference with its own
-// fill-reducing order).
+// whose two halves share no entry of the pattern, it is the same when made on several
+// threads at once, and the bisected solve of k right-hand sides at once equals Eigen's own
+// sparse LDL^T solve of each (a reference with its own fill-reducing order).
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <thread>
 #include <vector>
 
 #include "bisected_cholesky.hpp"
@@ -51,9 +52,27 @@ TEST_CASE("bisected orders split a mesh operator into two uncoupled halves and a
   for (const Mesh& mesh : {icosphere(4), ellipsoid, flat_disc(1.0, 30)}) {
     const HeatOperators operators = heat_method_operators(mesh);
     INFO("vertices " << mesh.vertex_count());
-    check_bisection(operators.laplacian, bisection_order(operators.laplacian, mesh.positions));
-    check_bisection(operators.laplacian,
-                    geometric_bisection_order(operators.laplacian, mesh.positions));
+    const BisectionOrder metis = bisection_order(operators.laplacian, mesh.positions);
+    const BisectionOrder geometric = geometric_bisection_order(operators.laplacian, mesh.positions);
+    check_bisection(operators.laplacian, metis);
+    check_bisection(operators.laplacian, geometric);
+    CHECK(metis.new_index != geometric.new_index);  // METIS's separator, not the fallback
+  }
+}
+
+TEST_CASE("bisection orders made on several threads at once equal one made alone", "[cholesky]") {
+  const Mesh mesh = icosphere(4);
+  const HeatOperators operators = heat_method_operators(mesh);
+  const BisectionOrder alone = bisection_order(operators.laplacian, mesh.positions);
+  std::vector<BisectionOrder> orders(4);
+  std::vector<std::thread> threads;
+  for (BisectionOrder& order : orders)
+    threads.emplace_back([&] { order = bisection_order(operators.laplacian, mesh.positions); });
+  for (std::thread& thread : threads) thread.join();
+  for (const BisectionOrder& order : orders) {
+    CHECK(order.new_index == alone.new_index);
+    CHECK(order.first_end == alone.first_end);
+    CHECK(order.second_end == alone.second_end);
   }
 }
 
