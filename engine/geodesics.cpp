@@ -192,6 +192,26 @@ struct HeatFace {
   std::array<Eigen::Vector2d, 3> rotated_opposite_edge;
 };
 
+// The corners at each vertex in compressed rows: corner 3 f + c (face f, its corner c) for
+// every c with faces[f].vertex[c] = v, in increasing order, are
+// corner[start[v]] .. corner[start[v + 1] - 1].
+struct VertexCorners {
+  std::vector<int> start, corner;
+};
+VertexCorners vertex_corners(const std::vector<HeatFace>& faces, int vertex_count) {
+  VertexCorners corners;
+  corners.start.assign(vertex_count + 1, 0);
+  for (const HeatFace& face : faces)
+    for (int v : face.vertex) ++corners.start[v + 1];
+  for (int v = 0; v < vertex_count; ++v) corners.start[v + 1] += corners.start[v];
+  corners.corner.resize(3 * faces.size());
+  std::vector<int> fill(corners.start.begin(), corners.start.end() - 1);
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (int c = 0; c < 3; ++c)
+      corners.corner[fill[faces[f].vertex[c]]++] = static_cast<int>(3 * f) + c;
+  return corners;
+}
+
 // The intrinsic Delaunay triangulation face by face: vertices, planar layout, which edges
 // are on the border, and each corner's divergence weight.
 struct IntrinsicLayout {
@@ -284,18 +304,7 @@ HeatOperators heat_operators(const IntrinsicLayout& layout, int vertex_count) {
   const double mean_edge = edge_sum / static_cast<double>(layout.edge_count);
   const double time_step = mean_edge * mean_edge;
 
-  // The faces at each vertex, in increasing order.
-  std::vector<int> face_start(n + 1, 0);
-  for (const HeatFace& face : layout.faces)
-    for (int v : face.vertex) ++face_start[v + 1];
-  for (int v = 0; v < n; ++v) face_start[v + 1] += face_start[v];
-  std::vector<int> faces_at(face_start.back());
-  {
-    std::vector<int> fill(face_start.begin(), face_start.end() - 1);
-    for (std::size_t f = 0; f < face_count; ++f)
-      for (int v : layout.faces[f].vertex) faces_at[fill[v]++] = static_cast<int>(f);
-  }
-
+  const VertexCorners corners = vertex_corners(layout.faces, n);
   std::vector<int> column_start(n + 1, 0), rows;
   std::vector<double> cotan, heat;
   rows.reserve(7 * static_cast<std::size_t>(n));
@@ -306,9 +315,10 @@ HeatOperators heat_operators(const IntrinsicLayout& layout, int vertex_count) {
   std::vector<char> started;
   for (int v = 0; v < n; ++v) {
     const auto first = static_cast<std::ptrdiff_t>(rows.size());
-    if (face_start[v] < face_start[v + 1]) rows.push_back(v);  // no face, no entry (as before)
-    for (int k = face_start[v]; k < face_start[v + 1]; ++k)
-      for (int w : layout.faces[faces_at[k]].vertex)
+    const int begin = corners.start[v], end = corners.start[v + 1];
+    if (begin < end) rows.push_back(v);  // no face, no entry (as before)
+    for (int k = begin; k < end; ++k)
+      for (int w : layout.faces[corners.corner[k] / 3].vertex)
         if (w != v) rows.push_back(w);
     std::sort(rows.begin() + first, rows.end());
     rows.erase(std::unique(rows.begin() + first, rows.end()), rows.end());
@@ -326,9 +336,9 @@ HeatOperators heat_operators(const IntrinsicLayout& layout, int vertex_count) {
     };
     double mass = 0;
     bool mass_started = false;
-    for (int k = face_start[v]; k < face_start[v + 1]; ++k) {
-      const int f = faces_at[k];
-      if (k > face_start[v] && f == faces_at[k - 1]) continue;  // v at two of its corners
+    for (int k = begin; k < end; ++k) {
+      const int f = corners.corner[k] / 3;
+      if (k > begin && f == corners.corner[k - 1] / 3) continue;  // v at two of its corners
       const std::array<int, 3>& corner = layout.faces[f].vertex;
       for (int c = 0; c < 3; ++c) {
         const int a = corner[(c + 1) % 3], b = corner[(c + 2) % 3];
@@ -512,19 +522,15 @@ class HeatSolver final : public GeodesicSolver {
   // cot(opposite angle) (e . X) over the two edges e leaving c, as one vector w with
   // div X = w . X.
   void build_corners(const std::vector<std::array<Eigen::Vector2d, 3>>& weights) {
-    corner_start_.assign(vertex_count_ + 1, 0);
-    for (const Face& face : faces_)
-      for (int v : face.vertex) ++corner_start_[v + 1];
-    for (int v = 0; v < vertex_count_; ++v) corner_start_[v + 1] += corner_start_[v];
-    corner_face_.resize(3 * faces_.size());
-    corner_weight_.resize(3 * faces_.size());
-    std::vector<int> fill(corner_start_.begin(), corner_start_.end() - 1);
-    for (std::size_t f = 0; f < faces_.size(); ++f)
-      for (int c = 0; c < 3; ++c) {
-        const int slot = fill[faces_[f].vertex[c]]++;
-        corner_face_[slot] = static_cast<int>(f);
-        corner_weight_[slot] = weights[f][c];
-      }
+    VertexCorners corners = vertex_corners(faces_, vertex_count_);
+    corner_start_ = std::move(corners.start);
+    corner_face_.resize(corners.corner.size());
+    corner_weight_.resize(corners.corner.size());
+    for (std::size_t slot = 0; slot < corners.corner.size(); ++slot) {
+      const int corner = corners.corner[slot];
+      corner_face_[slot] = corner / 3;
+      corner_weight_[slot] = weights[corner / 3][corner % 3];
+    }
   }
 
   // Reorders faces_ by their first vertex in elimination order, so that the pass over the
