@@ -47,6 +47,7 @@
 #include <thread>
 #include <vector>
 
+#include "allocator_policy.hpp"
 #include "assignment.hpp"
 #include "class_model.hpp"
 #include "combinatorial_search.hpp"
@@ -899,6 +900,7 @@ Json run_features_section(const RunSettings& settings) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  isopart::retain_freed_memory();
   CLI::App app{"Micro-benchmarks of isopart's hot paths against brute force / references"};
   bool quick = false;
   std::string json_file;

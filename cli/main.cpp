@@ -4,10 +4,12 @@
 #include <CLI/CLI.hpp>
 #include <exception>
 
+#include "allocator_policy.hpp"
 #include "commands.hpp"
 #include "report_format.hpp"
 
 int main(int argc, char** argv) {
+  isopart::retain_freed_memory();
   CLI::App app{"isopart: retrieve the stored 3D shapes a partial scan belongs to, and where"};
   app.require_subcommand(1);
   add_match_command(app);

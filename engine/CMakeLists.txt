@@ -1,4 +1,5 @@
 add_library(isopart_engine STATIC
+  allocator_policy.cpp
   mesh.cpp
   mesh_io.cpp
   outward_orientation.cpp

@@ -468,7 +468,8 @@ class HeatSolver final : public GeodesicSolver {
       using FieldsAt = Eigen::Map<const Field>;
       using FieldsTo = Eigen::Map<Field>;
       // direction[2 K f + c] and direction[2 K f + K + c]: the x and y of field c on face f.
-      std::vector<double> direction(2 * K * faces_.size());
+      // Every entry is written below, so the buffer is not zeroed first.
+      const auto direction = std::make_unique_for_overwrite<double[]>(2 * K * faces_.size());
       const auto face_directions = [&](const tbb::blocked_range<std::size_t>& range) {
         for (std::size_t f = range.begin(); f != range.end(); ++f) {
           const Face& face = faces_[f];
