@@ -1,10 +1,11 @@
-// How the process's allocator treats large blocks. A description allocates and frees the
-// same few large buffers once per batch of geodesic solves (at 50K vertices: 3.3 MB of heat
-// and 13 MB of face directions for eight sources, 38 batches). glibc serves each block
-// above its mmap threshold from fresh pages and returns it to the kernel when freed, so
-// every batch pays for page faults and for the kernel's zeroing of pages it then
-// overwrites. Executables call this once at start; the engine never does (it is a process
-// policy, not a geometry one).
+// How the process's allocator treats large blocks. A description allocates and frees many
+// blocks of megabytes: while the heat solver is built (CGAL's meshes, the layout, the
+// operators, the ordering and the factors, with their temporaries) and then once per batch of
+// geodesic solves (at 50K vertices and eight sources, 3.3 MB of heat and 13 MB of face directions).
+// glibc serves each block above its mmap threshold from fresh pages and returns it to the kernel
+// when freed, so each pays for page faults and for the kernel's zeroing of pages that are then
+// overwritten. Executables call this once at start; the engine never does (it is a process policy,
+// not a geometry one).
 #pragma once
 
 namespace isopart {
