@@ -52,3 +52,9 @@ target_link_libraries(shard_collection PRIVATE isopart_engine isopart_warnings f
 add_executable(ordering_comparison ordering_comparison.cpp)
 target_link_libraries(ordering_comparison PRIVATE isopart_engine isopart_warnings fmt::fmt
   CLI11::CLI11)
+
+# Is the ground truth the most isometric map? The truth against the half turn on the
+# synthetic bipeds, at full resolution (a measurement program).
+add_executable(half_turn_study half_turn_study.cpp)
+target_link_libraries(half_turn_study PRIVATE isopart_engine isopart_collection isopart_warnings
+  fmt::fmt CLI11::CLI11 TBB::tbb)
