@@ -100,6 +100,13 @@ void add_synth_command(CLI::App& app) {
   auto* amplitude =
       command->add_option("--pose-amplitude", synth.pose_amplitude, "Scale of every joint range")
           ->capture_default_str();
+  auto* features =
+      command
+          ->add_option("--front-back-features", synth.front_back_features,
+                       "Bipeds: a nose, buttocks, a chest and calves of this relative size (1: "
+                       "bulges of about 2 cm on the 1.75 m human, 3: about 6 cm; 0: none, the "
+                       "bipeds nearly symmetric front to back)")
+          ->capture_default_str();
   auto* seed = command->add_option("--seed", synth.seed, "Seed; same seed, same bytes")
                    ->capture_default_str();
   auto* vertices =
@@ -171,7 +178,7 @@ void add_synth_command(CLI::App& app) {
       "of OFF files (class = name without trailing digits)");
   from_folder->check(CLI::ExistingDirectory);
   for (CLI::Option* generation :
-       {classes, poses, partials, range_scans, amplitude, seed, vertices, source})
+       {classes, poses, partials, range_scans, amplitude, features, seed, vertices, source})
     from_folder->excludes(generation);
   for (CLI::Option* generation : partial_options) from_folder->excludes(generation);
   command->add_flag("--json", options->json, "Print the manifest as JSON instead of a table");

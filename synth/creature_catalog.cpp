@@ -69,6 +69,7 @@ class ClassBuilder {
   }
   void torso(int bone) { creature_.torso_bone = bone; }
   int mirror_of(int bone) const { return creature_.bones[bone].mirror; }
+  const Bone& bone(int index) const { return creature_.bones[index]; }
 
   CreatureClass build() const { return creature_; }
 
@@ -172,10 +173,14 @@ struct BipedShape {
   double hip_swing_degrees, hip_abduction_degrees;
 };
 
+struct UpperBody {
+  int spine, chest, head;
+};
+
 // Pelvis, spine, chest, neck and head on the midplane starting at `base`; arms on the
-// chest. Returns {spine, chest}.
-std::pair<int, int> add_upper_body(ClassBuilder& builder, int parent, const Vector3d& base,
-                                   const BipedShape& shape) {
+// chest.
+UpperBody add_upper_body(ClassBuilder& builder, int parent, const Vector3d& base,
+                         const BipedShape& shape) {
   const Vector3d top = base + Vector3d(0, shape.spine_length, 0);
   const int spine = builder.center("spine", parent, base, base, top, shape.spine_bottom_radius,
                                    shape.spine_top_radius,
@@ -197,20 +202,45 @@ std::pair<int, int> add_upper_body(ClassBuilder& builder, int parent, const Vect
   builder.extremity("head", neck, head);
   const auto [upper_arm, hand] = add_arm(builder, chest, chest_center + shape.shoulder, shape.arm);
   builder.paired_extremity("hand", upper_arm, hand);
-  return {spine, chest};
+  return {spine, chest, head};
 }
 
-CreatureClass biped(const std::string& name, const BipedShape& shape, double blend,
-                    double skinning) {
+// What tells a real body's front from its back, as rigid bones (scaled by `size`; 0 adds
+// none): a nose, buttocks, a chest and calves. Without them the synthetic biped is
+// nearly symmetric front to back (docs/ARCHITECTURE.md, "On the synthetic bipeds the half
+// turn is as isometric as the truth").
+void add_front_back_features(ClassBuilder& builder, const BipedShape& shape, int pelvis,
+                             const UpperBody& upper, int lower_leg, double size) {
+  const double hr = shape.head_radius, pr = shape.pelvis_radius, cr = shape.chest_radius;
+  const double y = shape.hip_height;
+  const Vector3d skull = builder.bone(upper.head).head;
+  builder.center("nose", upper.head, skull, skull + Vector3d(0, -0.05 * hr, 0.8 * hr),
+                 skull + Vector3d(0, -0.3 * hr, (0.8 + 0.4 * size) * hr), 0.28 * hr, 0.16 * hr);
+  builder.paired("buttock", pelvis, {0, y, 0}, {0.75 * shape.hip_x, y - 0.15 * pr, -0.6 * pr},
+                 {0.75 * shape.hip_x, y - 0.3 * pr, -0.6 * pr}, (0.45 + 0.15 * size) * pr,
+                 0.45 * pr);
+  const Vector3d chest = builder.bone(upper.chest).pivot;
+  const double breast_x = 0.45 * shape.chest_half_width + 0.3 * cr;
+  const double breast_z = (0.55 + 0.15 * size) * cr;
+  builder.paired("breast", upper.chest, chest, chest + Vector3d(breast_x, -0.25 * cr, breast_z),
+                 chest + Vector3d(breast_x, -0.3 * cr, breast_z), 0.5 * cr, 0.5 * cr);
+  const Vector3d knee = builder.bone(lower_leg).head;
+  builder.paired("calf", lower_leg, knee,
+                 knee + Vector3d(0, -0.2 * shape.shin, -(0.2 + 0.3 * size) * shape.knee_radius),
+                 knee + Vector3d(0, -0.55 * shape.shin, -0.2 * shape.knee_radius),
+                 0.75 * shape.knee_radius, 0.6 * shape.ankle_radius);
+}
+
+CreatureClass biped(const std::string& name, const BipedShape& shape, double blend, double skinning,
+                    double front_back_features) {
   ClassBuilder builder(name, "biped", blend, skinning);
   const double y = shape.hip_height;
   const int pelvis =
       builder.center("pelvis", -1, {0, y, 0}, {-shape.pelvis_half_width, y, 0},
                      {shape.pelvis_half_width, y, 0}, shape.pelvis_radius, shape.pelvis_radius);
-  const auto [spine, chest] =
+  const UpperBody upper =
       add_upper_body(builder, pelvis, {0, y + 0.5 * shape.pelvis_radius, 0}, shape);
-  (void)chest;
-  builder.torso(spine);
+  builder.torso(upper.spine);
   const Vector3d hip(shape.hip_x, y - 0.02, 0);
   const Vector3d knee(shape.hip_x + 0.01, hip.y() - shape.thigh, 0);
   const Vector3d ankle(shape.hip_x + 0.02, knee.y() - shape.shin, 0);
@@ -220,10 +250,13 @@ CreatureClass biped(const std::string& name, const BipedShape& shape, double ble
        0.25 * shape.foot_length, 0.75 * shape.foot_length, shape.ankle_radius,
        0.8 * shape.ankle_radius, +1, shape.hip_swing_degrees, shape.hip_abduction_degrees, 55, 20});
   builder.paired_extremity("foot", thigh, foot);
+  if (front_back_features > 0)
+    add_front_back_features(builder, shape, pelvis, upper, builder.bone(foot).parent,
+                            front_back_features);
   return builder.build();
 }
 
-CreatureClass human() {
+CreatureClass human(double front_back_features) {
   BipedShape shape{};
   shape.hip_height = 0.92;
   shape.pelvis_half_width = 0.07;
@@ -247,12 +280,12 @@ CreatureClass human() {
   shape.foot_length = 0.18;
   shape.hip_swing_degrees = 35;
   shape.hip_abduction_degrees = 18;
-  return biped("human", shape, 0.012, 0.05);
+  return biped("human", shape, 0.012, 0.05, front_back_features);
 }
 
 // Near duplicates of the human (family "biped", same bones and joint ranges): only the
 // lengths and radii differ. Tall and slender: longer limbs, thinner everywhere.
-CreatureClass slim_human() {
+CreatureClass slim_human(double front_back_features) {
   BipedShape shape{};
   shape.hip_height = 1.0;
   shape.pelvis_half_width = 0.06;
@@ -276,11 +309,11 @@ CreatureClass slim_human() {
   shape.foot_length = 0.19;
   shape.hip_swing_degrees = 35;
   shape.hip_abduction_degrees = 18;
-  return biped("slim_human", shape, 0.011, 0.05);
+  return biped("slim_human", shape, 0.011, 0.05, front_back_features);
 }
 
 // Short limbs, a thick trunk and thick limbs.
-CreatureClass stocky_human() {
+CreatureClass stocky_human(double front_back_features) {
   BipedShape shape{};
   shape.hip_height = 0.84;
   shape.pelvis_half_width = 0.08;
@@ -304,11 +337,11 @@ CreatureClass stocky_human() {
   shape.foot_length = 0.18;
   shape.hip_swing_degrees = 35;
   shape.hip_abduction_degrees = 18;
-  return biped("stocky_human", shape, 0.013, 0.05);
+  return biped("stocky_human", shape, 0.013, 0.05, front_back_features);
 }
 
 // Narrow shoulders and chest, a wider pelvis, slightly shorter limbs.
-CreatureClass woman() {
+CreatureClass woman(double front_back_features) {
   BipedShape shape{};
   shape.hip_height = 0.9;
   shape.pelvis_half_width = 0.085;
@@ -332,11 +365,11 @@ CreatureClass woman() {
   shape.foot_length = 0.16;
   shape.hip_swing_degrees = 35;
   shape.hip_abduction_degrees = 18;
-  return biped("woman", shape, 0.011, 0.05);
+  return biped("woman", shape, 0.011, 0.05, front_back_features);
 }
 
 // Same topology as the human: long arms, short legs, a heavier trunk.
-CreatureClass gorilla() {
+CreatureClass gorilla(double front_back_features) {
   BipedShape shape{};
   shape.hip_height = 0.72;
   shape.pelvis_half_width = 0.08;
@@ -360,7 +393,7 @@ CreatureClass gorilla() {
   shape.foot_length = 0.2;
   shape.hip_swing_degrees = 25;  // short thick legs close together
   shape.hip_abduction_degrees = 12;
-  return biped("gorilla", shape, 0.014, 0.055);
+  return biped("gorilla", shape, 0.014, 0.055, front_back_features);
 }
 
 struct QuadrupedShape {
@@ -627,15 +660,15 @@ std::vector<std::string> original_creature_class_names() {
   return {"human", "gorilla", "cat", "wolf", "centaur"};
 }
 
-CreatureClass creature_class(const std::string& name) {
-  if (name == "human") return human();
-  if (name == "gorilla") return gorilla();
+CreatureClass creature_class(const std::string& name, double front_back_features) {
+  if (name == "human") return human(front_back_features);
+  if (name == "gorilla") return gorilla(front_back_features);
   if (name == "cat") return cat();
   if (name == "wolf") return wolf();
   if (name == "centaur") return centaur();
-  if (name == "slim_human") return slim_human();
-  if (name == "stocky_human") return stocky_human();
-  if (name == "woman") return woman();
+  if (name == "slim_human") return slim_human(front_back_features);
+  if (name == "stocky_human") return stocky_human(front_back_features);
+  if (name == "woman") return woman(front_back_features);
   if (name == "dog") return dog();
   if (name == "horse") return horse();
   std::string known;

@@ -17,7 +17,9 @@ std::vector<std::string> creature_class_names();
 // The first five (what the small, medium and large benchmark presets keep using).
 std::vector<std::string> original_creature_class_names();
 
-// Throws std::invalid_argument for an unknown name.
-CreatureClass creature_class(const std::string& name);
+// Throws std::invalid_argument for an unknown name. `front_back_features` > 0 gives the
+// bipeds a nose, buttocks, a chest and calves of that relative size (1: bulges of about
+// 2 cm on the 1.75 m human, 3: about 6 cm); other classes ignore it.
+CreatureClass creature_class(const std::string& name, double front_back_features = 0);
 
 }  // namespace isopart::synth

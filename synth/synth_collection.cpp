@@ -50,7 +50,8 @@ ManifestEntry write_partial(const PartialScan& scan, const std::string& name,
 
 ClassOutput generate_class(const SynthOptions& options, const std::string& class_name,
                            const std::filesystem::path& outdir, const Progress& progress) {
-  const ClassModel model = build_class_model(creature_class(class_name), meshing_params(options));
+  const ClassModel model = build_class_model(
+      creature_class(class_name, options.front_back_features), meshing_params(options));
   if (progress)
     progress(fmt::format("{}: meshed, {} vertices", class_name, model.rest.vertex_count()));
   ClassOutput output;
@@ -132,6 +133,7 @@ nlohmann::json parameters_json(const SynthOptions& options,
                           {"scale", {r.min_scale, r.max_scale}}};
   }
   if (options.pose_amplitude != 1) json["pose_amplitude"] = options.pose_amplitude;
+  if (options.front_back_features != 0) json["front_back_features"] = options.front_back_features;
   return json;
 }
 
@@ -157,6 +159,8 @@ void check(const SynthOptions& options) {
   if (!(0 < r.min_scale && r.min_scale <= r.max_scale))
     throw std::invalid_argument("range-scan scales must satisfy 0 < min <= max");
   if (!(0 < options.pose_amplitude)) throw std::invalid_argument("pose amplitude must be > 0");
+  if (!(0 <= options.front_back_features))
+    throw std::invalid_argument("front-back features must be >= 0");
   if (options.vertices < 500) throw std::invalid_argument("vertices must be >= 500");
   if (!(0 < p.min_fraction && p.min_fraction <= p.max_fraction && p.max_fraction < 1))
     throw std::invalid_argument("area fractions must satisfy 0 < min <= max < 1");

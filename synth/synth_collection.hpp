@@ -39,7 +39,8 @@ struct SynthOptions {
   std::uint64_t seed = 1;
   int vertices = 5000;  // of each complete shape, roughly
   bool partials_from_unstored_poses = false;
-  double pose_amplitude = 1;  // scale of every joint range of the poses
+  double pose_amplitude = 1;       // scale of every joint range of the poses
+  double front_back_features = 0;  // bipeds' front-back features (creature_class)
   PartialOptions partial;
   RangeScanOptions range_scan;
 };

@@ -12,6 +12,7 @@
 #include "class_model.hpp"
 #include "collection_reader.hpp"
 #include "creature_catalog.hpp"
+#include "creature_field.hpp"
 #include "evaluation.hpp"
 #include "geodesics.hpp"
 #include "mesh_adjacency.hpp"
@@ -416,4 +417,33 @@ TEST_CASE("synth: near duplicates share a family and its extremities and mesh cl
     CHECK(connected_pieces(mesh) == 1);
     CHECK_FALSE(self_intersects(mesh));
   }
+}
+
+TEST_CASE("synth: front-back features break a biped's front-back symmetry and mesh cleanly",
+          "[synth]") {
+  CHECK(creature_class("dog", 1).bones.size() == creature_class("dog").bones.size());
+  const CreatureClass plain = creature_class("human"), featured = creature_class("human", 1);
+  CHECK(featured.bones.size() == plain.bones.size() + 7);  // a nose and two of each other
+  SymmetricMeshingParams params;
+  params.target_vertices = 2000;
+  // How far the torso's surface (pelvis to chest, between the arms) is from its front-back
+  // mirror image: the largest |field| at a surface vertex reflected z -> -z. The plain
+  // torso's capsules all lie on z = 0.
+  const auto torso_asymmetry = [](const CreatureClass& creature, const Mesh& mesh) {
+    const CreatureField field(creature);
+    double largest = 0;
+    for (const Eigen::Vector3d& p : mesh.positions)
+      if (std::abs(p.x()) < 0.15 && 0.8 < p.y() && p.y() < 1.45)
+        largest = std::max(largest, std::abs(field.value({p.x(), p.y(), -p.z()})));
+    return largest;
+  };
+  const ClassModel plain_model = build_class_model(plain, params);
+  const ClassModel featured_model = build_class_model(featured, params);
+  CHECK(torso_asymmetry(plain, plain_model.rest) < 0.005);
+  CHECK(torso_asymmetry(featured, featured_model.rest) > 0.015);
+  const Mesh& mesh = featured_model.rest;
+  REQUIRE_NOTHROW(to_surface_mesh(mesh));
+  CHECK(mesh.vertex_count() - 3 * mesh.face_count() / 2 + mesh.face_count() == 2);
+  CHECK(connected_pieces(mesh) == 1);
+  CHECK_FALSE(self_intersects(mesh));
 }
