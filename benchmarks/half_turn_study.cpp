@@ -1,16 +1,18 @@
 // half_turn_study: is the ground truth the most isometric map? For every pair of complete
 // shapes of a class (poses of one class share vertex ids, so the truth is the identity),
 // at full resolution: geodesics between all vertices (heat method, symmetrised), then two
-// maps of k farthest points of the first pose into the second, each refined so that every
-// image is the vertex whose geodesics to the other images best match the source's (least
+// maps of k farthest points of one pose into the other, each refined so that every image
+// is the vertex whose geodesics to the other images best match the source's (least
 // squares, Gauss-Seidel over all vertices, at 30, 100 and k points): one seeded by the
-// truth, one by the half turn (the class's left-right mirror map followed by the reflection
-// z -> -z through the centroid of the first pose: front and back swapped, an
-// orientation-preserving map). Prints, per pair, the mean |g_S - g_T| over all pairs of
-// points (as a fraction of the diameter) of the exact truth, of the refined truth and of
-// the refined half turn, and the half turn's mean geodesic distance from the truth. A map
-// whose distortion is at most the truth's cannot lose to the truth under any score of
-// isometric distortion. A measurement program, not a test.
+// truth, one by the half turn (the class's left-right mirror map followed by the
+// reflection z -> -z through the centroid of the first pose: front and back swapped, an
+// orientation-preserving map; refined first as a self-map of that pose, whose distortion
+// is printed: a large one means the seed found no half turn). Prints, per pair, the mean
+// |g_S - g_T| over all pairs of points (as a fraction of the diameter) of the exact
+// truth, of the refined truth and of the refined half turn, and the half turn's mean
+// geodesic distance from the truth. Where the half turn is as little distorted as the
+// truth, a score of isometric distortion has no margin to prefer the truth. A
+// measurement program, not a test.
 //
 // Usage: half_turn_study COLLECTION [--classes human,woman] [-k 300] [-j 2]
 #include <fmt/core.h>
