@@ -106,6 +106,15 @@ int connected_pieces(const Mesh& mesh) {
   return pieces;
 }
 
+// An oriented 2-manifold, closed (Euler characteristic 2 from V - E + F with E = 3F/2),
+// genus 0, in one piece and not touching itself.
+void check_closed_genus_zero(const Mesh& mesh) {
+  REQUIRE_NOTHROW(to_surface_mesh(mesh));
+  CHECK(mesh.vertex_count() - 3 * mesh.face_count() / 2 + mesh.face_count() == 2);
+  CHECK(connected_pieces(mesh) == 1);
+  CHECK_FALSE(self_intersects(mesh));
+}
+
 // Ground truth of a partial against the unscaled source pose: exact for cut vertices,
 // within about an edge for remeshed ones.
 void check_ground_truth(const PartialScan& scan, const Mesh& source) {
@@ -130,15 +139,12 @@ TEST_CASE("synth: class meshes are closed genus-0 surfaces with an exact mirror 
     INFO(name << ": " << mesh.vertex_count() << " vertices");
     CHECK(mesh.vertex_count() > test_vertices * 3 / 5);
     CHECK(mesh.vertex_count() < test_vertices * 3 / 2);
-    REQUIRE_NOTHROW(to_surface_mesh(mesh));  // an oriented 2-manifold
+    check_closed_genus_zero(mesh);
     const MeshAdjacency adjacency = mesh_adjacency(mesh);
     int border_edges = 0;
     for (const auto& across : adjacency.across)
       for (const int g : across) border_edges += g < 0;
     CHECK(border_edges == 0);
-    CHECK(mesh.vertex_count() - 3 * mesh.face_count() / 2 + mesh.face_count() == 2);
-    CHECK(connected_pieces(mesh) == 1);
-    CHECK_FALSE(self_intersects(mesh));
 
     REQUIRE(model.mirror.size() == mesh.positions.size());
     int midplane = 0;
@@ -411,11 +417,7 @@ TEST_CASE("synth: near duplicates share a family and its extremities and mesh cl
   for (const std::string name : {"slim_human", "stocky_human", "woman", "dog", "horse"}) {
     INFO(name);
     const ClassModel model = build_class_model(creature_class(name), params);
-    const Mesh& mesh = model.rest;
-    REQUIRE_NOTHROW(to_surface_mesh(mesh));
-    CHECK(mesh.vertex_count() - 3 * mesh.face_count() / 2 + mesh.face_count() == 2);
-    CHECK(connected_pieces(mesh) == 1);
-    CHECK_FALSE(self_intersects(mesh));
+    check_closed_genus_zero(model.rest);
   }
 }
 
@@ -441,9 +443,5 @@ TEST_CASE("synth: front-back features break a biped's front-back symmetry and me
   const ClassModel featured_model = build_class_model(featured, params);
   CHECK(torso_asymmetry(plain, plain_model.rest) < 0.005);
   CHECK(torso_asymmetry(featured, featured_model.rest) > 0.015);
-  const Mesh& mesh = featured_model.rest;
-  REQUIRE_NOTHROW(to_surface_mesh(mesh));
-  CHECK(mesh.vertex_count() - 3 * mesh.face_count() / 2 + mesh.face_count() == 2);
-  CHECK(connected_pieces(mesh) == 1);
-  CHECK_FALSE(self_intersects(mesh));
+  check_closed_genus_zero(featured_model.rest);
 }
