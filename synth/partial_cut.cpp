@@ -1,7 +1,9 @@
 // Face classification by centroid, bisection on the cut parameter, geodesic-disk holes.
 #include "partial_cut.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <queue>
 
 namespace isopart::synth {
@@ -105,6 +107,29 @@ std::vector<bool> punch_hole(const Mesh& mesh, const MeshAdjacency& adjacency,
       selected[f] = false;
   }
   return manifold_piece(mesh, adjacency, std::move(selected), anchor_vertex);
+}
+
+CutFamily plane_family(const Mesh& mesh, const Eigen::Vector3d& origin, const Eigen::Vector3d& n) {
+  CutFamily family;
+  family.low = std::numeric_limits<double>::infinity();
+  family.high = -family.low;
+  for (const auto& p : mesh.positions) {
+    const double offset = (p - origin).dot(n);
+    family.low = std::min(family.low, offset);
+    family.high = std::max(family.high, offset);
+  }
+  family.cut_at = [origin, n](double t) { return KeepCut{CutPlane{origin + t * n, n}}; };
+  return family;
+}
+
+CutFamily ball_family(const Mesh& mesh, const Eigen::Vector3d& center) {
+  CutFamily family;
+  double farthest = 0;
+  for (const auto& p : mesh.positions) farthest = std::max(farthest, (p - center).norm());
+  family.low = -farthest;
+  family.high = 0;
+  family.cut_at = [center](double t) { return KeepCut{CutBall{center, -t, false}}; };
+  return family;
 }
 
 }  // namespace isopart::synth

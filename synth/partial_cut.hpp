@@ -55,6 +55,13 @@ struct CutFamily {
   double high = 1;
 };
 
+// Planes with normal n moving from the lowest to the highest vertex along n (keeping
+// more as t grows).
+CutFamily plane_family(const Mesh& mesh, const Eigen::Vector3d& origin, const Eigen::Vector3d& n);
+
+// Outside a ball around `center` shrinking from the farthest vertex to nothing.
+CutFamily ball_family(const Mesh& mesh, const Eigen::Vector3d& center);
+
 struct FractionCut {
   Cuts cuts;                   // the fixed cuts plus the family member chosen
   std::vector<bool> selected;  // kept faces

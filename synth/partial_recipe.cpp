@@ -55,31 +55,6 @@ std::vector<bool> vertices_of(const Mesh& mesh, const std::vector<bool>& selecte
   return used;
 }
 
-// Planes with normal n moving from the lowest to the highest vertex along n.
-CutFamily plane_family(const Mesh& mesh, const Eigen::Vector3d& origin, const Eigen::Vector3d& n) {
-  CutFamily family;
-  family.low = std::numeric_limits<double>::infinity();
-  family.high = -family.low;
-  for (const auto& p : mesh.positions) {
-    const double offset = (p - origin).dot(n);
-    family.low = std::min(family.low, offset);
-    family.high = std::max(family.high, offset);
-  }
-  family.cut_at = [origin, n](double t) { return KeepCut{CutPlane{origin + t * n, n}}; };
-  return family;
-}
-
-// Outside a ball around `center` shrinking from the farthest vertex to nothing.
-CutFamily ball_family(const Mesh& mesh, const Eigen::Vector3d& center) {
-  CutFamily family;
-  double farthest = 0;
-  for (const auto& p : mesh.positions) farthest = std::max(farthest, (p - center).norm());
-  family.low = -farthest;
-  family.high = 0;
-  family.cut_at = [center](double t) { return KeepCut{CutBall{center, -t, false}}; };
-  return family;
-}
-
 struct RecipeContext {
   const ClassModel& model;
   const PosedShape& source;
@@ -266,10 +241,15 @@ PartialScan make_partial_scan(const ClassModel& model, const PosedShape& source,
   }
   if (chosen.cut.selected.empty()) throw std::runtime_error("no partial cut fits the area range");
 
-  PartialScan scan;
+  PartialScan scan = finished_partial(extract_submesh(mesh, chosen.cut.selected),
+                                      surface_area(mesh), random, options);
   scan.cut = chosen.description;
-  Submesh piece = extract_submesh(mesh, chosen.cut.selected);
-  const double complete_area = surface_area(mesh);
+  return scan;
+}
+
+PartialScan finished_partial(Submesh piece, double complete_area, DeterministicRandom& random,
+                             const PartialOptions& options) {
+  PartialScan scan;
   if (random.chance(options.hole_probability)) {
     const int holes = 1 + random.below(2);
     const double radius = random.uniform(0.04, 0.08) * std::sqrt(complete_area / std::numbers::pi);

@@ -45,6 +45,12 @@ Submesh remeshed(const Submesh& piece, DeterministicRandom& random);
 // ... and a log-uniform scale factor in [min_scale, max_scale].
 double random_scale(DeterministicRandom& random, double min_scale, double max_scale);
 
+// The finishing steps in that order, with 1-2 holes (probability hole_probability, radius
+// 4-8 % of sqrt(complete_area / pi)) before them, on a piece cut from a shape of area
+// `complete_area`; ground truth: the piece's original_vertex. `cut` is left empty.
+PartialScan finished_partial(Submesh piece, double complete_area, DeterministicRandom& random,
+                             const PartialOptions& options);
+
 PartialScan make_partial_scan(const ClassModel& model, const PosedShape& source,
                               DeterministicRandom& random, const PartialOptions& options);
 
