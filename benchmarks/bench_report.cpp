@@ -39,6 +39,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PipelineFigures, queries, nearest_neighbour,
                                    right_candidate, chosen_right, flips_known, dense_flips,
                                    kappa_error_median)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PipelineRow, group, isopart, paper)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(InstanceClassRow, group, instance_queries, instance_first,
+                                   instance_top10, instance_survivor, class_queries, class_first,
+                                   class_survivor)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ErrorCurve::Series, name, correspondences, fraction)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ErrorCurve, thresholds, series)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SpeedReport::RankingComparison, top, queries, bounded_seconds,
@@ -153,6 +156,7 @@ nlohmann::json report_json(const BenchResults& r) {
   j["total_seconds"] = r.total_seconds;
   j["failures"] = r.failures;
   j["pipelines"] = nlohmann::json(r.pipelines);
+  j["instance_class"] = {{"isopart", r.instance_class}, {"paper", r.paper_instance_class}};
 
   nlohmann::json retrieval;
   retrieval["overall"] = r.retrieval.overall;
@@ -162,6 +166,9 @@ nlohmann::json report_json(const BenchResults& r) {
     const RankedRelevance rel = q.relevance();
     retrieval["queries"].push_back({{"name", q.name},
                                     {"label", q.label},
+                                    {"scan", q.scan},
+                                    {"source", q.source},
+                                    {"source_stored", q.source_stored},
                                     {"ranked", q.ranked_names},
                                     {"relevant_total", q.relevant_total},
                                     {"average_precision", average_precision(rel)},
@@ -247,6 +254,34 @@ std::string pipelines_markdown(const BenchResults& r) {
                           counts(a.chosen_right, b.chosen_right, a.with_truth),
                           counts(a.dense_flips, b.dense_flips, a.flips_known),
                           both(a.kappa_error_median, b.kappa_error_median)});
+  }
+  return md + table.text();
+}
+
+// Instance and class retrieval, isopart beside the paper's pipeline.
+std::string instance_class_markdown(const BenchResults& r) {
+  if (r.instance_class.empty()) return "";
+  std::string md = "## Instance and class retrieval\n\n";
+  md +=
+      "An *instance* query is cut from a stored shape: is that very shape the first hit, "
+      "in the top 10, among the R stage-1 survivors? A *class* query is cut from a shape "
+      "that is not stored (held out, or an unstored pose): is the first hit of its class, "
+      "is the class among the survivors? Each cell *isopart / paper*.\n\n";
+  MarkdownTable table({"group", "instance queries", "instance first", "instance top 10",
+                       "instance among survivors", "class queries", "class first",
+                       "class among survivors"});
+  const bool paper = r.paper_instance_class.size() == r.instance_class.size();
+  for (std::size_t i = 0; i < r.instance_class.size(); ++i) {
+    const InstanceClassRow& a = r.instance_class[i];
+    const InstanceClassRow b = paper ? r.paper_instance_class[i] : InstanceClassRow{};
+    const auto cell = [&](int x, int y) {
+      return paper ? fmt::format("{} / {}", x, y) : std::to_string(x);
+    };
+    table.rows.push_back(
+        {a.group, std::to_string(a.instance_queries), cell(a.instance_first, b.instance_first),
+         cell(a.instance_top10, b.instance_top10), cell(a.instance_survivor, b.instance_survivor),
+         std::to_string(a.class_queries), cell(a.class_first, b.class_first),
+         cell(a.class_survivor, b.class_survivor)});
   }
   return md + table.text();
 }
@@ -487,7 +522,8 @@ std::string left_out_markdown(const std::vector<std::string>& failures) {
 }  // namespace
 
 std::string report_markdown(const BenchResults& r) {
-  std::string md = "# isopart benchmark report\n\n" + header_markdown(r) + pipelines_markdown(r);
+  std::string md = "# isopart benchmark report\n\n" + header_markdown(r) + pipelines_markdown(r) +
+                   instance_class_markdown(r);
   md += "## 1. Retrieval\n\n";
   md +=
       "Every partial scan queries the whole store; a stored shape is relevant when it has "

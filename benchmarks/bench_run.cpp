@@ -44,7 +44,13 @@ synth::Collection prepare_collection(const BenchOptions& options, BenchResults& 
   if (!options.collection.empty()) {
     results.preset.clear();
     results.seed = 0;
-    return synth::read_collection(options.collection);
+    if (!options.folder_queries) return synth::read_collection(options.collection);
+    const std::filesystem::path folder = options.out / "collection";
+    report(options, "queries cut from " + options.collection.string(), 0, 1);
+    synth::generate_folder_queries(synth::read_collection(options.collection),
+                                   *options.folder_queries, folder);
+    report(options, "queries cut from " + options.collection.string(), 1, 1);
+    return synth::read_collection(folder);
   }
   const BenchPreset preset = bench_preset(options.preset, options.seed);
   results.preset = preset.name;
@@ -101,9 +107,10 @@ RetrievalScores scores_of(const std::vector<QueryOutcome>& queries, const std::s
   return mean_retrieval_scores(rankings);
 }
 
-// 0-based rank of the first hit of `label` when the hits are ordered by the stage-1 score
-// (ties by name, as the ranking orders them); -1 when none is among them.
-int stage1_rank_of(const std::vector<QueryHit>& hits, const std::string& label) {
+// 0-based rank of the first hit that `wanted` accepts when the hits are ordered by the
+// stage-1 score (ties by name, as the ranking orders them); -1 when none is among them.
+template <typename Wanted>
+int stage1_rank_of(const std::vector<QueryHit>& hits, Wanted wanted) {
   std::vector<const QueryHit*> order;
   for (const QueryHit& h : hits) order.push_back(&h);
   std::stable_sort(order.begin(), order.end(), [](const QueryHit* a, const QueryHit* b) {
@@ -112,7 +119,7 @@ int stage1_rank_of(const std::vector<QueryHit>& hits, const std::string& label) 
     return a->name < b->name;
   });
   for (std::size_t i = 0; i < order.size(); ++i)
-    if (order[i]->label == label) return static_cast<int>(i);
+    if (wanted(*order[i])) return static_cast<int>(i);
   return -1;
 }
 
@@ -143,7 +150,12 @@ QueryOutcome query_outcome(const ManifestEntry& scan, const QueryResult& result,
   outcome.name = scan.name;
   outcome.label = scan.label;
   outcome.scan = scan.scan;
-  outcome.stage1_rank = stage1_rank_of(result.hits, scan.label);
+  outcome.stage1_rank =
+      stage1_rank_of(result.hits, [&](const QueryHit& h) { return h.label == scan.label; });
+  outcome.source = scan.source;
+  outcome.source_stored = scan.source_stored;
+  outcome.stage1_source_rank =
+      stage1_rank_of(result.hits, [&](const QueryHit& h) { return h.name == scan.source; });
   outcome.relevant_total = relevant_total;
   outcome.timings = result.timings;
   for (const QueryHit& hit : result.hits) {
@@ -547,6 +559,44 @@ ErrorCurve dense_error_curve(const std::vector<PairRecord>& pairs) {
   return curve;
 }
 
+std::vector<InstanceClassRow> instance_class_rows(const std::vector<QueryOutcome>& queries,
+                                                  int refine) {
+  const auto row_of = [&](const std::string& group, auto in_group) {
+    InstanceClassRow row;
+    row.group = group;
+    for (const QueryOutcome& q : queries) {
+      if (!in_group(q) || q.ranked_names.empty()) continue;
+      if (q.source_stored) {
+        const auto at = std::find(q.ranked_names.begin(), q.ranked_names.end(), q.source);
+        const auto rank = at - q.ranked_names.begin();  // size() when not ranked
+        ++row.instance_queries;
+        row.instance_first += rank == 0;
+        row.instance_top10 += rank < 10 && at != q.ranked_names.end();
+        row.instance_survivor += q.stage1_source_rank >= 0 && q.stage1_source_rank < refine;
+      } else {
+        ++row.class_queries;
+        row.class_first += q.ranked_labels.front() == q.label;
+        row.class_survivor += q.stage1_rank >= 0 && q.stage1_rank < refine;
+      }
+    }
+    return row;
+  };
+  std::vector<InstanceClassRow> rows;
+  const std::pair<std::string, std::string> kinds[] = {{"plane cuts", "plane_cut"},
+                                                       {"range scans", "range_scan"}};
+  for (const auto& kind : kinds)
+    if (InstanceClassRow row =
+            row_of(kind.first, [&](const QueryOutcome& q) { return q.scan == kind.second; });
+        row.instance_queries + row.class_queries > 0)
+      rows.push_back(row);
+  rows.push_back(row_of("all partials", [](const QueryOutcome&) { return true; }));
+  std::set<std::string> labels;
+  for (const QueryOutcome& q : queries) labels.insert(q.label);
+  for (const std::string& label : labels)
+    rows.push_back(row_of(label, [&](const QueryOutcome& q) { return q.label == label; }));
+  return rows;
+}
+
 std::vector<PipelineRow> compare_pipelines(const BenchResults& results) {
   struct Group {
     std::string name;
@@ -644,6 +694,10 @@ BenchResults run_bench(const BenchOptions& options) {
   results.correspondence.rows = summarize_pairs(results.correspondence.pairs);
   results.correspondence.error_curve = dense_error_curve(results.correspondence.pairs);
   results.pipelines = compare_pipelines(results);
+  results.instance_class = instance_class_rows(results.retrieval.queries, results.refine);
+  if (options.compare_paper)
+    results.paper_instance_class =
+        instance_class_rows(results.paper_retrieval.queries, results.refine);
 
   // The preset names the probe sizes also when a collection is given.
   const std::vector<int> probe_sizes = options.speed_probe_vertices.empty()

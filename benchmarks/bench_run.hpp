@@ -8,11 +8,13 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "bench_presets.hpp"
 #include "correspondence_evaluation.hpp"
+#include "folder_queries.hpp"
 #include "query_run.hpp"
 #include "retrieval_metrics.hpp"
 
@@ -22,6 +24,9 @@ struct BenchOptions {
   std::filesystem::path collection;  // empty: generate the preset's into out/collection
   std::filesystem::path out;         // the report folder
   std::filesystem::path database;    // empty: out/index.db
+  // With a collection: cut these queries from its meshes into out/collection first
+  // (`isopart synth --from-folder`) and benchmark that.
+  std::optional<synth::FolderQueryOptions> folder_queries;
   std::string preset = "small";
   unsigned seed = 0;                  // of the preset's collection; 0: the preset's own
   MatchParams match;                  // M, N, K, dense radius; the measure is the retrieval's
@@ -38,14 +43,28 @@ struct BenchOptions {
 
 struct QueryOutcome {
   std::string name, label;
-  std::string scan;      // "plane_cut" or "range_scan" (the manifest's kind of partial)
-  int stage1_rank = -1;  // 0-based rank of the first relevant shape by the stage-1 score
+  std::string scan;             // "plane_cut" or "range_scan" (the manifest's kind of partial)
+  int stage1_rank = -1;         // 0-based rank of the first relevant shape by the stage-1 score
+  std::string source;           // the shape it was cut from
+  bool source_stored = false;   // an instance query (else a class query)
+  int stage1_source_rank = -1;  // 0-based rank of the source by the stage-1 score; -1: none
   std::vector<std::string> ranked_names, ranked_labels;  // every stored shape, rank order
   int relevant_total = 0;                                // stored shapes of the label
   double seconds = 0;                                    // the whole query
   QueryTimings timings;
   double kappa = 0, kappa_true = 0;  // of the top hit
   RankedRelevance relevance() const;
+};
+
+// Retrieval as a user of a model collection asks it, per group of queries. Instance
+// queries are cut from a stored shape: is that very shape the first hit, in the top 10,
+// among the R stage-1 survivors? Class queries are cut from a shape that is not stored
+// (held out, or an unstored pose): is the first hit of its class, is the class among the
+// survivors?
+struct InstanceClassRow {
+  std::string group;  // "plane cuts", "range scans", "all partials", or a class
+  int instance_queries = 0, instance_first = 0, instance_top10 = 0, instance_survivor = 0;
+  int class_queries = 0, class_first = 0, class_survivor = 0;
 };
 
 struct RetrievalReport {
@@ -62,7 +81,7 @@ struct PairRecord {
   MatchEvaluation paper;   // the paper's pipeline (D_iso^(1)), when compared
 };
 
-// isopart's pipeline or the paper's on one group of queries and pairs (issue 11's figures).
+// isopart's pipeline or the paper's on one group of queries and pairs.
 struct PipelineFigures {
   int queries = 0;
   double nearest_neighbour = NAN, mean_average_precision = NAN;
@@ -161,8 +180,13 @@ struct BenchResults {
   RetrievalReport paper_retrieval;  // empty unless compare_paper
   CorrespondenceReport correspondence;
   std::vector<PipelineRow> pipelines;  // isopart beside the paper, per group
+  std::vector<InstanceClassRow> instance_class, paper_instance_class;
   SpeedReport speed;
 };
+
+// The instance and class rows of one pipeline's queries: by kind of scan, then by class.
+std::vector<InstanceClassRow> instance_class_rows(const std::vector<QueryOutcome>& queries,
+                                                  int refine);
 
 // The rows of the isopart-against-the-paper summary (exposed for tests).
 std::vector<PipelineRow> compare_pipelines(const BenchResults& results);

@@ -21,6 +21,29 @@ std::string to_string(PairType type) {
   return "?";
 }
 
+namespace {
+
+bool holds_for(const ManifestEntry& e, const std::string& name) {
+  return e.truth_targets.empty() ||
+         std::find(e.truth_targets.begin(), e.truth_targets.end(), name) != e.truth_targets.end();
+}
+
+// The partial's target: another pose than its source that its truth holds for (the one
+// after the source in pose order), else its source when stored; null when neither.
+const ManifestEntry* partial_target(const ManifestEntry& e,
+                                    const std::vector<const ManifestEntry*>& list) {
+  std::vector<const ManifestEntry*> candidates;
+  for (const ManifestEntry* c : list)
+    if (holds_for(e, c->name)) candidates.push_back(c);
+  if (candidates.empty()) return nullptr;
+  std::size_t target = static_cast<std::size_t>(e.source_pose) % candidates.size();
+  for (std::size_t i = 0; i < candidates.size(); ++i)
+    if (candidates[i]->name == e.source) target = (i + 1) % candidates.size();  // another pose
+  return candidates[target];
+}
+
+}  // namespace
+
 std::vector<CorrespondencePair> plan_correspondence_pairs(const Manifest& manifest,
                                                           const PairPlanOptions& options) {
   std::map<std::string, std::vector<const ManifestEntry*>> completes;  // label -> by pose
@@ -34,21 +57,24 @@ std::vector<CorrespondencePair> plan_correspondence_pairs(const Manifest& manife
   for (const auto& e : manifest.shapes) {
     if (e.kind != "partial" || !completes.count(e.label)) continue;
     if (options.max_partials >= 0 && partials >= options.max_partials) break;
-    const auto& list = completes[e.label];
-    std::size_t target = static_cast<std::size_t>(e.source_pose) % list.size();
-    for (std::size_t i = 0; i < list.size(); ++i)
-      if (list[i]->name == e.source) target = (i + 1) % list.size();  // another pose
-    pairs.push_back({&e, list[target], PairType::partial});
-    ++partials;
+    if (const ManifestEntry* target = partial_target(e, completes[e.label])) {
+      pairs.push_back({&e, target, PairType::partial});
+      ++partials;
+    }
   }
   int complete_pairs = 0;
-  for (const auto& [label, list] : completes) {
-    if (list.size() < 2) continue;
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      if (options.max_complete_pairs >= 0 && complete_pairs >= options.max_complete_pairs) break;
-      if (list.size() == 2 && i == 1) break;  // the only pair, once
-      pairs.push_back({list[i], list[(i + 1) % list.size()], PairType::complete});
-      ++complete_pairs;
+  for (const auto& [label, all] : completes) {
+    // Groups of completes sharing vertex ids: the whole class unless truth_targets split it.
+    std::map<std::vector<std::string>, std::vector<const ManifestEntry*>> groups;
+    for (const ManifestEntry* e : all) groups[e->truth_targets].push_back(e);
+    for (const auto& [shared, list] : groups) {
+      if (list.size() < 2) continue;
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        if (options.max_complete_pairs >= 0 && complete_pairs >= options.max_complete_pairs) break;
+        if (list.size() == 2 && i == 1) break;  // the only pair, once
+        pairs.push_back({list[i], list[(i + 1) % list.size()], PairType::complete});
+        ++complete_pairs;
+      }
     }
   }
   if (options.hybrids)

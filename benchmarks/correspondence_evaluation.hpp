@@ -29,8 +29,11 @@ struct PairPlanOptions {
   bool hybrids = false;         // first poses of classes of one family (no ground truth)
 };
 
-// Partial -> a complete of its class in another pose than its source; each complete
-// pose -> the next pose of its class; optional hybrid pairs. Deterministic order.
+// Partial -> a stored complete of its class in another pose than its source that its
+// ground truth holds for (truth_targets), else its source itself; no pair when neither
+// (a crop of an unrelated model of the class has no truth). Each complete pose -> the
+// next pose of its class among those sharing its vertex ids; optional hybrid pairs.
+// Deterministic order.
 std::vector<CorrespondencePair> plan_correspondence_pairs(const Manifest& manifest,
                                                           const PairPlanOptions& options);
 

@@ -23,6 +23,9 @@ struct BenchCommandOptions {
   bool json = false;
   bool no_probes = false;
   bool html = false;
+  int partials = 0, range_scans = 0, hold_out = 0;
+  unsigned query_seed = 1;
+  std::string classes_from;
   isopart::bench::BenchOptions bench;
 };
 
@@ -63,8 +66,33 @@ void print_summary(const isopart::bench::BenchResults& r,
   fmt::print("{:.1f} s in all; report: {}\n", r.total_seconds, files.front().string());
 }
 
+// The queries `isopart bench DIR --partials P ...` cuts from a folder of real meshes, by
+// the project owner's protocol: crops keep 45-75 % of the area in one piece, range scans
+// are one view without depth noise in the original triangulation, both rescaled by a
+// log-uniform factor in 0.2-3.
+isopart::synth::FolderQueryOptions folder_queries(const BenchCommandOptions& options) {
+  isopart::synth::FolderQueryOptions q;
+  q.partials = options.partials;
+  q.range_scans = options.range_scans;
+  q.hold_out = options.hold_out;
+  q.seed = options.query_seed;
+  if (!options.classes_from.empty())
+    q.classes = isopart::synth::read_classes_file(options.classes_from);
+  q.partial.min_fraction = 0.45;
+  q.partial.max_fraction = 0.75;
+  q.partial.hole_probability = 0;
+  q.partial.remesh_probability = 0;
+  q.partial.min_scale = q.range_scan.min_scale = 0.2;
+  q.partial.max_scale = q.range_scan.max_scale = 3;
+  q.range_scan.depth_noise = 0;
+  q.range_scan.remesh_probability = 0;
+  return q;
+}
+
 void run_bench(BenchCommandOptions& options) {
   auto& bench = options.bench;
+  if (options.partials + options.range_scans + options.hold_out > 0)
+    bench.folder_queries = folder_queries(options);
   bench.collection = options.collection;
   bench.out = options.out;
   bench.database = options.database;
@@ -119,6 +147,31 @@ void add_bench_command(CLI::App& app) {
                    "Seed of the preset's collection (default: the preset's own, 1); other "
                    "seeds give other poses, cuts and scans of the same classes")
       ->excludes(collection);
+  const auto needs_folder = [&](CLI::Option* option) {
+    option->needs(collection)->check(CLI::NonNegativeNumber);
+  };
+  needs_folder(command->add_option(
+      "--partials", options->partials,
+      "With a folder of meshes: cut this many plane-cut crops per class from its stored "
+      "models (instance queries), and as many from its held-out ones (class queries), into "
+      "OUT/collection (45-75 % of the area, scale 0.2-3), and benchmark those"));
+  needs_folder(command->add_option(
+      "--range-scans", options->range_scans,
+      "With a folder of meshes: the same for single-view range scans (no depth noise, the "
+      "original triangulation)"));
+  needs_folder(command->add_option(
+      "--hold-out", options->hold_out,
+      "With a folder of meshes: models per class kept out of the store as the sources of "
+      "class queries"));
+  command
+      ->add_option("--classes-from", options->classes_from,
+                   "With a folder of meshes: a file of \"NAME CLASS\" lines (default: the "
+                   "name without trailing digits)")
+      ->check(CLI::ExistingFile)
+      ->needs(collection);
+  command->add_option("--query-seed", options->query_seed, "Seed of the cut queries")
+      ->needs(collection)
+      ->capture_default_str();
   isopart_cli::add_match_options(*command, options->match);
   command->add_option("--refine", bench.refine, "Stage-1 survivors verified per query (R)")
       ->capture_default_str();

@@ -1,6 +1,7 @@
 // `isopart synth OUTDIR`: writes a synthetic collection (posed creature classes, partial
 // scans, ground truth, mirror maps, manifest.json) deterministically from a seed; or,
-// with --from-folder, the manifest of a TOSCA/SCAPE-style folder of OFF files.
+// with --from-folder, the manifest of a folder of real meshes, and with --partials,
+// --range-scans or --hold-out also queries with ground truth cut from its meshes.
 #include <fmt/core.h>
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 #include "collection_reader.hpp"
 #include "commands.hpp"
 #include "creature_catalog.hpp"
+#include "folder_queries.hpp"
 #include "report_format.hpp"
 #include "synth_collection.hpp"
 
@@ -20,6 +22,9 @@ struct SynthCommandOptions {
   std::string outdir;
   std::string from_folder;
   std::string partial_source = "stored";
+  std::string classes_from;
+  int hold_out = 0;
+  bool folder_queries = false;  // --from-folder with --partials, --range-scans or --hold-out
   bool json = false;
   isopart::synth::SynthOptions synth;
 };
@@ -27,7 +32,7 @@ struct SynthCommandOptions {
 void print_table(const isopart::Manifest& manifest) {
   isopart_cli::Table table({"name", "label", "kind", "vertices", "scale", "area", "source", "cut"});
   for (const auto& e : manifest.shapes) {
-    const bool partial = e.kind == "partial";
+    const bool partial = e.kind == "partial";  // else complete or held out
     table.add({e.name, e.label, e.kind, std::to_string(e.vertex_count),
                fmt::format("{:.3f}", e.scale),
                partial ? fmt::format("{:.3f}", e.area_fraction) : "1",
@@ -43,20 +48,32 @@ void run_synth(SynthCommandOptions& options) {
   using namespace isopart::synth;
   const std::filesystem::path outdir(options.outdir);
   isopart::Manifest manifest;
-  if (!options.from_folder.empty()) {
-    std::filesystem::create_directories(outdir);
+  // Range scans are scaled like the plane cuts.
+  options.synth.range_scan.min_scale = options.synth.partial.min_scale;
+  options.synth.range_scan.max_scale = options.synth.partial.max_scale;
+  const bool show_progress = !options.json && isatty(fileno(stderr)) != 0;
+  const Progress progress = [&](const std::string& message) {
+    if (show_progress) fmt::print(stderr, "synth: {}\n", message);
+  };
+  if (options.folder_queries) {
+    FolderQueryOptions folder;
+    folder.partials = options.synth.partials;
+    folder.range_scans = options.synth.range_scans;
+    folder.hold_out = options.hold_out;
+    folder.seed = options.synth.seed;
+    if (!options.classes_from.empty()) folder.classes = read_classes_file(options.classes_from);
+    folder.partial = options.synth.partial;
+    folder.range_scan = options.synth.range_scan;
+    manifest =
+        generate_folder_queries(read_collection(options.from_folder), folder, outdir, progress);
+  } else if (!options.from_folder.empty()) {
     const Collection collection = read_collection(options.from_folder);
+    std::filesystem::create_directories(outdir);
     manifest = rebased(collection.manifest, collection.root, outdir);
     write_manifest(manifest, outdir);
   } else {
     options.synth.partials_from_unstored_poses = options.partial_source == "unstored";
-    // Range scans are scaled like the plane cuts.
-    options.synth.range_scan.min_scale = options.synth.partial.min_scale;
-    options.synth.range_scan.max_scale = options.synth.partial.max_scale;
-    const bool show_progress = isatty(fileno(stderr)) != 0;
-    manifest = generate_collection(options.synth, outdir, [&](const std::string& message) {
-      if (show_progress) fmt::print(stderr, "synth: {}\n", message);
-    });
+    manifest = generate_collection(options.synth, outdir, progress);
   }
   if (options.json) {
     nlohmann::json out = to_json(manifest);
@@ -174,13 +191,33 @@ void add_synth_command(CLI::App& app) {
     partial_options.push_back(option);
   auto* from_folder = command->add_option(
       "--from-folder", options->from_folder,
-      "Instead of generating: write OUTDIR/manifest.json for a TOSCA/SCAPE-style folder "
-      "of OFF files (class = name without trailing digits)");
+      "Instead of generating: write OUTDIR/manifest.json for a folder of real meshes (OFF "
+      "files, class = name without trailing digits, or a manifest.json); with --partials, "
+      "--range-scans or --hold-out, also queries cut from its meshes with ground truth "
+      "(file vertex ids of the source mesh) and true scale, written to OUTDIR/partial");
   from_folder->check(CLI::ExistingDirectory);
-  for (CLI::Option* generation :
-       {classes, poses, partials, range_scans, amplitude, features, seed, vertices, source})
+  auto* hold_out =
+      command
+          ->add_option("--hold-out", options->hold_out,
+                       "With --from-folder: models per class kept out of the store (chosen by "
+                       "the seed); --partials and --range-scans are then cut per class from "
+                       "the stored models (instance queries) and as many from the held-out "
+                       "ones (class queries)")
+          ->check(CLI::NonNegativeNumber)
+          ->needs(from_folder);
+  command
+      ->add_option("--classes-from", options->classes_from,
+                   "With --from-folder: a file of \"NAME CLASS\" lines giving each mesh's class")
+      ->check(CLI::ExistingFile)
+      ->needs(from_folder);
+  for (CLI::Option* generation : {classes, poses, amplitude, features, vertices, source})
     from_folder->excludes(generation);
-  for (CLI::Option* generation : partial_options) from_folder->excludes(generation);
   command->add_flag("--json", options->json, "Print the manifest as JSON instead of a table");
-  command->callback([options] { run_synth(*options); });
+  command->callback([options, from_folder, partials, range_scans, hold_out] {
+    options->folder_queries =
+        from_folder->count() > 0 &&
+        (partials->count() > 0 || range_scans->count() > 0 || hold_out->count() > 0);
+    if (from_folder->count() > 0 && partials->count() == 0) options->synth.partials = 0;
+    run_synth(*options);
+  });
 }

@@ -3,7 +3,9 @@
 // are relative to the folder holding the manifest.
 //   {"generator": "...", "seed": 5, "parameters": {...},
 //    "shapes": [{"file": "relative/path.off", "name": "...", "label": "...",
-//                "kind": "complete" or "partial" (a query scan), ...}, ...]}
+//                "kind": "complete", "held_out" (a complete shape kept out of the
+//                store, a source of class queries) or "partial" (a query scan), ...},
+//               ...]}
 // Every manifest gives each shape a non-empty "file"; hand-written ones may leave out the
 // rest (a null label is no label) and other keys are ignored. Manifests of complete
 // collections (as synth writes) give every field of ManifestEntry.
@@ -31,12 +33,16 @@ struct ManifestEntry {
   std::string file;   // relative path of the mesh
   std::string name;   // file stem
   std::string label;  // class name
-  std::string kind;   // "complete" or "partial"
+  std::string kind;   // "complete", "held_out" (not to be stored) or "partial"
   double scale = 1;   // uniform factor applied (1 for completes)
   int vertex_count = 0;
   std::string family;  // synth: classes differing only in proportions share it; else empty
+  // The complete shapes (held out or not) whose vertex ids a partial's ground truth, or a
+  // complete's own vertex ids, hold for. Empty: every complete of the label (synth's
+  // classes share connectivity); written only when not empty.
+  std::vector<std::string> truth_targets;
 
-  // Completes.
+  // Completes and held-out shapes.
   int pose = 0;
   std::string mirror;  // relative path of the class' mirror map; empty when unknown
 

@@ -41,10 +41,14 @@ void add_manifest(Scan& scan, const fs::path& folder) {
     scan.discovery.errors.push_back(e.what());
     return;
   }
-  int partial_scans = 0;
+  int partial_scans = 0, held_out = 0;
   for (ListedShape& shape : listed) {
     if (shape.kind == "partial" && !scan.include_partial_scans) {
       ++partial_scans;
+      continue;
+    }
+    if (shape.kind == "held_out") {
+      ++held_out;
       continue;
     }
     const fs::path path = folder / shape.file;
@@ -60,6 +64,10 @@ void add_manifest(Scan& scan, const fs::path& folder) {
     scan.discovery.notes.push_back(fmt::format("{}: {} partial scans (queries) not indexed",
                                                (folder / manifest_file_name).string(),
                                                partial_scans));
+  if (held_out > 0)
+    scan.discovery.notes.push_back(
+        fmt::format("{}: {} held-out shapes (sources of class queries) not indexed",
+                    (folder / manifest_file_name).string(), held_out));
 }
 
 void add_folder(Scan& scan, const fs::path& folder) {

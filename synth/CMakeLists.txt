@@ -15,8 +15,10 @@ add_library(isopart_synth STATIC
   partial_cut.cpp
   partial_remesh.cpp
   partial_recipe.cpp
+  plane_crop.cpp
   range_scan.cpp
   synth_collection.cpp
+  folder_queries.cpp
 )
 target_include_directories(isopart_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_synth
