@@ -49,7 +49,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SpeedProbe, vertices, feature_selection, comb
 
 namespace {
 
-// The paper's reference figures (DESIGN.md; 2.53 GHz PC, 2012).
+// The paper's reference figures (its timing table and Table 1; 2.53 GHz PC, 2012).
 struct PaperTiming {
   const char* dataset;
   int vertices;

@@ -62,7 +62,8 @@ struct PairRecord {
   MatchEvaluation paper;   // the paper's pipeline (D_iso^(1)), when compared
 };
 
-// isopart's pipeline or the paper's on one group of queries and pairs (issue 11's figures).
+// isopart's pipeline or the paper's on one group of queries and pairs (the yardstick's
+// figures; docs/experiments/baseline.json).
 struct PipelineFigures {
   int queries = 0;
   double nearest_neighbour = NAN, mean_average_precision = NAN;

@@ -1,4 +1,5 @@
-// One farthest-point sample sequence per shape (DESIGN.md pipeline step 3, paper §3, §5).
+// One farthest-point sample sequence per shape (docs/ARCHITECTURE.md pipeline step 3; paper
+// §3, §5).
 #pragma once
 
 #include <Eigen/Core>

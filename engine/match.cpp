@@ -49,11 +49,10 @@ FileVertexCorrespondence to_file_vertices(const SampleCorrespondence& pairs,
 // A candidate's merit: verified_merit (score times pair consistency) times
 // exp(-w x chord imbalance). Ordering by the score first gave a map that explains all of
 // the scan with pairs 0.80 consistent precedence over one that explains 0.98 of it with
-// pairs 0.95 consistent (the score saturates at 1 on most candidates). Measured on the
-// real-like preset, seeds 1-6 (300 partial pairs, 240 complete): right maps 155 -> 161
-// partial and 176 -> 179 complete, and no seed lost any. The chord term (MatchParams)
-// sees what geodesics between samples cannot: a map whose pairs bend unlike the target's
-// is folded, or on the wrong limb of two of one length.
+// pairs 0.95 consistent (the score saturates at 1 on most candidates); the product weighs
+// both (docs/experiments/2026-12-15-merit-score-times-consistency.md). The chord term
+// (MatchParams) sees what geodesics between samples cannot: a map whose pairs bend unlike
+// the target's is folded, or on the wrong limb of two of one length.
 double candidate_merit(const Verification& verification, double chord_imbalance,
                        const MatchParams& params) {
   return verified_merit(verification) * std::exp(-params.chord_imbalance_weight * chord_imbalance);

@@ -25,21 +25,18 @@ inline constexpr int paper_target_extremities = 10;
 inline constexpr int paper_candidates = 5;
 
 struct MatchParams {
-  // M: first M samples of the source (query) sequence. M = 6 chose 269 right partial maps
-  // of 450 against 274 (real-like seeds 1-9, verification_study -M).
+  // M: first M samples of the source (query) sequence. More samples make each sparse map
+  // more specific and the search costlier; 6 chose fewer right maps than 5
+  // (docs/experiments/2026-12-14-matcher-verification-tolerances.md).
   int source_samples = 5;
   // N: first N samples of the target sequence. The paper uses 10 and suggests more for
   // partial queries (§8); 16, the stored extremity block, was better on every synthetic
   // benchmark preset (partial flips and D_grd, P@1 and mAP; complete pairs unchanged).
   int target_extremities = stored_extremity_count;
   // K best sparse maps kept. The paper keeps 5; a right map is far more often among the
-  // best hundred, and the verification finds it there. Measured on the real-like preset's
-  // 50 partials (isopart bench): K = 40 had a right candidate for 42 and chose 27 right
-  // maps, K = 120 46 and 30. With the chord term in the merit, over seeds 1-9
-  // (verification_study, 450 partial pairs): K = 120, 160, 200, 300 chose 259, 263, 268,
-  // 267 right maps (200: 269 with lengths perturbed by 1e-7, against 261 at 120); complete
-  // pairs 270 and 269 of 360 at 120 and 200. Stage 2's matching costs about 1.3 times as
-  // much at 200 as at 120 (with the Jonker-Volgenant assignment).
+  // best hundred, and the verification finds it there. More candidates make a right one
+  // likelier to be kept but cost stage 2's matching time in proportion; past 200 they
+  // gained nothing (docs/experiments/2026-12-15-sparse-candidates-k.md).
   int candidates = 200;
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
   // Choose among candidates by surface orientation first, and add the best candidate
@@ -49,15 +46,14 @@ struct MatchParams {
   // paper's one-shot dense map and least D̂_iso (eq. 7).
   bool verify = true;
   // Refinement rounds of every candidate before the shortlist, and candidates refined
-  // fully. On real-like seeds 1-9 (450 partial pairs) 2 screening rounds chose the same
-  // 274 right maps and a shortlist of 5 chose 267.
+  // fully. More of either costs time; neither chose more right maps
+  // (docs/experiments/2026-12-14-matcher-verification-tolerances.md).
   int screening_rounds = 1;
   int shortlist = 3;
   // Candidates are ordered by verified merit (score times pair consistency) times
-  // exp(-w x chord imbalance). Chosen among 0, 5, 10, 15, 25 on the real-like preset
-  // (verification_study, seeds 1-9, 450 partial pairs): right maps 232 -> 259 at w = 10
-  // (260 at 5, 262 at 15; 234 -> 261 with lengths perturbed by 1e-7), complete pairs
-  // 268 -> 270 of 360.
+  // exp(-w x chord imbalance). A larger w trusts how the pairs bend over how consistent
+  // they are; 0 leaves the merit geodesic only. Chosen among 0 to 25
+  // (docs/experiments/2026-12-15-chord-imbalance.md).
   double chord_imbalance_weight = 10;
   RefinementParams refinement;
 };

@@ -80,10 +80,8 @@ SelfSymmetries self_symmetries(const ShapeDescriptor& shape) {
   }
   // The front-back mirror: twins across the body, which must reverse orientation. A twin
   // lies at least one dense radius away and its anchor distances differ by at most one
-  // radius on average (was 1.5 r and 0.5 r), so that thicker limbs get twins too. On
-  // real-like seeds 1-9 (verification_study) right partial maps 268 -> 274 of 450 (every
-  // choice of 0.75-1.25 r for each gave 274-276) and complete pairs 268 -> 270 of 360; on
-  // seeds 10-15 180 -> 186 of 300 (178-187 over the same grid) and 170 -> 178 of 240.
+  // radius on average, so that thicker limbs get twins too, not the torso alone; bounds
+  // of 0.75-1.25 r scored alike (docs/experiments/2026-12-15-front-back-mirror-twins.md).
   const int dense = shape.samples.prefix_with_radius(radius);
   MirrorSelfMap& front_back = symmetries.front_back;
   front_back.mirror_of = twins(shape, sources, dense, radius, radius);

@@ -8,9 +8,9 @@ namespace {
 
 // A frame whose two chords are within asin(0.4) ~ 24 degrees of collinear decides nothing:
 // on a limb the nearest neighbours lie along its axis, and such frames turn either way
-// with the pose. Measured on the small preset's partial pairs: right maps scored +0.05 to
-// +0.97 (mostly about +0.8) and mirrored ones -0.1 to -0.93, against +0.0 to +0.5 and
-// -0.1 to -0.6 when only exactly collinear frames were left out.
+// with the pose. A larger bound leaves fewer frames to vote; a smaller one lets the
+// limbs' frames blur right and mirrored maps together
+// (docs/experiments/2026-12-14-orientation-degenerate-frames.md).
 constexpr double degenerate_sine = 0.4;
 
 // Sign of det[a - o, b - o, n]: which way the frame turns, seen from the normal.

@@ -1,4 +1,4 @@
-// Orientation consistency of a correspondence (issue 7). An intrinsic measure cannot tell
+// Orientation consistency of a correspondence. An intrinsic measure cannot tell
 // a map from its mirror image; surface orientation can: the mirror is orientation-
 // reversing. For each correspondence and pairs of its geodesically nearest mapped
 // neighbours, the sign of the local frame (tangent vectors to the two neighbours, and the

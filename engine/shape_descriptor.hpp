@@ -17,9 +17,9 @@ inline constexpr int descriptor_algorithm_version = 5;
 
 // Vertices above which describe_shape measures a decimated copy (decimation.hpp) of the
 // mesh: a bound on the cost of very large meshes (a 655K-vertex sphere takes 52 s whole).
-// Not lower: decimating the synthetic benchmark's 40K-vertex shapes to 12K or 20K made
-// describe about 4x faster but chose fewer right maps (231 against 246 of 400 partial
-// pairs; docs/ARCHITECTURE.md, design notes).
+// Not lower: a decimated copy describes several times faster, but its irregular triangles
+// make the heat method's errors differ between scan and stored shape, which costs right
+// maps (docs/experiments/2026-12-15-decimation-budget.md).
 inline constexpr int describe_vertex_budget = 100000;
 
 // The extremities are a shape's first samples; the store keeps the geodesics among the
@@ -44,13 +44,9 @@ struct DescriptorParams {
 
 // The dense radius factor `isopart match` describes a pair with (the store keeps 0.17, the
 // paper's). Denser samples make the screening of the sparse candidates see more of each
-// map, so a right one is lost there less often, but they cost ranking: measured on the
-// real-like preset (verification_study; the same collections indexed with --radius-factor
-// 0.17 and 0.12), right partial maps 274 -> 298 of 450 on seeds 1-9 ("a right sparse map
-// lost in screening" 26 -> 12), 186 -> 194 of 300 on seeds 10-15 and 182 -> 192 of 300 on
-// seeds 16-21, complete pairs 271 -> 270 of 360 (seeds 1-9), against retrieval P@1 290 ->
-// 276 of 450 (--retrieval), three times the bytes per stored shape and 3.8 times the
-// query time. 0.14 gave 277 of 450 and 191 of 300; 0.10 260 against 264 for 0.12 (seeds 1-8).
+// map, so a right one is lost there less often, but they cost ranking, about three times
+// the bytes per stored shape and several times the query time; a pair match ranks and
+// stores nothing (docs/experiments/2026-12-15-denser-samples.md).
 inline constexpr double pair_match_radius_factor = 0.12;
 
 // The radius factor of a pair described for matching alone (`isopart match`, the Python

@@ -30,11 +30,9 @@ struct VerificationParams {
   // Tolerated shortening of a scan geodesic and tolerated lengthening (cuts and holes
   // make detours), × target diameter. They must exceed the sampling's own error: a scan
   // sample and its stored match are up to half a dense radius apart (about 0.04 of the
-  // diameter on a body). Measured on the real-like preset's 50 partials: (0.03, 0.06) and
-  // (0.06, 0.10) chose 22 right maps, (0.045, 0.08) 27. Checked again one at a time on
-  // seeds 1-9 (verification_study, 450 partial pairs; 274 right at these values):
-  // shorter 0.035 / 0.055 262 / 259, longer 0.06 / 0.10 270 / 261, inlier_support
-  // 0.5 / 0.7 257 / 262, covered 1.2 / 2.0 271 / 270.
+  // diameter on a body). Tighter tolerances reject right pairs the sampling displaced;
+  // looser ones accept wrong maps. Every value on either side chose fewer right maps
+  // (docs/experiments/2026-12-14-matcher-verification-tolerances.md).
   double shorter = 0.045;
   double longer = 0.08;
   double inlier_support = 0.6;

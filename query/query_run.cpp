@@ -33,28 +33,26 @@ void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   hit.refine_seconds += seconds_since(start);
 }
 
-// Weight of the local area imbalance in the stage-2 score, chosen among 2 to 8 on real-like
-// seeds 1-3 (verification_study --retrieval, 150 partials per three seeds): P@1 69 -> 86
-// there, 67 -> 78 on seeds 4-6 and 79 -> 87 on seeds 7-9, all of it on the plane cuts (38
-// -> 55, 40 -> 51, 45 -> 53 of 90); range scans keep their ranking.
+// Weight of the local area imbalance in the stage-2 score: how much a thickness mismatch
+// around matched pairs outweighs eq. 7. It acts on plane cuts only (a range scan has no
+// sample far enough from its silhouette); chosen among 2 to 8
+// (docs/experiments/2026-12-15-area-imbalance-stage2.md).
 constexpr double area_imbalance_weight = 6;
 
-// Weight of the chord imbalance (chord_balance.hpp), chosen among 10 to 45 with the pair
-// length (4 to all pairs) and clamp (0.15 to 0.6) on real-like seeds 1-3 on top of the area
-// term: P@1 86 -> 94 there, 78 -> 83 on seeds 4-6 and 87 -> 92 on seeds 7-9, no seed lower;
-// range scans 92 -> 101 of 180, plane cuts 159 -> 168 of 270. Any weight 15-35 at pair
-// lengths 6-9 r scored 266-270 of 450 against 251.
+// Weight of the chord imbalance (chord_balance.hpp) in the stage-2 score: it sees
+// thickness and bending on any scan; being extrinsic it sees bent joints too, which the
+// clamp and the short pairs keep from dominating.
+// Chosen among 10 to 45 with the pair length and clamp, on top of the area term; the
+// range 15-35 scored alike (docs/experiments/2026-12-15-chord-imbalance.md).
 constexpr double chord_imbalance_weight = 25;
 
 // The first hits by stage-2 score are re-ranked once isopart's matcher has refined their
 // maps, which see the scan better than the paper's five-anchor map does: the score is
 // (stage-2 score)^(1 - a) (eq. 7 of the refined map)^a exp(w_c x its chord imbalance + w_a x
 // its area imbalance). The default --top 10 matches them anyway; a shorter list still
-// matches the first 5, so that its hits are those of a longer one. The chord term alone
-// (the first 3, a = 0, w_a = 0, w_c = 10) gave P@1 269 -> 276 of 450 on real-like seeds 1-9
-// (verification_study --retrieval). The first 3, 5 or 10 and a 0.2-0.5, w_c 5-25, w_a 3-9
-// were chosen on seeds 1-9 (from 278 of 450: 286 at best for 3, 292 for 5, 294 for 10) and
-// checked on six seeds never used for choosing (10-15: 178 of 300 -> 192, 198, 198).
+// matches the first 5, so that its hits are those of a longer one. More hits re-ranked
+// cost a matcher run each; past 5 they gained nothing on held-out seeds. a, w_c and w_a
+// were chosen on a grid (docs/experiments/2026-12-15-refined-map-rerank.md).
 constexpr int verified_rerank = 5;
 constexpr double verified_distortion_exponent = 0.5;  // a
 constexpr double verified_chord_weight = 15;          // w_c

@@ -37,9 +37,9 @@ struct QueryHit {
   MatchResult match;
   // Stage-2 score, lower is better: eq. 7 of the paper's dense map (K = 5, N = 10) times
   // exp(6 x its local area imbalance + 25 x its chord imbalance; area_balance.hpp,
-  // chord_balance.hpp). Eq. 7 alone separated shapes
-  // better than any verification score measured (P@1 27/50 against 20-24/50 on the
-  // real-like preset); the imbalances add thickness relative to length, which eq. 7
+  // chord_balance.hpp). Eq. 7 alone separated shapes better than any verification score,
+  // which saturates on near-duplicates (docs/experiments/2026-12-14-stage2-ranks-by-eq7.md);
+  // the imbalances add thickness relative to length, which eq. 7
   // hardly sees. isopart ranks by it and reports `match`'s map (the first 5 re-scored with
   // `match`'s refined maps, query_run.cpp); under the paper's rule
   // (and --no-verify) it is eq. 7 of `match`'s map.

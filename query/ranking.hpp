@@ -1,7 +1,7 @@
-// The ranking scan (DESIGN.md step 6): every stored shape scored by the least distortion
-// of a map from the query's first M samples into its N extremities. The bounded scan
-// shares the k-th best score found so far across shapes and threads, so a shape that
-// cannot enter the top k is abandoned early; the exhaustive scan scores every map.
+// The ranking scan (stage 1; paper §4, docs/ARCHITECTURE.md): every stored shape scored by
+// the least distortion of a map from the query's first M samples into its N extremities.
+// The bounded scan shares the k-th best score found so far across shapes and threads, so a
+// shape that cannot enter the top k is abandoned early; the exhaustive scan scores every map.
 #pragma once
 
 #include <atomic>
