@@ -42,6 +42,9 @@ target_link_libraries(verification_study PRIVATE isopart_bench_measures isopart_
 add_executable(stage1_study stage1_study.cpp)
 target_link_libraries(stage1_study PRIVATE isopart_bench_measures isopart_query isopart_warnings
   fmt::fmt CLI11::CLI11 TBB::tbb)
+add_executable(stage1_sampling_study stage1_sampling_study.cpp)
+target_link_libraries(stage1_sampling_study PRIVATE isopart_bench_measures isopart_query
+  isopart_warnings fmt::fmt CLI11::CLI11)
 
 # A large collection fast to index, for the sharded scaling runs (scripts/shard-scaling).
 add_executable(shard_collection shard_collection.cpp)
