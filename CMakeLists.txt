@@ -47,6 +47,10 @@ if(ISOPART_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The one-off study programs (studies/), each answering one question about the engine; not
+# built by default (scripts/build-studies builds them, as CI does).
+option(ISOPART_STUDIES "Build the study programs in studies/" OFF)
+
 # libFuzzer targets for the mesh readers (fuzz/; needs clang, see scripts/fuzz).
 option(ISOPART_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
@@ -86,6 +90,9 @@ if(ISOPART_MPI AND MPI_CXX_FOUND)
   add_subdirectory(mpi)
 endif()
 add_subdirectory(benchmarks)
+if(ISOPART_STUDIES)
+  add_subdirectory(studies)
+endif()
 add_subdirectory(view)
 add_subdirectory(cli)
 

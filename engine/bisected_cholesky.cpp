@@ -32,7 +32,7 @@ constexpr int leaf_size = 256;
 // gives about 2.0 log2(n) on closed meshes of 2-100K vertices (2.4 on a sphere) but takes
 // about five times as long. Minimum degree gives 2.0-2.3 on bodies, limbs and plane cuts,
 // 0.7-1.1 on range scans (less than nested dissection) and 2.9-3.1 on a sphere's halves
-// (benchmarks/ordering_comparison).
+// (studies/ordering_comparison).
 constexpr double most_fill_per_log_size = 2.5;
 
 // Orderings of parts of the unknowns, each part given as the list of its unknowns.

@@ -24,7 +24,7 @@ struct BisectionOrder {
 // (a compact half, such as a sphere's); then by METIS's nested dissection (METIS_NodeND),
 // which every half used before and which took most of the time. On a real-like collection
 // meshed at 40K vertices (10 complete shapes, 10 plane cuts, 10 range scans;
-// benchmarks/ordering_comparison) this orders in a quarter of the time for 5.5% more
+// studies/ordering_comparison) this orders in a quarter of the time for 5.5% more
 // nonzeros in the factors (fewer on the range scans); a 41K-vertex sphere as before.
 // geometric_bisection_order's factors have 1.2-2.5 times as many nonzeros. Deterministic:
 // the same pattern gives the same order (calls from several threads take turns in METIS).

@@ -11,7 +11,7 @@ namespace isopart {
 // The two operators the heat solver factorises, on the mesh's intrinsic Delaunay
 // triangulation brought to unit size by a power of two: M + t L_c (eq. 1 of the heat
 // method) and L_c (eq. 2), with lumped mass M, cotan Laplacian L_c + 1e-8 I and t the mean
-// edge length squared. For measuring their factorisation (benchmarks/ordering_comparison).
+// edge length squared. For measuring their factorisation (studies/ordering_comparison).
 struct HeatOperators {
   Eigen::SparseMatrix<double> heat;       // M + t L_c
   Eigen::SparseMatrix<double> laplacian;  // L_c

@@ -25,11 +25,6 @@ MatchParams paper_match_params() {
   return params;
 }
 
-int target_extremities_for(int requested, bool paper_rule) {
-  if (requested > 0) return requested;
-  return paper_rule ? paper_target_extremities : MatchParams{}.target_extremities;
-}
-
 SampleCorrespondence sample_pairs(const SparseMap& map) {
   SampleCorrespondence pairs;
   for (int i = 0; i < static_cast<int>(map.target_of.size()); ++i)

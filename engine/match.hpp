@@ -96,9 +96,6 @@ struct MatchResult {
   double score() const { return best().verification.score; }
 };
 
-// N for a run: `requested` when > 0, else the paper's 10 with its rule, else the default.
-int target_extremities_for(int requested, bool paper_rule);
-
 // What isopart's rule orders candidates by: verified_merit (verification.hpp) times
 // exp(-params.chord_imbalance_weight x chord_imbalance).
 double candidate_merit(const Verification& verification, double chord_imbalance,

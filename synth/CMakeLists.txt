@@ -23,8 +23,3 @@ target_link_libraries(isopart_synth
   PUBLIC isopart_engine isopart_collection CGAL::CGAL
   PRIVATE fmt::fmt TBB::tbb isopart_warnings)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_synth)
-
-# Measurement program, not a test: geodesic preservation between generated poses.
-add_executable(synth_pose_isometry pose_isometry.cpp)
-target_link_libraries(synth_pose_isometry PRIVATE isopart_synth isopart_warnings fmt::fmt
-  CLI11::CLI11)

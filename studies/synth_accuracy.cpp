@@ -92,6 +92,12 @@ void summarize(const std::string& group, const std::vector<CorrespondencePair>& 
                     {"kappa_relative_error_median", median_of(kappa_error)}};
 }
 
+// N for a run: `requested` when > 0, else the paper's 10 with its rule, else the default.
+int target_extremities_for(int requested, bool paper_rule) {
+  if (requested > 0) return requested;
+  return paper_rule ? paper_target_extremities : MatchParams{}.target_extremities;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
