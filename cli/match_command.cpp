@@ -14,6 +14,7 @@
 #include "match.hpp"
 #include "match_options.hpp"
 #include "mesh_io.hpp"
+#include "pair_matching.hpp"
 #include "report_format.hpp"
 #include "result_pages.hpp"
 #include "stopwatch.hpp"
@@ -46,38 +47,13 @@ struct MatchReport {
   const Candidate& chosen() const { return candidates[result.chosen]; }
 };
 
-isopart::ShapeDescriptor described(const isopart::Mesh& mesh, const std::string& path,
-                                   const isopart::DescriptorParams& params) {
-  // A mesh the geodesics refuse is the file's problem: say which file.
-  try {
-    return isopart::describe_shape(mesh, params);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(fmt::format("{}: {}", path, e.what()));
-  }
-}
-
-// isopart's pipeline describes the pair more densely than a store does (pair_radius_factor).
-double radius_factor_of(const MatchOptions& options) {
-  return options.radius_factor.value_or(isopart::pair_radius_factor(options.match.paper));
-}
-
-isopart::DescriptorParams descriptor_params(const MatchOptions& options) {
-  isopart::DescriptorParams params;
-  params.backend = isopart::parse_geodesic_backend(options.backend);
-  params.dense_radius_factor = radius_factor_of(options);
-  return params;
-}
-
-// Too small a mesh is the file's problem: say which file.
-void check_sample_counts(const MatchReport& r, const MatchOptions& options) {
-  if (r.source_shape.samples.size() < r.params.source_samples)
-    throw std::invalid_argument(
-        fmt::format("{}: too small, yields {} samples where M = {} are needed", options.source_path,
-                    r.source_shape.samples.size(), r.params.source_samples));
-  if (r.target_shape.samples.size() < r.params.target_extremities)
-    throw std::invalid_argument(
-        fmt::format("{}: too small, yields {} samples where N = {} are needed", options.target_path,
-                    r.target_shape.samples.size(), r.params.target_extremities));
+// The options as match_meshes takes them (an unset radius factor: pair_radius_factor).
+isopart::PairMatchOptions pair_options(const MatchOptions& options) {
+  isopart::PairMatchOptions pair;
+  pair.match = isopart_cli::match_choices(options.match);
+  pair.backend = isopart::parse_geodesic_backend(options.backend);
+  pair.radius_factor = options.radius_factor;
+  return pair;
 }
 
 // D_iso^(1), D_iso^(2) and file vertex pairs of every candidate's sparse map.
@@ -88,9 +64,7 @@ std::vector<MatchReport::Candidate> candidate_figures(const MatchReport& r) {
   std::vector<MatchReport::Candidate> figures;
   for (const MatchCandidate& c : r.result.candidates) {
     const SampleCorrespondence pairs = sample_pairs(c.sparse);
-    // A mirror-composed map may reach beyond the first N target samples.
-    int extent = n;
-    for (const auto& [s, t] : pairs) extent = std::max(extent, t + 1);
+    const int extent = reached_target_samples(pairs, n);
     const Eigen::MatrixXd gt_extent =
         r.target_shape.samples.geodesics.topLeftCorner(extent, extent);
     figures.push_back({scale_invariant_distortion(gs_m, gt_extent, pairs),
@@ -108,15 +82,14 @@ MatchReport match_report(const MatchOptions& options) {
   r.target = load_mesh(options.target_path);
   r.timings.emplace_back("load", seconds_since(start));
 
-  const DescriptorParams descriptor = descriptor_params(options);
-  start = std::chrono::steady_clock::now();
-  r.source_shape = described(r.source.mesh, options.source_path, descriptor);
-  r.target_shape = described(r.target.mesh, options.target_path, descriptor);
-  r.timings.emplace_back("feature_selection", seconds_since(start));
-
-  r.params = isopart_cli::match_params(options.match, r.target_shape.samples.size());
-  check_sample_counts(r, options);
-  r.result = match_shapes(r.source_shape, r.target_shape, r.params);
+  const PairMatchOptions pair_matching = pair_options(options);
+  PairMatch pair = match_meshes(r.source.mesh, options.source_path, r.target.mesh,
+                                options.target_path, pair_matching);
+  r.source_shape = std::move(pair.source_shape);
+  r.target_shape = std::move(pair.target_shape);
+  r.params = pair.params;
+  r.result = std::move(pair.result);
+  r.timings.emplace_back("feature_selection", pair.describe_seconds);
   r.timings.emplace_back("combinatorial", r.result.seconds_combinatorial);
   r.timings.emplace_back("dense", r.result.seconds_dense);
   r.candidates = candidate_figures(r);
@@ -125,7 +98,7 @@ MatchReport match_report(const MatchOptions& options) {
   if (!options.ground_truth_path.empty()) {
     start = std::chrono::steady_clock::now();
     const std::vector<int> truth = read_ground_truth(options.ground_truth_path);
-    const auto solver = make_geodesic_solver(r.target.mesh, descriptor.backend);
+    const auto solver = make_geodesic_solver(r.target.mesh, pair_matching.backend);
     const double max_geodesic = r.target_shape.samples.max_geodesic;
     r.d_grd_sparse =
         ground_truth_distortion(r.chosen().sparse, truth, r.target.mesh, *solver, max_geodesic);
@@ -147,11 +120,14 @@ nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
   nlohmann::json out;
   out["source"] = mesh_json(options.source_path, r.source, r.source_shape);
   out["target"] = mesh_json(options.target_path, r.target, r.target_shape);
-  out["parameters"] = {
-      {"M", r.params.source_samples}, {"N", r.params.target_extremities},
-      {"K", r.params.candidates},     {"measure", options.match.measure},
-      {"verify", r.params.verify},    {"orientation_step", r.params.use_orientation},
-      {"geodesics", options.backend}, {"radius_factor", radius_factor_of(options)}};
+  out["parameters"] = {{"M", r.params.source_samples},
+                       {"N", r.params.target_extremities},
+                       {"K", r.params.candidates},
+                       {"measure", options.match.measure},
+                       {"verify", r.params.verify},
+                       {"orientation_step", r.params.use_orientation},
+                       {"geodesics", options.backend},
+                       {"radius_factor", pair_options(options).dense_radius_factor()}};
   nlohmann::json candidates = nlohmann::json::array();
   for (std::size_t i = 0; i < r.candidates.size(); ++i) {
     const MatchCandidate& c = r.result.candidates[i];

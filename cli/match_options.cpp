@@ -1,6 +1,5 @@
 #include "match_options.hpp"
 
-#include <algorithm>
 #include <string>
 
 namespace isopart_cli {
@@ -32,18 +31,19 @@ void add_match_options(CLI::App& command, MatchOptions& options) {
                    "chosen by least D^_iso (no refinement or verification)");
 }
 
+isopart::MatchChoices match_choices(const MatchOptions& options) {
+  isopart::MatchChoices choices;
+  choices.source_samples = options.m;
+  choices.target_extremities = options.n;
+  choices.candidates = options.k;
+  choices.measure = isopart::parse_distortion_measure(options.measure);
+  choices.paper = options.paper;
+  choices.verify = !options.no_verify;
+  return choices;
+}
+
 isopart::MatchParams match_params(const MatchOptions& options, int target_samples) {
-  isopart::MatchParams params =
-      options.paper ? isopart::paper_match_params() : isopart::MatchParams{};
-  if (options.no_verify) params.verify = false;
-  params.source_samples = options.m;
-  if (options.n > 0)
-    params.target_extremities = options.n;
-  else if (target_samples > 0)
-    params.target_extremities = std::min(params.target_extremities, target_samples);
-  if (options.k > 0) params.candidates = options.k;
-  params.measure = isopart::parse_distortion_measure(options.measure);
-  return params;
+  return isopart::match_params(match_choices(options), target_samples);
 }
 
 }  // namespace isopart_cli

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "match.hpp"
+#include "pair_matching.hpp"
 
 namespace isopart_cli {
 
@@ -20,8 +21,11 @@ struct MatchOptions {
 
 void add_match_options(CLI::App& command, MatchOptions& options);
 
-// The engine's parameters for these options. `target_samples` > 0 caps the default N at
-// what a small target has.
+// The options as the engine takes them (pair_matching.hpp).
+isopart::MatchChoices match_choices(const MatchOptions& options);
+
+// The engine's parameters for these options (isopart::match_params). `target_samples` > 0
+// caps the default N at what a small target has.
 isopart::MatchParams match_params(const MatchOptions& options, int target_samples = 0);
 
 }  // namespace isopart_cli

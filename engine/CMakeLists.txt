@@ -18,6 +18,7 @@ add_library(isopart_engine STATIC
   noise_lengthening.cpp
   map_refinement.cpp
   match.cpp
+  pair_matching.cpp
   evaluation.cpp
   primitive_meshes.cpp
   orientation.cpp

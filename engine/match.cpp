@@ -25,6 +25,12 @@ MatchParams paper_match_params() {
   return params;
 }
 
+int reached_target_samples(const SampleCorrespondence& pairs, int n) {
+  int extent = n;
+  for (const auto& [s, t] : pairs) extent = std::max(extent, t + 1);
+  return extent;
+}
+
 SampleCorrespondence sample_pairs(const SparseMap& map) {
   SampleCorrespondence pairs;
   for (int i = 0; i < static_cast<int>(map.target_of.size()); ++i)
@@ -158,8 +164,7 @@ int choose_by_dhat(std::vector<MatchCandidate>& candidates, const PairContext& p
   if (mirror) {
     if (auto composed = mirror_composed(candidates[chosen], *mirror)) {
       const SampleCorrespondence sparse = sample_pairs(composed->sparse);
-      int extent = pair.params.target_extremities;
-      for (const auto& [s, t] : sparse) extent = std::max(extent, t + 1);
+      const int extent = reached_target_samples(sparse, pair.params.target_extremities);
       composed->sparse.distortion =
           distortion(pair.params.measure, search_source,
                      pair.target.samples.geodesics.topLeftCorner(extent, extent), sparse);

@@ -112,4 +112,8 @@ FileVertexCorrespondence to_file_vertices(const SampleCorrespondence& pairs,
 // The sparse map as sample-index pairs (i, target_of[i]).
 SampleCorrespondence sample_pairs(const SparseMap& map);
 
+// The target samples a map's distortion is measured among: the first N, and as many more
+// as the map reaches (a mirror-composed map's targets may lie beyond N).
+int reached_target_samples(const SampleCorrespondence& pairs, int n);
+
 }  // namespace isopart

@@ -4,6 +4,7 @@
 #include <limits>
 #include <numbers>
 #include <optional>
+#include <stdexcept>
 
 #include "decimation.hpp"
 #include "noise_lengthening.hpp"
@@ -68,6 +69,23 @@ ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params,
     shape.sample_normals.push_back(normals[v]);
   }
   return shape;
+}
+
+ShapeDescriptor describe_named_shape(const Mesh& mesh, const std::string& name,
+                                     const DescriptorParams& params) {
+  try {
+    return describe_shape(mesh, params);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(name + ": " + e.what());
+  }
+}
+
+void require_samples(const ShapeDescriptor& shape, int needed, const std::string& symbol,
+                     const std::string& name) {
+  if (shape.samples.size() < needed)
+    throw std::invalid_argument(name + ": too small, yields " +
+                                std::to_string(shape.samples.size()) + " samples where " + symbol +
+                                " = " + std::to_string(needed) + " are needed");
 }
 
 }  // namespace isopart

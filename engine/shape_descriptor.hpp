@@ -91,6 +91,17 @@ struct ShapeDescriptor {
 ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params,
                                int vertex_budget = describe_vertex_budget);
 
+// describe_shape for a mesh error messages call `name` (its path, or "(V, F) arrays"): a
+// mesh the geodesics refuse throws std::invalid_argument "NAME: ...".
+ShapeDescriptor describe_named_shape(const Mesh& mesh, const std::string& name,
+                                     const DescriptorParams& params);
+
+// The size check of every front end: throws std::invalid_argument "NAME: too small, yields
+// U samples where SYMBOL = NEEDED are needed" when `shape` has fewer than `needed` samples
+// (SYMBOL: M for a source or scan, N for a target).
+void require_samples(const ShapeDescriptor& shape, int needed, const std::string& symbol,
+                     const std::string& name);
+
 // The same surface measured in another unit: the intrinsic lengths (geodesics, sample
 // radii, boundary distances, which stand for geodesic ones) times `factor`, the area times
 // its square; samples, positions and normals stay.

@@ -7,12 +7,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <unistd.h>
-
-#include <atomic>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -23,7 +17,9 @@
 #include "index_run.hpp"
 #include "match.hpp"
 #include "mesh_argument.hpp"
+#include "pair_matching.hpp"
 #include "query_run.hpp"
+#include "scan_preparation.hpp"
 #include "store.hpp"
 
 namespace py = pybind11;
@@ -32,8 +28,6 @@ using isopart_python::mesh_argument;
 using isopart_python::NamedMesh;
 
 namespace {
-
-std::atomic<int> temporary_counter{0};  // names of this process's temporary scan files
 
 py::array_t<int> pairs_array(const FileVertexCorrespondence& pairs) {
   py::array_t<int> out({static_cast<py::ssize_t>(pairs.size()), py::ssize_t{2}});
@@ -71,59 +65,35 @@ std::vector<int> file_ids(const Mesh& mesh) {
   return ids;
 }
 
-// describe_shape, with a geodesic failure named after the mesh (as `isopart match` does).
-ShapeDescriptor describe_named(const NamedMesh& mesh, const DescriptorParams& params) {
-  try {
-    return describe_shape(mesh.loaded.mesh, params);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(mesh.name + ": " + e.what());
-  }
-}
-
-MatchParams match_params(bool paper, bool verify, int candidates, int target_samples) {
-  MatchParams params = paper ? paper_match_params() : MatchParams{};
-  if (!verify) params.verify = false;
-  params.target_extremities = std::min(params.target_extremities, target_samples);
-  if (candidates > 0) params.candidates = candidates;
-  return params;
-}
-
 py::dict match(const py::handle& source_argument, const py::handle& target_argument, bool paper,
                bool verify, int candidates) {
   const NamedMesh source = mesh_argument(source_argument);
   const NamedMesh target = mesh_argument(target_argument);
-  ShapeDescriptor source_shape, target_shape;
-  MatchResult result;
-  MatchParams params;
+  PairMatchOptions options;  // described as `isopart match` describes a pair
+  options.match.paper = paper;
+  options.match.verify = verify;
+  options.match.candidates = candidates;
+  PairMatch pair;
   {
     py::gil_scoped_release release;
-    // Described as `isopart match` describes a pair (denser than a store's samples).
-    DescriptorParams pair;
-    pair.dense_radius_factor = pair_radius_factor(paper);
-    source_shape = describe_named(source, pair);
-    target_shape = describe_named(target, pair);
-    params = match_params(paper, verify, candidates, target_shape.samples.size());
-    if (source_shape.samples.size() < params.source_samples)
-      throw std::invalid_argument(
-          source.name + ": too small, yields " + std::to_string(source_shape.samples.size()) +
-          " samples where M = " + std::to_string(params.source_samples) + " are needed");
-    result = match_shapes(source_shape, target_shape, params);
+    pair = match_meshes(source.loaded.mesh, source.name, target.loaded.mesh, target.name, options);
   }
+  const MatchResult& result = pair.result;
   const SampleCorrespondence sparse = sample_pairs(result.sparse());
-  int extent = params.target_extremities;  // a mirror-composed map may reach beyond N
-  for (const auto& [s, t] : sparse) extent = std::max(extent, t + 1);
-  const int m = params.source_samples;
+  const int m = pair.params.source_samples;
+  const int extent = reached_target_samples(sparse, pair.params.target_extremities);
   py::dict out;
   out["kappa"] = result.kappa();
   out["d_iso"] = scale_invariant_distortion(
-      source_shape.samples.geodesics.topLeftCorner(m, m),
-      target_shape.samples.geodesics.topLeftCorner(extent, extent), sparse);
+      pair.source_shape.samples.geodesics.topLeftCorner(m, m),
+      pair.target_shape.samples.geodesics.topLeftCorner(extent, extent), sparse);
   out["dhat_iso"] = result.dense().dhat_iso;
   out["verification"] = result.score();
   out["orientation"] = result.best().orientation;
   out["mirror_composed"] = result.best().mirror_composed;
-  out["sparse"] = pairs_array(to_file_vertices(sparse, source_shape, target_shape));
-  out["dense"] = pairs_array(to_file_vertices(result.dense().pairs, source_shape, target_shape));
+  out["sparse"] = pairs_array(to_file_vertices(sparse, pair.source_shape, pair.target_shape));
+  out["dense"] =
+      pairs_array(to_file_vertices(result.dense().pairs, pair.source_shape, pair.target_shape));
   out["candidates"] = result.candidates.size();
   out["chosen"] = result.chosen;
   return out;
@@ -162,23 +132,6 @@ py::dict hit_dict(const QueryHit& hit, const QueryResult& result, int rank) {
     d["dense"] = pairs_array(to_file_vertices(hit.match.dense().pairs, result.scan_shape, stored));
   }
   return d;
-}
-
-// An OFF file of a cleaned mesh in file-vertex order (vertices the cleaning dropped are
-// written too, unreferenced), so that the ids a query reports are the arrays' rows.
-void write_off_in_file_order(const Mesh& mesh, const std::string& path) {
-  int count = 0;
-  for (int v = 0; v < mesh.vertex_count(); ++v) count = std::max(count, mesh.file_vertex_id(v) + 1);
-  std::vector<Eigen::Vector3d> points(static_cast<std::size_t>(count), Eigen::Vector3d::Zero());
-  for (int v = 0; v < mesh.vertex_count(); ++v) points[mesh.file_vertex_id(v)] = mesh.positions[v];
-  std::ofstream out(path);
-  out << "OFF\n" << count << ' ' << mesh.face_count() << " 0\n";
-  out.precision(17);
-  for (const Eigen::Vector3d& p : points) out << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-  for (const auto& t : mesh.triangles)
-    out << "3 " << mesh.file_vertex_id(t[0]) << ' ' << mesh.file_vertex_id(t[1]) << ' '
-        << mesh.file_vertex_id(t[2]) << '\n';
-  if (!out) throw MeshError(path + ": write failed");
 }
 
 class PyStore {
@@ -224,26 +177,14 @@ class PyStore {
       const std::lock_guard lock(mutex_);
       result = run_query(store_, path, params);
     } else {
-      // run_query reads a file: the arrays (cleaned here, so errors name them) go through
-      // a temporary OFF in their own vertex order.
-      const NamedMesh mesh = mesh_argument(scan);
+      // Arrays (cleaned here, so that errors name them) keep their rows as vertex ids.
+      NamedMesh mesh = mesh_argument(scan);
       py::gil_scoped_release release;
       const std::lock_guard lock(mutex_);
-      const std::filesystem::path temporary =
-          std::filesystem::temp_directory_path() /
-          ("isopart_query_" + std::to_string(getpid()) + "_" +
-           std::to_string(temporary_counter.fetch_add(1)) + ".off");
-      write_off_in_file_order(mesh.loaded.mesh, temporary.string());
-      try {
-        result = run_query(store_, temporary.string(), params);
-      } catch (const std::exception& e) {
-        std::filesystem::remove(temporary);
-        std::string message = e.what();
-        if (const auto at = message.find(temporary.string()); at != std::string::npos)
-          message.replace(at, temporary.string().size(), mesh.name);
-        throw std::runtime_error(message);
-      }
-      std::filesystem::remove(temporary);
+      require_stored_shapes(store_);
+      PreparedScan prepared = prepare_scan(std::move(mesh.loaded), mesh.name,
+                                           indexing_params(store_), params.match.source_samples);
+      result = run_query(store_, std::move(prepared), params);
     }
     py::list hits;
     for (std::size_t r = 0; r < result.hits.size(); ++r)
@@ -345,7 +286,7 @@ PYBIND11_MODULE(isopart, m) {
       [](const py::handle& mesh) {
         const NamedMesh named = mesh_argument(mesh);
         py::gil_scoped_release release;
-        return describe_named(named, DescriptorParams{});
+        return describe_named_shape(named.loaded.mesh, named.name, DescriptorParams{});
       },
       py::arg("mesh"), "Farthest-point samples and their geodesics (what the store keeps)");
   m.def("match", &match, py::arg("source"), py::arg("target"), py::kw_only(),

@@ -1,5 +1,6 @@
 add_library(isopart_query STATIC
   ranking.cpp
+  scan_preparation.cpp
   query_run.cpp
   correspondence_export.cpp
   rank_group.cpp

@@ -84,23 +84,27 @@ void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
 
 }  // namespace
 
-QueryResult run_query(Store& store, const std::string& scan_path, const QueryParams& params) {
-  QueryResult result;
-  result.stored_shapes = store.shape_count();
-  if (result.stored_shapes == 0)
+int require_stored_shapes(Store& store) {
+  const int count = store.shape_count();
+  if (count == 0)
     throw std::runtime_error(store.path() + ": no shapes stored (run `isopart index` first)");
+  return count;
+}
+
+QueryResult run_query(Store& store, const std::string& scan_path, const QueryParams& params) {
+  require_stored_shapes(store);  // before the scan is read: the store's fault comes first
+  return run_query(
+      store, prepare_scan(scan_path, indexing_params(store), params.match.source_samples), params);
+}
+
+QueryResult run_query(Store& store, PreparedScan scan, const QueryParams& params) {
+  QueryResult result;
+  result.stored_shapes = require_stored_shapes(store);
+  result.scan = std::move(scan.scan);
+  result.scan_shape = std::move(scan.shape);
+  result.timings.preparation = scan.seconds;
 
   auto start = std::chrono::steady_clock::now();
-  result.scan = load_mesh(scan_path);
-  result.scan_shape = describe_shape(result.scan.mesh, indexing_params(store));
-  const int m = params.match.source_samples;
-  if (result.scan_shape.samples.size() < m)
-    throw std::runtime_error(scan_path + ": too small, yields " +
-                             std::to_string(result.scan_shape.samples.size()) +
-                             " samples where M = " + std::to_string(m) + " are needed");
-  result.timings.preparation = seconds_since(start);
-
-  start = std::chrono::steady_clock::now();
   std::vector<ExtremityBlock> blocks;
   store.scan_extremities(params.match.target_extremities, [&](const ExtremityBlock& block) {
     if (!params.label || block.label == *params.label) blocks.push_back(block);
@@ -108,35 +112,53 @@ QueryResult run_query(Store& store, const std::string& scan_path, const QueryPar
   result.timings.ranking_read = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
-  const RankingParams ranking = ranking_params(params);
+  const int m = params.match.source_samples;
   const Eigen::MatrixXd query_geodesics = result.scan_shape.samples.geodesics.topLeftCorner(m, m);
-  const auto ranked = rank_shapes(query_geodesics, blocks, ranking, &result.ranking_stats);
+  const auto ranked =
+      rank_shapes(query_geodesics, blocks, ranking_params(params), &result.ranking_stats);
   result.timings.ranking_search = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
-  for (std::size_t r = 0; r < ranked.size(); ++r) {
-    const ExtremityBlock& block = blocks[ranked[r].block];
-    QueryHit hit;
-    hit.name = block.name;
-    hit.label = block.label;
-    hit.search_distortion = ranked[r].best.distortion;
-    hit.best = ranked[r].best;
-    const int n = static_cast<int>(block.geodesics.rows());
-    hit.kappa = scale_factor(query_geodesics, block.geodesics.topLeftCorner(n, n),
-                             sample_pairs(ranked[r].best));
-    if (static_cast<int>(r) < params.refine) {
-      // Stored records are read here, one connection, one thread; matched below.
-      std::optional<StoredShape> shape = store.get(block.name);
-      if (!shape) throw std::runtime_error(block.name + ": removed during the query");
-      hit.shape = std::move(*shape);
-      hit.source_path = hit.shape.source_path;
-      hit.refined = true;
-    }
-    result.hits.push_back(std::move(hit));
-  }
+  for (const RankedShape& r : ranked)
+    result.hits.push_back(stage_one_hit(r, blocks[r.block], query_geodesics));
+  mark_survivors(result.hits, params);
+  // Stored records are read here, one connection, one thread; matched below.
+  for (QueryHit& hit : result.hits)
+    if (hit.refined) attach_record(hit, survivor_record(store, hit.name));
   result.survivors_verified = refine_hits(result.hits, result.scan_shape, params);
   result.timings.refinement = seconds_since(start);
   return result;
+}
+
+QueryHit stage_one_hit(const RankedShape& ranked, const ExtremityBlock& block,
+                       const Eigen::MatrixXd& query_geodesics) {
+  QueryHit hit;
+  hit.name = block.name;
+  hit.label = block.label;
+  hit.search_distortion = ranked.best.distortion;
+  hit.best = ranked.best;
+  const int n = static_cast<int>(block.geodesics.rows());
+  hit.kappa =
+      scale_factor(query_geodesics, block.geodesics.topLeftCorner(n, n), sample_pairs(ranked.best));
+  return hit;
+}
+
+void mark_survivors(std::vector<QueryHit>& hits, const QueryParams& params) {
+  const auto survivors = static_cast<std::size_t>(stage_one_survivors(params));
+  if (hits.size() > survivors) hits.resize(survivors);
+  for (std::size_t r = 0; r < hits.size() && static_cast<int>(r) < params.refine; ++r)
+    hits[r].refined = true;
+}
+
+StoredShape survivor_record(Store& store, const std::string& name) {
+  std::optional<StoredShape> shape = store.get(name);
+  if (!shape) throw std::runtime_error(name + ": removed during the query");
+  return std::move(*shape);
+}
+
+void attach_record(QueryHit& hit, StoredShape record) {
+  hit.shape = std::move(record);
+  hit.source_path = hit.shape.source_path;
 }
 
 int stage_one_survivors(const QueryParams& params) {

@@ -1,4 +1,4 @@
-// One query against a store: prepare the scan (load, samples), rank every stored shape
+// One query against a store: a prepared scan (scan_preparation.hpp), every stored shape ranked
 // (ranking.hpp), refine the top R with dense matching from stored data only, and re-rank
 // those by D̂_iso and their local area and chord balance (QueryHit::stage2_score).
 #pragma once
@@ -10,6 +10,7 @@
 #include "match.hpp"
 #include "mesh_io.hpp"
 #include "ranking.hpp"
+#include "scan_preparation.hpp"
 #include "store.hpp"
 
 namespace isopart {
@@ -49,7 +50,7 @@ struct QueryHit {
 };
 
 struct QueryTimings {
-  double preparation = 0;   // load + sample the scan
+  double preparation = 0;   // load (of a file) + sample the scan
   double ranking_read = 0;  // extremity blocks from the database
   double ranking_search = 0;
   double refinement = 0;
@@ -67,14 +68,35 @@ struct QueryResult {
   QueryTimings timings;
 };
 
-// Throws MeshError for a bad scan, std::runtime_error for a scan too small for M samples
-// or an empty database (messages name the file).
+// Throws std::runtime_error for an empty database (naming it).
+QueryResult run_query(Store& store, PreparedScan scan, const QueryParams& params);
+
+// The same for a mesh file, prepared with the store's indexing_params once the store is
+// known to hold shapes: throws MeshError for a bad file and std::invalid_argument for a
+// scan too small for M samples (prepare_scan), the messages naming the file.
 QueryResult run_query(Store& store, const std::string& scan_path, const QueryParams& params);
+
+// The number of shapes stored; throws std::runtime_error naming the database when none.
+int require_stored_shapes(Store& store);
 
 // The stage-1 parameters of a query (run_query's and a sharded query's). Stage 1 keeps
 // max(top, R) shapes: the R survivors stage 2 verifies, even when fewer are reported.
 RankingParams ranking_params(const QueryParams& params);
 int stage_one_survivors(const QueryParams& params);
+
+// Stage 1's hit for a ranked shape: its name, label, least distortion and map, and kappa
+// (eq. 6) on that map; not yet a survivor.
+QueryHit stage_one_hit(const RankedShape& ranked, const ExtremityBlock& block,
+                       const Eigen::MatrixXd& query_geodesics);
+
+// Stage 1's hits, in rank order, cut to stage_one_survivors, the first R marked `refined`:
+// the survivors whose stored records stage 2 needs.
+void mark_survivors(std::vector<QueryHit>& hits, const QueryParams& params);
+
+// A survivor's stored record, read by name; throws std::runtime_error when it is gone.
+StoredShape survivor_record(Store& store, const std::string& name);
+// The record given to its survivor (QueryHit::shape, QueryHit::source_path).
+void attach_record(QueryHit& hit, StoredShape record);
 
 // Stage 2 as run_query runs it, for hits gathered elsewhere (a sharded query): the hits
 // with `refined` set, which come first and carry their stored `shape`, are scored on

@@ -41,6 +41,12 @@ class SharedBound {
 
 }  // namespace
 
+bool ranks_before(double distortion_a, const std::string& name_a, double distortion_b,
+                  const std::string& name_b) {
+  if (distortion_a != distortion_b) return distortion_a < distortion_b;
+  return name_a < name_b;
+}
+
 std::vector<RankedShape> rank_shapes(const Eigen::MatrixXd& query_geodesics,
                                      const std::vector<ExtremityBlock>& blocks,
                                      const RankingParams& params, RankingStats* stats) {
@@ -94,8 +100,8 @@ std::vector<RankedShape> rank_shapes(const Eigen::MatrixXd& query_geodesics,
   for (std::size_t b = 0; b < blocks.size(); ++b)
     if (best[b]) ranked.push_back({static_cast<int>(b), *best[b]});
   std::sort(ranked.begin(), ranked.end(), [&](const RankedShape& x, const RankedShape& y) {
-    if (x.best.distortion != y.best.distortion) return x.best.distortion < y.best.distortion;
-    return blocks[x.block].name < blocks[y.block].name;
+    return ranks_before(x.best.distortion, blocks[x.block].name, y.best.distortion,
+                        blocks[y.block].name);
   });
   if (static_cast<int>(ranked.size()) > params.top) ranked.resize(params.top);
   if (stats) *stats = totals;

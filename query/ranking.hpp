@@ -49,7 +49,12 @@ struct RankingStats {
   int shapes_abandoned = 0;  // proven unable to enter the top k
 };
 
-// Hits in rank order (distortion, then name), at most params.top of them, none worse than
+// The rank order of stage-1 hits: lower distortion first, ties by name (a sharded query
+// merges its ranks' hits by it).
+bool ranks_before(double distortion_a, const std::string& name_a, double distortion_b,
+                  const std::string& name_b);
+
+// Hits in rank order (ranks_before), at most params.top of them, none worse than
 // params.max_score. Shapes with fewer than M samples are skipped. The bounded and the
 // exhaustive scan return identical hits.
 std::vector<RankedShape> rank_shapes(const Eigen::MatrixXd& query_geodesics,

@@ -120,6 +120,127 @@ std::vector<RankedShape> scan_with_shared_bound(const Eigen::MatrixXd& query_geo
   return ranked;
 }
 
+// Rank 0 prepares the scan once; every rank receives its M x M geodesics.
+Eigen::MatrixXd share_scan(const std::string& scan_path, const ShardManifest& manifest,
+                           const QueryParams& params, RankGroup& group, QueryResult& result,
+                           ShardedQueryStats& report) {
+  const int m = params.match.source_samples;
+  std::optional<std::string> failure;
+  Message scan_message;
+  if (group.rank() == 0) {
+    try {
+      PreparedScan scan = prepare_scan(scan_path, descriptor_params(manifest.parameters), m);
+      result.timings.preparation = scan.seconds;
+      result.scan = std::move(scan.scan);
+      result.scan_shape = std::move(scan.shape);
+      WireWriter writer;
+      writer.put_matrix(result.scan_shape.samples.geodesics.topLeftCorner(m, m));
+      scan_message = std::move(writer.message());
+    } catch (const std::exception& e) {
+      failure = failure_text(e);
+    }
+  }
+  agree(group, failure);
+  group.broadcast(scan_message, 0);
+  report.scan_message_bytes = scan_message.size();
+  return WireReader(scan_message).get_matrix();
+}
+
+// Every rank's stage-1 hits (and scan counts) to rank 0, merged there in rank order and cut
+// to the stage-1 survivors as one scan over every shard would give them. Returns, on rank 0,
+// the request for the survivors' records: each survivor's name after its owner's rank.
+Message gather_hits(const std::vector<RankedShape>& ranked, const LocalShards& local,
+                    const Eigen::MatrixXd& query_geodesics, const RankingStats& stats,
+                    const QueryParams& params, RankGroup& group, QueryResult& result,
+                    ShardedQueryStats& report) {
+  WireWriter hits_out;
+  hits_out.put_int(stats.shapes_scanned);
+  hits_out.put_int(stats.shapes_abandoned);
+  hits_out.put_int(stats.complete_maps_scored);
+  hits_out.put_int(stats.partial_maps_visited);
+  hits_out.put_int(static_cast<std::int64_t>(ranked.size()));
+  for (const RankedShape& r : ranked) {
+    const QueryHit hit = stage_one_hit(r, local.blocks[r.block], query_geodesics);
+    hits_out.put_string(hit.name);
+    hits_out.put_string(hit.label);
+    hits_out.put_double(hit.search_distortion);
+    hits_out.put_ints(hit.best.target_of);
+    hits_out.put_double(hit.kappa);
+  }
+  const std::vector<Message> all_hits = group.gather(hits_out.message(), 0);
+  if (group.rank() != 0) return {};
+  std::vector<std::pair<QueryHit, int>> merged;  // each hit with its owner's rank
+  for (int r = 0; r < group.size(); ++r) {
+    report.hits_message_bytes += all_hits[r].size();
+    WireReader in(all_hits[r]);
+    result.ranking_stats.shapes_scanned += static_cast<int>(in.get_int());
+    result.ranking_stats.shapes_abandoned += static_cast<int>(in.get_int());
+    result.ranking_stats.complete_maps_scored += in.get_int();
+    result.ranking_stats.partial_maps_visited += in.get_int();
+    const std::int64_t count = in.get_int();
+    for (std::int64_t i = 0; i < count; ++i) {
+      QueryHit hit;
+      hit.name = in.get_string();
+      hit.label = in.get_string();
+      hit.search_distortion = in.get_double();
+      hit.best.target_of = in.get_ints();
+      hit.best.distortion = hit.search_distortion;
+      hit.kappa = in.get_double();
+      merged.emplace_back(std::move(hit), r);
+    }
+  }
+  std::sort(merged.begin(), merged.end(), [](const auto& x, const auto& y) {
+    return ranks_before(x.first.search_distortion, x.first.name, y.first.search_distortion,
+                        y.first.name);
+  });
+  WireWriter request;
+  for (auto& [hit, owner] : merged) result.hits.push_back(std::move(hit));
+  mark_survivors(result.hits, params);
+  for (std::size_t h = 0; h < result.hits.size(); ++h)
+    if (result.hits[h].refined) {
+      request.put_int(merged[h].second);
+      request.put_string(result.hits[h].name);
+    }
+  return std::move(request.message());
+}
+
+// The records of the survivors, read by the ranks holding them and gathered at rank 0.
+void gather_records(Message& wanted, LocalShards& local, RankGroup& group, QueryResult& result,
+                    ShardedQueryStats& report) {
+  std::optional<std::string> failure;
+  group.broadcast(wanted, 0);
+  WireWriter records_out;
+  try {
+    std::map<std::string, int, std::less<>> store_of_name;
+    for (std::size_t b = 0; b < local.blocks.size(); ++b)
+      store_of_name.emplace(local.blocks[b].name, local.store_of_block[b]);
+    WireReader request(wanted);
+    while (!request.at_end()) {
+      const int owner = static_cast<int>(request.get_int());
+      const std::string name = request.get_string();
+      if (owner != group.rank()) continue;
+      put_stored_shape(records_out, survivor_record(local.stores[store_of_name.at(name)], name));
+    }
+  } catch (const std::exception& e) {
+    failure = failure_text(e);
+  }
+  agree(group, failure);
+  const std::vector<Message> records = group.gather(records_out.message(), 0);
+  if (group.rank() != 0) return;
+  std::map<std::string, StoredShape, std::less<>> by_name;
+  for (const Message& m : records) {
+    report.records_message_bytes += m.size();
+    WireReader in(m);
+    while (!in.at_end()) {
+      StoredShape shape = get_stored_shape(in);
+      std::string name = shape.name;
+      by_name.emplace(std::move(name), std::move(shape));
+    }
+  }
+  for (QueryHit& hit : result.hits)
+    if (hit.refined) attach_record(hit, std::move(by_name.at(hit.name)));
+}
+
 }  // namespace
 
 ShardedQueryResult run_sharded_query(const std::filesystem::path& directory,
@@ -151,146 +272,27 @@ ShardedQueryResult run_sharded_query(const std::filesystem::path& directory,
                                           directory.string(), manifest.shard_count())
                             : std::string(),
                        root);
+  const Eigen::MatrixXd query_geodesics =
+      share_scan(scan_path, manifest, params, group, result, report);
 
-  // Rank 0 prepares the scan once; every rank receives its M x M geodesics.
-  const int m = params.match.source_samples;
-  Eigen::MatrixXd query_geodesics;
-  Message scan_message;
-  if (root) {
-    const auto start = Clock::now();
-    try {
-      result.scan = load_mesh(scan_path);
-      result.scan_shape = describe_shape(result.scan.mesh, descriptor_params(manifest.parameters));
-      if (result.scan_shape.samples.size() < m)
-        throw std::runtime_error(scan_path + ": too small, yields " +
-                                 std::to_string(result.scan_shape.samples.size()) +
-                                 " samples where M = " + std::to_string(m) + " are needed");
-      query_geodesics = result.scan_shape.samples.geodesics.topLeftCorner(m, m);
-      WireWriter writer;
-      writer.put_matrix(query_geodesics);
-      scan_message = std::move(writer.message());
-    } catch (const std::exception& e) {
-      failure = failure_text(e);
-    }
-    result.timings.preparation = seconds_since(start);
-  }
-  agree(group, failure);
-  group.broadcast(scan_message, 0);
-  report.scan_message_bytes = scan_message.size();
-  if (!root) query_geodesics = WireReader(scan_message).get_matrix();
-
-  // Stage 1 on every rank, the bound shared.
+  // Stage 1 on every rank, the bound shared; the hits merged at rank 0.
   const auto ranking_start = Clock::now();
   result.timings.ranking_read = local.read_seconds;
-  const RankingParams ranking = ranking_params(params);
   RankingStats stats;
-  const std::vector<RankedShape> ranked =
-      scan_with_shared_bound(query_geodesics, local.blocks, ranking, group, stats, report, failure);
+  const std::vector<RankedShape> ranked = scan_with_shared_bound(
+      query_geodesics, local.blocks, ranking_params(params), group, stats, report, failure);
   agree(group, failure);
-
-  // Every rank's hits to rank 0, merged there as one scan would order them.
   auto start = Clock::now();
-  WireWriter hits_out;
-  hits_out.put_int(stats.shapes_scanned);
-  hits_out.put_int(stats.shapes_abandoned);
-  hits_out.put_int(stats.complete_maps_scored);
-  hits_out.put_int(stats.partial_maps_visited);
-  hits_out.put_int(static_cast<std::int64_t>(ranked.size()));
-  for (const RankedShape& hit : ranked) {
-    const ExtremityBlock& block = local.blocks[hit.block];
-    const int n = static_cast<int>(block.geodesics.rows());
-    hits_out.put_string(block.name);
-    hits_out.put_string(block.label);
-    hits_out.put_double(hit.best.distortion);
-    hits_out.put_ints(hit.best.target_of);
-    hits_out.put_double(
-        scale_factor(query_geodesics, block.geodesics.topLeftCorner(n, n), sample_pairs(hit.best)));
-  }
-  const std::vector<Message> all_hits = group.gather(hits_out.message(), 0);
-  std::vector<int> owner_of_hit;
-  Message wanted;  // names of the hits to refine, each after its owner's rank
-  if (root) {
-    std::vector<std::pair<QueryHit, int>> merged;
-    for (int r = 0; r < group.size(); ++r) {
-      report.hits_message_bytes += all_hits[r].size();
-      WireReader in(all_hits[r]);
-      result.ranking_stats.shapes_scanned += static_cast<int>(in.get_int());
-      result.ranking_stats.shapes_abandoned += static_cast<int>(in.get_int());
-      result.ranking_stats.complete_maps_scored += in.get_int();
-      result.ranking_stats.partial_maps_visited += in.get_int();
-      const std::int64_t count = in.get_int();
-      for (std::int64_t i = 0; i < count; ++i) {
-        QueryHit hit;
-        hit.name = in.get_string();
-        hit.label = in.get_string();
-        hit.search_distortion = in.get_double();
-        hit.best.target_of = in.get_ints();
-        hit.best.distortion = hit.search_distortion;
-        hit.kappa = in.get_double();
-        merged.emplace_back(std::move(hit), r);
-      }
-    }
-    std::sort(merged.begin(), merged.end(), [](const auto& x, const auto& y) {
-      if (x.first.search_distortion != y.first.search_distortion)
-        return x.first.search_distortion < y.first.search_distortion;
-      return x.first.name < y.first.name;
-    });
-    const int survivors = stage_one_survivors(params);
-    if (static_cast<int>(merged.size()) > survivors) merged.resize(survivors);
-    WireWriter request;
-    for (std::size_t r = 0; r < merged.size(); ++r) {
-      if (static_cast<int>(r) < params.refine) {
-        merged[r].first.refined = true;
-        request.put_int(merged[r].second);
-        request.put_string(merged[r].first.name);
-      }
-      result.hits.push_back(std::move(merged[r].first));
-    }
-    wanted = std::move(request.message());
-  }
+  Message wanted =
+      gather_hits(ranked, local, query_geodesics, stats, params, group, result, report);
   result.timings.ranking_search = seconds_since(ranking_start);
   report.gather_seconds = seconds_since(start);
 
-  // The records of the hits to refine, from the ranks holding them.
+  // The survivors' records gathered, and stage 2 on rank 0 as run_query runs it.
   start = Clock::now();
-  group.broadcast(wanted, 0);
-  WireWriter records_out;
-  try {
-    std::map<std::string, int, std::less<>> store_of_name;
-    for (std::size_t b = 0; b < local.blocks.size(); ++b)
-      store_of_name.emplace(local.blocks[b].name, local.store_of_block[b]);
-    WireReader request(wanted);
-    while (!request.at_end()) {
-      const int owner = static_cast<int>(request.get_int());
-      const std::string name = request.get_string();
-      if (owner != group.rank()) continue;
-      std::optional<StoredShape> shape = local.stores[store_of_name.at(name)].get(name);
-      if (!shape) throw std::runtime_error(name + ": removed during the query");
-      put_stored_shape(records_out, *shape);
-    }
-  } catch (const std::exception& e) {
-    failure = failure_text(e);
-  }
-  agree(group, failure);
-  const std::vector<Message> records = group.gather(records_out.message(), 0);
+  gather_records(wanted, local, group, result, report);
   if (root) {
-    std::map<std::string, StoredShape, std::less<>> by_name;
-    for (const Message& m : records) {
-      report.records_message_bytes += m.size();
-      WireReader in(m);
-      while (!in.at_end()) {
-        StoredShape shape = get_stored_shape(in);
-        std::string name = shape.name;
-        by_name.emplace(std::move(name), std::move(shape));
-      }
-    }
-    for (QueryHit& hit : result.hits) {
-      if (!hit.refined) continue;
-      hit.shape = std::move(by_name.at(hit.name));
-      hit.source_path = hit.shape.source_path;
-    }
     report.records_seconds = seconds_since(start);
-    // Stage 2 on rank 0, as run_query runs it.
     result.survivors_verified = refine_hits(result.hits, result.scan_shape, params);
     result.timings.refinement = seconds_since(start);
   }

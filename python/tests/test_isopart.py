@@ -176,6 +176,12 @@ def test_store_finds_a_part_of_the_bunny(tmp_path):
         assert [h["name"] for h in answer] == ["bunny", "ellipsoid"]
         np.testing.assert_array_equal(answer[0]["dense"], dense)
 
+    # A scan of arrays too small for M samples is named as arrays, not as a file.
+    tetrahedron = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
+    sides = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    with pytest.raises(ValueError, match=r"^\(V, F\) arrays: too small, yields"):
+        store.query((tetrahedron, sides))
+
 
 def test_errors_are_exceptions_with_one_line_naming_the_input(tmp_path):
     missing = str(tmp_path / "missing.off")

@@ -1,0 +1,50 @@
+// One pair of meshes matched as `isopart match` and the Python module's match do it: both
+// described more densely than a store's shapes (pair_radius_factor), each checked to have
+// the samples the matcher needs (M for the source, N for the target), then match_shapes.
+// The matcher's parameters are built here from what a user chooses (MatchChoices), for
+// `query` and `bench` too.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "match.hpp"
+
+namespace isopart {
+
+// The matcher as a user chooses it; 0 for N or K is the default (the paper's with `paper`).
+struct MatchChoices {
+  int source_samples = MatchParams{}.source_samples;  // M
+  int target_extremities = 0;                         // N
+  int candidates = 0;                                 // K
+  DistortionMeasure measure = DistortionMeasure::scale_invariant;
+  bool paper = false;  // the paper's pipeline: N = 10, K = 5, least D̂_iso (eq. 7)
+  bool verify = true;  // false: isopart's N, K and orientation step, least D̂_iso
+};
+
+// The engine's parameters for `choices`; `target_samples` > 0 caps the default N at what a
+// small target has.
+MatchParams match_params(const MatchChoices& choices, int target_samples = 0);
+
+struct PairMatchOptions {
+  MatchChoices match;
+  GeodesicBackend backend = GeodesicBackend::heat;
+  std::optional<double> radius_factor;  // unset: pair_radius_factor(match.paper)
+
+  // The dense radius factor both meshes are described with.
+  double dense_radius_factor() const;
+};
+
+struct PairMatch {
+  ShapeDescriptor source_shape, target_shape;
+  MatchParams params;  // match_params(options.match, the target's samples)
+  MatchResult result;
+  double describe_seconds = 0;  // both descriptors
+};
+
+// `source_name` and `target_name` (paths, or "(V, F) arrays") name the mesh in the
+// std::invalid_argument thrown for a mesh the geodesics refuse or one too small.
+PairMatch match_meshes(const Mesh& source, const std::string& source_name, const Mesh& target,
+                       const std::string& target_name, const PairMatchOptions& options);
+
+}  // namespace isopart
