@@ -25,6 +25,7 @@ struct QueryOptions {
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   double max_score = std::numeric_limits<double>::infinity();
   bool exhaustive = false, json = false;
+  isopart::Stage2Scoring scoring;
 };
 
 nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult& result,
@@ -84,6 +85,7 @@ isopart::QueryParams query_params(const QueryOptions& options) {
   params.max_score = options.max_score;
   params.threads = options.threads;
   params.exhaustive = options.exhaustive;
+  params.scoring = options.scoring;
   return params;
 }
 
@@ -200,6 +202,29 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
       result.ranking_stats.shapes_abandoned, result.ranking_stats.shapes_scanned);
 }
 
+// The weights of the stage-2 score and the re-rank (query/stage2_scoring.hpp).
+void add_scoring_options(CLI::App& cmd, isopart::Stage2Scoring& scoring) {
+  const auto weight = [&](const char* name, double& value, const char* what) {
+    cmd.add_option(name, value, what)->check(CLI::NonNegativeNumber)->capture_default_str();
+  };
+  weight("--stage2-area-weight", scoring.stage2_area_weight,
+         "stage 2: weight of the local area imbalance (w_area)");
+  weight("--stage2-chord-weight", scoring.stage2_chord_weight,
+         "stage 2: weight of the chord imbalance (w_chord)");
+  cmd.add_option("--rerank-count", scoring.rerank_count,
+                 "survivors re-ranked with their refined maps")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd.add_option("--rerank-exponent", scoring.rerank_refined_exponent,
+                 "re-rank: the refined map's share of the score (alpha)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  weight("--rerank-chord-weight", scoring.rerank_chord_weight,
+         "re-rank: weight of the refined map's chord imbalance (w'_chord)");
+  weight("--rerank-area-weight", scoring.rerank_area_weight,
+         "re-rank: weight of the refined map's local area imbalance (w'_area)");
+}
+
 }  // namespace
 
 void add_query_command(CLI::App& app) {
@@ -221,6 +246,7 @@ void add_query_command(CLI::App& app) {
                   "threads for the ranking scan and stage 2 (default: all cores)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--exhaustive", options->exhaustive, "brute-force every map (for checking)");
+  add_scoring_options(*cmd, options->scoring);
   cmd->add_option("--export", options->export_dir, "write colored PLY pairs of refined hits here");
   cmd->add_option("--html", options->html,
                   "write a self-contained HTML page: the scan beside each refined hit in 3D");

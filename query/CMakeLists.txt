@@ -1,6 +1,7 @@
 add_library(isopart_query STATIC
   ranking.cpp
   scan_preparation.cpp
+  stage2_scoring.cpp
   query_run.cpp
   correspondence_export.cpp
   rank_group.cpp

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
@@ -33,39 +32,10 @@ void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   hit.refine_seconds += seconds_since(start);
 }
 
-// Weight of the local area imbalance in the stage-2 score, chosen among 2 to 8 on real-like
-// seeds 1-3 (verification_study --retrieval, 150 partials per three seeds): P@1 69 -> 86
-// there, 67 -> 78 on seeds 4-6 and 79 -> 87 on seeds 7-9, all of it on the plane cuts (38
-// -> 55, 40 -> 51, 45 -> 53 of 90); range scans keep their ranking.
-constexpr double area_imbalance_weight = 6;
-
-// Weight of the chord imbalance (chord_balance.hpp), chosen among 10 to 45 with the pair
-// length (4 to all pairs) and clamp (0.15 to 0.6) on real-like seeds 1-3 on top of the area
-// term: P@1 86 -> 94 there, 78 -> 83 on seeds 4-6 and 87 -> 92 on seeds 7-9, no seed lower;
-// range scans 92 -> 101 of 180, plane cuts 159 -> 168 of 270. Any weight 15-35 at pair
-// lengths 6-9 r scored 266-270 of 450 against 251.
-constexpr double chord_imbalance_weight = 25;
-
-// The first hits by stage-2 score are re-ranked once isopart's matcher has refined their
-// maps, which see the scan better than the paper's five-anchor map does: the score is
-// (stage-2 score)^(1 - a) (eq. 7 of the refined map)^a exp(w_c x its chord imbalance + w_a x
-// its area imbalance). The default --top 10 matches them anyway; a shorter list still
-// matches the first 5, so that its hits are those of a longer one. The chord term alone
-// (the first 3, a = 0, w_a = 0, w_c = 10) gave P@1 269 -> 276 of 450 on real-like seeds 1-9
-// (verification_study --retrieval). The first 3, 5 or 10 and a 0.2-0.5, w_c 5-25, w_a 3-9
-// were chosen on seeds 1-9 (from 278 of 450: 286 at best for 3, 292 for 5, 294 for 10) and
-// checked on six seeds never used for choosing (10-15: 178 of 300 -> 192, 198, 198).
-constexpr int verified_rerank = 5;
-constexpr double verified_distortion_exponent = 0.5;  // a
-constexpr double verified_chord_weight = 15;          // w_c
-constexpr double verified_area_weight = 6;            // w_a
-
-// The stage-2 score of a survivor under isopart's rule (QueryHit::stage2_score): eq. 7 of
-// the paper's dense map times exp(w_a * its local area imbalance + w_c * its chord
-// imbalance), which needs no refined map. The area term tells apart shapes whose limbs
-// have the scan's lengths but not its thickness where a scan has samples far from its
-// boundary; the chord term sees thickness (and bending) on any scan, a range scan too.
-void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params) {
+// The stage-2 score of a survivor under isopart's rule (QueryHit::stage2_score,
+// stage2_scoring.hpp), which needs no refined map.
+void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params,
+               const Stage2Scoring& scoring) {
   const auto start = std::chrono::steady_clock::now();
   MatchParams paper = paper_match_params();
   paper.source_samples = params.source_samples;
@@ -76,9 +46,8 @@ void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   const std::optional<double> imbalance =
       area_imbalance(scan, hit.shape.descriptor, map.dense().pairs, map.kappa());
   // The matcher measured the chord imbalance of every dense map it made (0 when none).
-  hit.stage2_score =
-      map.dense().dhat_iso * std::exp(area_imbalance_weight * imbalance.value_or(0) +
-                                      chord_imbalance_weight * map.best().chord_imbalance);
+  hit.stage2_score = stage2_score(scoring, map.dense().dhat_iso, imbalance.value_or(0),
+                                  map.best().chord_imbalance);
   hit.refine_seconds += seconds_since(start);
 }
 
@@ -180,7 +149,7 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
                 const QueryParams& params) {
   // Stage 2 on `threads` workers (each hit is independent): the survivors scored and
   // re-ranked by their stage-2 score (stable, so ties keep the ranking order), the list cut
-  // to --top, and the reported survivors matched (at least verified_rerank, re-scored with
+  // to --top, and the reported survivors matched (at least rerank_count, re-scored with
   // their refined maps). Under isopart's rule the score needs no
   // refined map, so survivors cut from the list are never matched; under the paper's rule
   // (and --no-verify) the score is the match's own, so every survivor is matched first.
@@ -196,7 +165,7 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
   const bool score_first = params.match.verify;
   const auto refined_end = for_each_refined([&](QueryHit& hit) {
     if (score_first)
-      score_hit(hit, scan_shape, params.match);
+      score_hit(hit, scan_shape, params.match, params.scoring);
     else
       match_hit(hit, scan_shape, params.match);
   });
@@ -212,22 +181,20 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
     keep_first(params.top);
     return scored;
   }
-  // The reported survivors (and at least the first verified_rerank) matched by isopart's
-  // matcher; the first verified_rerank re-ranked with their refined maps' scores.
-  keep_first(std::max(params.top, verified_rerank));
+  // The reported survivors (and at least the first rerank_count) matched by isopart's
+  // matcher; the first rerank_count re-ranked with their refined maps' scores.
+  keep_first(std::max(params.top, params.scoring.rerank_count));
   const auto matched_end =
       for_each_refined([&](QueryHit& hit) { match_hit(hit, scan_shape, params.match); });
-  const auto rerank_end =
-      hits.begin() + std::min<std::ptrdiff_t>(verified_rerank, matched_end - hits.begin());
+  const auto rerank_end = hits.begin() + std::min<std::ptrdiff_t>(params.scoring.rerank_count,
+                                                                  matched_end - hits.begin());
   for (auto hit = hits.begin(); hit != rerank_end; ++hit) {
     const MatchResult& map = hit->match;
     const double area =
         area_imbalance(scan_shape, hit->shape.descriptor, map.dense().pairs, map.kappa())
             .value_or(0);
-    hit->stage2_score =
-        std::pow(hit->stage2_score, 1 - verified_distortion_exponent) *
-        std::pow(map.dense().dhat_iso, verified_distortion_exponent) *
-        std::exp(verified_chord_weight * map.best().chord_imbalance + verified_area_weight * area);
+    hit->stage2_score = rerank_score(params.scoring, hit->stage2_score, map.dense().dhat_iso, area,
+                                     map.best().chord_imbalance);
   }
   std::stable_sort(hits.begin(), rerank_end, by_stage2_score);
   keep_first(params.top);

@@ -11,6 +11,7 @@
 #include "mesh_io.hpp"
 #include "ranking.hpp"
 #include "scan_preparation.hpp"
+#include "stage2_scoring.hpp"
 #include "store.hpp"
 
 namespace isopart {
@@ -24,6 +25,7 @@ struct QueryParams {
   double max_score = std::numeric_limits<double>::infinity();
   int threads = 1;  // ranking scan and stage-2 workers
   bool exhaustive = false;
+  Stage2Scoring scoring;  // the weights of the stage-2 score and the re-rank
 };
 
 struct QueryHit {
@@ -36,14 +38,11 @@ struct QueryHit {
   // Filled for refined hits.
   bool refined = false;
   MatchResult match;
-  // Stage-2 score, lower is better: eq. 7 of the paper's dense map (K = 5, N = 10) times
-  // exp(6 x its local area imbalance + 25 x its chord imbalance; area_balance.hpp,
-  // chord_balance.hpp). Eq. 7 alone separated shapes
-  // better than any verification score measured (P@1 27/50 against 20-24/50 on the
-  // real-like preset); the imbalances add thickness relative to length, which eq. 7
-  // hardly sees. isopart ranks by it and reports `match`'s map (the first 5 re-scored with
-  // `match`'s refined maps, query_run.cpp); under the paper's rule
-  // (and --no-verify) it is eq. 7 of `match`'s map.
+  // Stage-2 score, lower is better (stage2_scoring.hpp): s2 of the paper's dense map, or
+  // for the first Stage2Scoring::rerank_count the re-rank's s with `match`'s refined map.
+  // Eq. 7 alone separated shapes better than any verification score measured (P@1 27/50
+  // against 20-24/50 on the real-like preset). isopart ranks by it and reports `match`'s
+  // map; under the paper's rule (and --no-verify) it is eq. 7 of `match`'s map.
   double stage2_score = 0;
   StoredShape shape;
   double refine_seconds = 0;
