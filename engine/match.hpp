@@ -92,9 +92,6 @@ struct MatchResult {
   double score() const { return best().verification.score; }
 };
 
-// N for a run: `requested` when > 0, else the paper's 10 with its rule, else the default.
-int target_extremities_for(int requested, bool paper_rule);
-
 // What isopart's rule orders candidates by: verified_merit (verification.hpp) times
 // exp(-params.chord_imbalance_weight x chord_imbalance).
 double candidate_merit(const Verification& verification, double chord_imbalance,
@@ -110,5 +107,9 @@ FileVertexCorrespondence to_file_vertices(const SampleCorrespondence& pairs,
                                           const ShapeDescriptor& target);
 // The sparse map as sample-index pairs (i, target_of[i]).
 SampleCorrespondence sample_pairs(const SparseMap& map);
+
+// The target samples a map's distortion is measured among: the first N, and as many more
+// as the map reaches (a mirror-composed map's targets may lie beyond N).
+int reached_target_samples(const SampleCorrespondence& pairs, int n);
 
 }  // namespace isopart

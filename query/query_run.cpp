@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
@@ -33,37 +32,10 @@ void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   hit.refine_seconds += seconds_since(start);
 }
 
-// Weight of the local area imbalance in the stage-2 score: how much a thickness mismatch
-// around matched pairs outweighs eq. 7. It acts on plane cuts only (a range scan has no
-// sample far enough from its silhouette); chosen among 2 to 8
-// (docs/experiments/2026-12-15-area-imbalance-stage2.md).
-constexpr double area_imbalance_weight = 6;
-
-// Weight of the chord imbalance (chord_balance.hpp) in the stage-2 score: it sees
-// thickness and bending on any scan; being extrinsic it sees bent joints too, which the
-// clamp and the short pairs keep from dominating.
-// Chosen among 10 to 45 with the pair length and clamp, on top of the area term; the
-// range 15-35 scored alike (docs/experiments/2026-12-15-chord-imbalance.md).
-constexpr double chord_imbalance_weight = 25;
-
-// The first hits by stage-2 score are re-ranked once isopart's matcher has refined their
-// maps, which see the scan better than the paper's five-anchor map does: the score is
-// (stage-2 score)^(1 - a) (eq. 7 of the refined map)^a exp(w_c x its chord imbalance + w_a x
-// its area imbalance). The default --top 10 matches them anyway; a shorter list still
-// matches the first 5, so that its hits are those of a longer one. More hits re-ranked
-// cost a matcher run each; past 5 they gained nothing on held-out seeds. a, w_c and w_a
-// were chosen on a grid (docs/experiments/2026-12-15-refined-map-rerank.md).
-constexpr int verified_rerank = 5;
-constexpr double verified_distortion_exponent = 0.5;  // a
-constexpr double verified_chord_weight = 15;          // w_c
-constexpr double verified_area_weight = 6;            // w_a
-
-// The stage-2 score of a survivor under isopart's rule (QueryHit::stage2_score): eq. 7 of
-// the paper's dense map times exp(w_a * its local area imbalance + w_c * its chord
-// imbalance), which needs no refined map. The area term tells apart shapes whose limbs
-// have the scan's lengths but not its thickness where a scan has samples far from its
-// boundary; the chord term sees thickness (and bending) on any scan, a range scan too.
-void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params) {
+// The stage-2 score of a survivor under isopart's rule (QueryHit::stage2_score,
+// stage2_scoring.hpp), which needs no refined map.
+void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params,
+               const Stage2Scoring& scoring) {
   const auto start = std::chrono::steady_clock::now();
   MatchParams paper = paper_match_params();
   paper.source_samples = params.source_samples;
@@ -74,31 +46,34 @@ void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   const std::optional<double> imbalance =
       area_imbalance(scan, hit.shape.descriptor, map.dense().pairs, map.kappa());
   // The matcher measured the chord imbalance of every dense map it made (0 when none).
-  hit.stage2_score =
-      map.dense().dhat_iso * std::exp(area_imbalance_weight * imbalance.value_or(0) +
-                                      chord_imbalance_weight * map.best().chord_imbalance);
+  hit.stage2_score = stage2_score(scoring, map.dense().dhat_iso, imbalance.value_or(0),
+                                  map.best().chord_imbalance);
   hit.refine_seconds += seconds_since(start);
 }
 
 }  // namespace
 
-QueryResult run_query(Store& store, const std::string& scan_path, const QueryParams& params) {
-  QueryResult result;
-  result.stored_shapes = store.shape_count();
-  if (result.stored_shapes == 0)
+int require_stored_shapes(Store& store) {
+  const int count = store.shape_count();
+  if (count == 0)
     throw std::runtime_error(store.path() + ": no shapes stored (run `isopart index` first)");
+  return count;
+}
+
+QueryResult run_query(Store& store, const std::string& scan_path, const QueryParams& params) {
+  require_stored_shapes(store);  // before the scan is read: the store's fault comes first
+  return run_query(
+      store, prepare_scan(scan_path, indexing_params(store), params.match.source_samples), params);
+}
+
+QueryResult run_query(Store& store, PreparedScan scan, const QueryParams& params) {
+  QueryResult result;
+  result.stored_shapes = require_stored_shapes(store);
+  result.scan = std::move(scan.scan);
+  result.scan_shape = std::move(scan.shape);
+  result.timings.preparation = scan.seconds;
 
   auto start = std::chrono::steady_clock::now();
-  result.scan = load_mesh(scan_path);
-  result.scan_shape = describe_shape(result.scan.mesh, indexing_params(store));
-  const int m = params.match.source_samples;
-  if (result.scan_shape.samples.size() < m)
-    throw std::runtime_error(scan_path + ": too small, yields " +
-                             std::to_string(result.scan_shape.samples.size()) +
-                             " samples where M = " + std::to_string(m) + " are needed");
-  result.timings.preparation = seconds_since(start);
-
-  start = std::chrono::steady_clock::now();
   std::vector<ExtremityBlock> blocks;
   store.scan_extremities(params.match.target_extremities, [&](const ExtremityBlock& block) {
     if (!params.label || block.label == *params.label) blocks.push_back(block);
@@ -106,35 +81,53 @@ QueryResult run_query(Store& store, const std::string& scan_path, const QueryPar
   result.timings.ranking_read = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
-  const RankingParams ranking = ranking_params(params);
+  const int m = params.match.source_samples;
   const Eigen::MatrixXd query_geodesics = result.scan_shape.samples.geodesics.topLeftCorner(m, m);
-  const auto ranked = rank_shapes(query_geodesics, blocks, ranking, &result.ranking_stats);
+  const auto ranked =
+      rank_shapes(query_geodesics, blocks, ranking_params(params), &result.ranking_stats);
   result.timings.ranking_search = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
-  for (std::size_t r = 0; r < ranked.size(); ++r) {
-    const ExtremityBlock& block = blocks[ranked[r].block];
-    QueryHit hit;
-    hit.name = block.name;
-    hit.label = block.label;
-    hit.search_distortion = ranked[r].best.distortion;
-    hit.best = ranked[r].best;
-    const int n = static_cast<int>(block.geodesics.rows());
-    hit.kappa = scale_factor(query_geodesics, block.geodesics.topLeftCorner(n, n),
-                             sample_pairs(ranked[r].best));
-    if (static_cast<int>(r) < params.refine) {
-      // Stored records are read here, one connection, one thread; matched below.
-      std::optional<StoredShape> shape = store.get(block.name);
-      if (!shape) throw std::runtime_error(block.name + ": removed during the query");
-      hit.shape = std::move(*shape);
-      hit.source_path = hit.shape.source_path;
-      hit.refined = true;
-    }
-    result.hits.push_back(std::move(hit));
-  }
+  for (const RankedShape& r : ranked)
+    result.hits.push_back(stage_one_hit(r, blocks[r.block], query_geodesics));
+  mark_survivors(result.hits, params);
+  // Stored records are read here, one connection, one thread; matched below.
+  for (QueryHit& hit : result.hits)
+    if (hit.refined) attach_record(hit, survivor_record(store, hit.name));
   result.survivors_verified = refine_hits(result.hits, result.scan_shape, params);
   result.timings.refinement = seconds_since(start);
   return result;
+}
+
+QueryHit stage_one_hit(const RankedShape& ranked, const ExtremityBlock& block,
+                       const Eigen::MatrixXd& query_geodesics) {
+  QueryHit hit;
+  hit.name = block.name;
+  hit.label = block.label;
+  hit.search_distortion = ranked.best.distortion;
+  hit.best = ranked.best;
+  const int n = static_cast<int>(block.geodesics.rows());
+  hit.kappa =
+      scale_factor(query_geodesics, block.geodesics.topLeftCorner(n, n), sample_pairs(ranked.best));
+  return hit;
+}
+
+void mark_survivors(std::vector<QueryHit>& hits, const QueryParams& params) {
+  const auto survivors = static_cast<std::size_t>(stage_one_survivors(params));
+  if (hits.size() > survivors) hits.resize(survivors);
+  for (std::size_t r = 0; r < hits.size() && static_cast<int>(r) < params.refine; ++r)
+    hits[r].refined = true;
+}
+
+StoredShape survivor_record(Store& store, const std::string& name) {
+  std::optional<StoredShape> shape = store.get(name);
+  if (!shape) throw std::runtime_error(name + ": removed during the query");
+  return std::move(*shape);
+}
+
+void attach_record(QueryHit& hit, StoredShape record) {
+  hit.shape = std::move(record);
+  hit.source_path = hit.shape.source_path;
 }
 
 int stage_one_survivors(const QueryParams& params) {
@@ -156,7 +149,7 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
                 const QueryParams& params) {
   // Stage 2 on `threads` workers (each hit is independent): the survivors scored and
   // re-ranked by their stage-2 score (stable, so ties keep the ranking order), the list cut
-  // to --top, and the reported survivors matched (at least verified_rerank, re-scored with
+  // to --top, and the reported survivors matched (at least rerank_count, re-scored with
   // their refined maps). Under isopart's rule the score needs no
   // refined map, so survivors cut from the list are never matched; under the paper's rule
   // (and --no-verify) the score is the match's own, so every survivor is matched first.
@@ -172,7 +165,7 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
   const bool score_first = params.match.verify;
   const auto refined_end = for_each_refined([&](QueryHit& hit) {
     if (score_first)
-      score_hit(hit, scan_shape, params.match);
+      score_hit(hit, scan_shape, params.match, params.scoring);
     else
       match_hit(hit, scan_shape, params.match);
   });
@@ -188,22 +181,20 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
     keep_first(params.top);
     return scored;
   }
-  // The reported survivors (and at least the first verified_rerank) matched by isopart's
-  // matcher; the first verified_rerank re-ranked with their refined maps' scores.
-  keep_first(std::max(params.top, verified_rerank));
+  // The reported survivors (and at least the first rerank_count) matched by isopart's
+  // matcher; the first rerank_count re-ranked with their refined maps' scores.
+  keep_first(std::max(params.top, params.scoring.rerank_count));
   const auto matched_end =
       for_each_refined([&](QueryHit& hit) { match_hit(hit, scan_shape, params.match); });
-  const auto rerank_end =
-      hits.begin() + std::min<std::ptrdiff_t>(verified_rerank, matched_end - hits.begin());
+  const auto rerank_end = hits.begin() + std::min<std::ptrdiff_t>(params.scoring.rerank_count,
+                                                                  matched_end - hits.begin());
   for (auto hit = hits.begin(); hit != rerank_end; ++hit) {
     const MatchResult& map = hit->match;
     const double area =
         area_imbalance(scan_shape, hit->shape.descriptor, map.dense().pairs, map.kappa())
             .value_or(0);
-    hit->stage2_score =
-        std::pow(hit->stage2_score, 1 - verified_distortion_exponent) *
-        std::pow(map.dense().dhat_iso, verified_distortion_exponent) *
-        std::exp(verified_chord_weight * map.best().chord_imbalance + verified_area_weight * area);
+    hit->stage2_score = rerank_score(params.scoring, hit->stage2_score, map.dense().dhat_iso, area,
+                                     map.best().chord_imbalance);
   }
   std::stable_sort(hits.begin(), rerank_end, by_stage2_score);
   keep_first(params.top);

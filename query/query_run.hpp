@@ -1,4 +1,4 @@
-// One query against a store: prepare the scan (load, samples), rank every stored shape
+// One query against a store: a prepared scan (scan_preparation.hpp), every stored shape ranked
 // (ranking.hpp), refine the top R with dense matching from stored data only, and re-rank
 // those by D̂_iso and their local area and chord balance (QueryHit::stage2_score).
 #pragma once
@@ -10,6 +10,8 @@
 #include "match.hpp"
 #include "mesh_io.hpp"
 #include "ranking.hpp"
+#include "scan_preparation.hpp"
+#include "stage2_scoring.hpp"
 #include "store.hpp"
 
 namespace isopart {
@@ -23,6 +25,7 @@ struct QueryParams {
   double max_score = std::numeric_limits<double>::infinity();
   int threads = 1;  // ranking scan and stage-2 workers
   bool exhaustive = false;
+  Stage2Scoring scoring;  // the weights of the stage-2 score and the re-rank
 };
 
 struct QueryHit {
@@ -35,21 +38,19 @@ struct QueryHit {
   // Filled for refined hits.
   bool refined = false;
   MatchResult match;
-  // Stage-2 score, lower is better: eq. 7 of the paper's dense map (K = 5, N = 10) times
-  // exp(6 x its local area imbalance + 25 x its chord imbalance; area_balance.hpp,
-  // chord_balance.hpp). Eq. 7 alone separated shapes better than any verification score,
-  // which saturates on near-duplicates (docs/experiments/2026-12-14-stage2-ranks-by-eq7.md);
-  // the imbalances add thickness relative to length, which eq. 7
-  // hardly sees. isopart ranks by it and reports `match`'s map (the first 5 re-scored with
-  // `match`'s refined maps, query_run.cpp); under the paper's rule
-  // (and --no-verify) it is eq. 7 of `match`'s map.
+  // Stage-2 score, lower is better (stage2_scoring.hpp): s2 of the paper's dense map, or
+  // for the first Stage2Scoring::rerank_count the re-rank's s with `match`'s refined map.
+  // Eq. 7 alone separated shapes better than any verification score, which saturates on
+  // near-duplicates (docs/experiments/2026-12-14-stage2-ranks-by-eq7.md). isopart ranks by
+  // it and reports `match`'s map; under the paper's rule (and --no-verify) it is eq. 7 of
+  // `match`'s map.
   double stage2_score = 0;
   StoredShape shape;
   double refine_seconds = 0;
 };
 
 struct QueryTimings {
-  double preparation = 0;   // load + sample the scan
+  double preparation = 0;   // load (of a file) + sample the scan
   double ranking_read = 0;  // extremity blocks from the database
   double ranking_search = 0;
   double refinement = 0;
@@ -67,14 +68,35 @@ struct QueryResult {
   QueryTimings timings;
 };
 
-// Throws MeshError for a bad scan, std::runtime_error for a scan too small for M samples
-// or an empty database (messages name the file).
+// Throws std::runtime_error for an empty database (naming it).
+QueryResult run_query(Store& store, PreparedScan scan, const QueryParams& params);
+
+// The same for a mesh file, prepared with the store's indexing_params once the store is
+// known to hold shapes: throws MeshError for a bad file and std::invalid_argument for a
+// scan too small for M samples (prepare_scan), the messages naming the file.
 QueryResult run_query(Store& store, const std::string& scan_path, const QueryParams& params);
+
+// The number of shapes stored; throws std::runtime_error naming the database when none.
+int require_stored_shapes(Store& store);
 
 // The stage-1 parameters of a query (run_query's and a sharded query's). Stage 1 keeps
 // max(top, R) shapes: the R survivors stage 2 verifies, even when fewer are reported.
 RankingParams ranking_params(const QueryParams& params);
 int stage_one_survivors(const QueryParams& params);
+
+// Stage 1's hit for a ranked shape: its name, label, least distortion and map, and kappa
+// (eq. 6) on that map; not yet a survivor.
+QueryHit stage_one_hit(const RankedShape& ranked, const ExtremityBlock& block,
+                       const Eigen::MatrixXd& query_geodesics);
+
+// Stage 1's hits, in rank order, cut to stage_one_survivors, the first R marked `refined`:
+// the survivors whose stored records stage 2 needs.
+void mark_survivors(std::vector<QueryHit>& hits, const QueryParams& params);
+
+// A survivor's stored record, read by name; throws std::runtime_error when it is gone.
+StoredShape survivor_record(Store& store, const std::string& name);
+// The record given to its survivor (QueryHit::shape, QueryHit::source_path).
+void attach_record(QueryHit& hit, StoredShape record);
 
 // Stage 2 as run_query runs it, for hits gathered elsewhere (a sharded query): the hits
 // with `refined` set, which come first and carry their stored `shape`, are scored on
