@@ -24,8 +24,8 @@ std::string to_string(PairType type) {
 namespace {
 
 bool holds_for(const ManifestEntry& e, const std::string& name) {
-  return e.truth_targets.empty() ||
-         std::find(e.truth_targets.begin(), e.truth_targets.end(), name) != e.truth_targets.end();
+  return !e.truth_targets || std::find(e.truth_targets->begin(), e.truth_targets->end(), name) !=
+                                 e.truth_targets->end();
 }
 
 // The partial's target: another pose than its source that its truth holds for (the one
@@ -66,7 +66,8 @@ std::vector<CorrespondencePair> plan_correspondence_pairs(const Manifest& manife
   for (const auto& [label, all] : completes) {
     // Groups of completes sharing vertex ids: the whole class unless truth_targets split it.
     std::map<std::vector<std::string>, std::vector<const ManifestEntry*>> groups;
-    for (const ManifestEntry* e : all) groups[e->truth_targets].push_back(e);
+    for (const ManifestEntry* e : all)
+      groups[e->truth_targets.value_or(std::vector<std::string>())].push_back(e);
     for (const auto& [shared, list] : groups) {
       if (list.size() < 2) continue;
       for (std::size_t i = 0; i < list.size(); ++i) {

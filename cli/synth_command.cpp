@@ -124,8 +124,7 @@ void add_synth_command(CLI::App& app) {
                        "bulges of about 2 cm on the 1.75 m human, 3: about 6 cm; 0: none, the "
                        "bipeds nearly symmetric front to back)")
           ->capture_default_str();
-  auto* seed = command->add_option("--seed", synth.seed, "Seed; same seed, same bytes")
-                   ->capture_default_str();
+  command->add_option("--seed", synth.seed, "Seed; same seed, same bytes")->capture_default_str();
   auto* vertices =
       command->add_option("--vertices", synth.vertices, "Vertices per complete shape, roughly")
           ->capture_default_str();

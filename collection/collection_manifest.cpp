@@ -44,7 +44,7 @@ nlohmann::json entry_to_json(const ManifestEntry& e) {
   nlohmann::json j = {{"file", e.file}, {"name", e.name},   {"label", e.label},
                       {"kind", e.kind}, {"scale", e.scale}, {"vertex_count", e.vertex_count}};
   if (!e.family.empty()) j["family"] = e.family;
-  if (!e.truth_targets.empty()) j["truth_targets"] = e.truth_targets;
+  if (e.truth_targets) j["truth_targets"] = *e.truth_targets;
   if (e.kind == "complete" || e.kind == "held_out") {
     j["pose"] = e.pose;
     j["mirror"] = e.mirror.empty() ? nlohmann::json(nullptr) : nlohmann::json(e.mirror);
@@ -72,7 +72,8 @@ ManifestEntry entry_from_json(const nlohmann::json& j) {
   e.scale = j.value("scale", 1.0);
   e.vertex_count = j.value("vertex_count", 0);
   e.family = j.value("family", std::string());
-  e.truth_targets = j.value("truth_targets", std::vector<std::string>());
+  if (j.contains("truth_targets"))
+    e.truth_targets = j["truth_targets"].get<std::vector<std::string>>();
   if (e.kind == "complete" || e.kind == "held_out") {
     e.pose = j.value("pose", 0);
     if (j.contains("mirror") && j["mirror"].is_string()) e.mirror = j["mirror"].get<std::string>();

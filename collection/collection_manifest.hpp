@@ -38,9 +38,9 @@ struct ManifestEntry {
   int vertex_count = 0;
   std::string family;  // synth: classes differing only in proportions share it; else empty
   // The complete shapes (held out or not) whose vertex ids a partial's ground truth, or a
-  // complete's own vertex ids, hold for. Empty: every complete of the label (synth's
-  // classes share connectivity); written only when not empty.
-  std::vector<std::string> truth_targets;
+  // complete's own vertex ids, hold for; an empty list: none. Absent: every complete of
+  // the label (synth's classes share connectivity); written only when present.
+  std::optional<std::vector<std::string>> truth_targets;
 
   // Completes and held-out shapes.
   int pose = 0;

@@ -275,7 +275,7 @@ void check_extent(const Mesh& mesh, const std::string& path) {
 
 }  // namespace
 
-LoadedMesh load_mesh(const std::string& path) {
+PolygonSoup read_polygon_soup_file(const std::string& path) {
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
   if (!fs::exists(status)) fail(path, "no such file");
@@ -303,7 +303,11 @@ LoadedMesh load_mesh(const std::string& path) {
       fail(path, "unreadable or malformed " + ext.substr(1) + " file: " + e.what());
     }
   }
-  return mesh_from_soup(soup, path);
+  return soup;
+}
+
+LoadedMesh load_mesh(const std::string& path) {
+  return mesh_from_soup(read_polygon_soup_file(path), path);
 }
 
 LoadedMesh mesh_from_soup(const PolygonSoup& soup, const std::string& path, RepairPath repair) {

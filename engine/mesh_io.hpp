@@ -41,6 +41,10 @@ struct LoadedMesh {
 // mesh.file_vertex_ids maps every kept vertex to its number in the file.
 LoadedMesh load_mesh(const std::string& path);
 
+// The reading half of load_mesh: the file's points and faces as it lists them. Throws
+// MeshError as load_mesh does.
+PolygonSoup read_polygon_soup_file(const std::string& path);
+
 // Which way a soup becomes a mesh: `automatic` merges duplicate points and takes CGAL's
 // repair and orientation only when the result is not already an oriented manifold;
 // `always` takes it regardless (the two agree on a clean soup).

@@ -26,8 +26,10 @@ struct Model {
   std::uint64_t connectivity = 0;  // equal for models with the same triangles in file ids
 };
 
-// FNV-1a over the file vertex count and the triangles in file vertex ids.
-std::uint64_t connectivity_key(const LoadedMesh& loaded) {
+// FNV-1a over the file's point count and its faces as listed: equal for files that list
+// the same faces over the same numbering (the poses of one TOSCA or SCAPE class), whatever
+// cleaning then does to each.
+std::uint64_t connectivity_key(const PolygonSoup& soup) {
   std::uint64_t hash = 14695981039346656037ull;
   const auto add = [&](std::uint64_t value) {
     for (int byte = 0; byte < 8; ++byte) {
@@ -35,9 +37,9 @@ std::uint64_t connectivity_key(const LoadedMesh& loaded) {
       hash *= 1099511628211ull;
     }
   };
-  add(static_cast<std::uint64_t>(loaded.report.file_vertices));
-  for (const auto& t : loaded.mesh.triangles)
-    for (const int v : t) add(static_cast<std::uint64_t>(loaded.mesh.file_vertex_id(v)));
+  add(soup.points.size());
+  for (const int offset : soup.face_offsets) add(static_cast<std::uint64_t>(offset));
+  for (const int corner : soup.corners) add(static_cast<std::uint64_t>(corner));
   return hash;
 }
 
@@ -63,11 +65,12 @@ std::vector<Model> load_models(const Collection& folder, const FolderQueryOption
   tbb::parallel_for(std::size_t{0}, models.size(), [&](std::size_t i) {
     const std::string path = folder.path_of(models[i].entry.file).string();
     try {
-      LoadedMesh loaded = load_mesh(path);
+      const PolygonSoup soup = read_polygon_soup_file(path);
+      LoadedMesh loaded = mesh_from_soup(soup, path);
       if (loaded.mesh.vertex_count() < 200)
         throw std::runtime_error(fmt::format("{}: too small to cut ({} vertices, 200 needed)", path,
                                              loaded.mesh.vertex_count()));
-      models[i].connectivity = connectivity_key(loaded);
+      models[i].connectivity = connectivity_key(soup);
       models[i].entry.vertex_count = loaded.report.file_vertices;
       models[i].mesh = std::move(loaded.mesh);
     } catch (const std::exception& error) {

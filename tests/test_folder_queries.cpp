@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "bench_run.hpp"
 #include "correspondence_evaluation.hpp"
@@ -126,6 +127,7 @@ TEST_CASE("folder queries: hold-out, truth through shared vertex ids, pairs", "[
   CHECK(queries == 2 * 2 * (3 + 1));  // per class, from stored and held out: 3 crops, 1 scan
   CHECK(entry_named(manifest, "blob0").truth_targets == std::vector<std::string>{"blob0", "blob1"});
   CHECK(entry_named(manifest, "blob2").truth_targets == std::vector<std::string>{"blob2"});
+  CHECK(entry_named(manifest, "egg0").truth_targets == std::vector<std::string>{"egg0", "egg1"});
 
   // Every query maps back onto its source file's positions; held-out sources come first.
   for (const ManifestEntry& e : manifest.shapes) {
@@ -142,7 +144,8 @@ TEST_CASE("folder queries: hold-out, truth through shared vertex ids, pairs", "[
     for (int v = 0; v < query.vertex_count(); ++v)
       truth.push_back(internal.at(file_truth.at(query.file_vertex_id(v))));
     CHECK(largest_truth_offset(query, truth, source_mesh, e.scale) < 1e-5);  // OFF's digits
-    for (const std::string& target : e.truth_targets)
+    REQUIRE(e.truth_targets);  // a list, perhaps empty: where the truth holds is known
+    for (const std::string& target : *e.truth_targets)
       CHECK(entry_named(manifest, target).kind == "complete");
   }
   for (const char* name : {"blob_part0", "blob_part1", "blob_part2", "blob_scan0"})
@@ -154,15 +157,21 @@ TEST_CASE("folder queries: hold-out, truth through shared vertex ids, pairs", "[
   // The manifest round-trips, and the pairs go only where a truth holds.
   const Manifest read = read_manifest(out.path / "manifest.json");
   REQUIRE(read.shapes.size() == manifest.shapes.size());
+  std::set<std::string> paired;
   for (const bench::CorrespondencePair& p : bench::plan_correspondence_pairs(read, {})) {
     REQUIRE(p.target->kind == "complete");
+    paired.insert(p.source->name);
     if (p.type == bench::PairType::partial) {
-      const auto& targets = p.source->truth_targets;
+      const auto& targets = p.source->truth_targets.value();
       CHECK(std::find(targets.begin(), targets.end(), p.target->name) != targets.end());
     } else {
       CHECK(p.source->truth_targets == p.target->truth_targets);
     }
   }
+  // A query whose truth holds for no stored model (cut from a held-out model that shares its
+  // vertex ids with none) has no pair; every other query has one.
+  for (const ManifestEntry& e : read.shapes)
+    if (e.kind == "partial") CHECK(paired.count(e.name) == (e.truth_targets->empty() ? 0u : 1u));
 }
 
 TEST_CASE("folder queries: a bad folder is refused and nothing is written", "[folder_queries]") {
