@@ -191,6 +191,7 @@ nlohmann::json report_json(const BenchResults& r) {
                                        {"target", p.target},
                                        {"label", p.label},
                                        {"type", to_string(p.type)},
+                                       {"scan", p.scan},
                                        {"d1", evaluation_json(p.d1)},
                                        {"d2", evaluation_json(p.d2)}});
   correspondence["error_curve"] = r.correspondence.error_curve;

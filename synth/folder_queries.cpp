@@ -1,5 +1,5 @@
-// Classes, hold-out, connectivity groups, then the crops and scans of each class, then
-// the files.
+// Classes, hold-out, groups of models sharing vertex ids, then the crops and scans of each class,
+// then the files.
 #include "folder_queries.hpp"
 
 #include <fmt/format.h>
@@ -23,24 +23,61 @@ namespace {
 struct Model {
   ManifestEntry entry;
   Mesh mesh;
-  std::uint64_t connectivity = 0;  // equal for models with the same triangles in file ids
+  int file_points = 0;
+  std::vector<std::uint64_t> file_edges;  // sorted, (lower id << 32) | higher id
+  int vertex_ids = -1;                    // models of a class with the same number share vertex ids
 };
 
-// FNV-1a over the file's point count and its faces as listed: equal for files that list
-// the same faces over the same numbering (the poses of one TOSCA or SCAPE class), whatever
-// cleaning then does to each.
-std::uint64_t connectivity_key(const PolygonSoup& soup) {
-  std::uint64_t hash = 14695981039346656037ull;
-  const auto add = [&](std::uint64_t value) {
-    for (int byte = 0; byte < 8; ++byte) {
-      hash ^= (value >> (8 * byte)) & 0xff;
-      hash *= 1099511628211ull;
+// The edges of the file's faces as listed, in file vertex ids.
+std::vector<std::uint64_t> file_edges(const PolygonSoup& soup) {
+  std::vector<std::uint64_t> edges;
+  for (int f = 0; f < soup.face_count(); ++f)
+    for (int c = soup.face_offsets[f]; c < soup.face_offsets[f + 1]; ++c) {
+      const int next = c + 1 < soup.face_offsets[f + 1] ? c + 1 : soup.face_offsets[f];
+      const auto [low, high] = std::minmax(soup.corners[c], soup.corners[next]);
+      edges.push_back((static_cast<std::uint64_t>(low) << 32) | static_cast<std::uint64_t>(high));
     }
-  };
-  add(soup.points.size());
-  for (const int offset : soup.face_offsets) add(static_cast<std::uint64_t>(offset));
-  for (const int corner : soup.corners) add(static_cast<std::uint64_t>(corner));
-  return hash;
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+// Two files number one template's vertices alike when they have as many points and most
+// of their edges in common: the poses of a TOSCA or SCAPE class share at least 86 % of
+// their edges (some faces are triangulated differently), files numbered independently
+// (two SHREC'07 models, TOSCA's david and michael) share at most about a fifth.
+bool share_vertex_ids(const Model& a, const Model& b) {
+  if (a.file_points != b.file_points) return false;
+  std::size_t common = 0;
+  for (auto x = a.file_edges.begin(), y = b.file_edges.begin();
+       x != a.file_edges.end() && y != b.file_edges.end();) {
+    if (*x < *y) {
+      ++x;
+    } else if (*y < *x) {
+      ++y;
+    } else {
+      ++common, ++x, ++y;
+    }
+  }
+  return 2 * common >= std::min(a.file_edges.size(), b.file_edges.size());
+}
+
+// Numbers the groups of models sharing vertex ids, within each class: a model joins the
+// first group whose first model it shares them with.
+void group_vertex_ids(std::vector<Model>& models) {
+  std::vector<std::size_t> first_of_group;
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    for (std::size_t g = 0; g < first_of_group.size() && models[i].vertex_ids < 0; ++g) {
+      const Model& first = models[first_of_group[g]];
+      if (first.entry.label == models[i].entry.label && share_vertex_ids(first, models[i]))
+        models[i].vertex_ids = static_cast<int>(g);
+    }
+    if (models[i].vertex_ids < 0) {
+      models[i].vertex_ids = static_cast<int>(first_of_group.size());
+      first_of_group.push_back(i);
+    }
+  }
+  for (Model& m : models) m.file_edges = {};  // no longer needed
 }
 
 // The complete shapes of the folder with their classes, loaded in parallel.
@@ -70,7 +107,8 @@ std::vector<Model> load_models(const Collection& folder, const FolderQueryOption
       if (loaded.mesh.vertex_count() < 200)
         throw std::runtime_error(fmt::format("{}: too small to cut ({} vertices, 200 needed)", path,
                                              loaded.mesh.vertex_count()));
-      models[i].connectivity = connectivity_key(soup);
+      models[i].file_points = static_cast<int>(soup.points.size());
+      models[i].file_edges = file_edges(soup);
       models[i].entry.vertex_count = loaded.report.file_vertices;
       models[i].mesh = std::move(loaded.mesh);
     } catch (const std::exception& error) {
@@ -84,6 +122,7 @@ std::vector<Model> load_models(const Collection& folder, const FolderQueryOption
     throw std::runtime_error(
         count == 1 ? *bad : fmt::format("{} (and {} more unusable meshes)", *bad, count - 1));
   }
+  group_vertex_ids(models);
   if (progress) progress(fmt::format("{} meshes loaded", models.size()));
   return models;
 }
@@ -139,13 +178,12 @@ std::vector<QueryJob> plan_queries(std::vector<Model>& models, const FolderQuery
   return jobs;
 }
 
-// Names of the stored models (or all, with `held_out_too`) sharing `model`'s connectivity.
+// Names of the stored models (or all, with `held_out_too`) sharing `model`'s vertex ids.
 std::vector<std::string> sharing_vertex_ids(const std::vector<Model>& models, int model,
                                             bool held_out_too) {
   std::vector<std::string> names;
   for (const Model& m : models)
-    if (m.entry.label == models[model].entry.label &&
-        m.connectivity == models[model].connectivity &&
+    if (m.entry.label == models[model].entry.label && m.vertex_ids == models[model].vertex_ids &&
         (held_out_too || m.entry.kind == "complete"))
       names.push_back(m.entry.name);
   return names;

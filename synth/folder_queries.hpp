@@ -3,11 +3,11 @@
 // plane-cut crops and single-view range scans are cut from its stored models in turn
 // (instance queries) and, as many again, from its held-out models (class queries: their
 // source is not stored). A query's ground truth maps each of its vertices to the file
-// vertex id of its source mesh; it holds for every model whose triangles are the
-// source's, vertex for vertex (TOSCA's and SCAPE's poses of one class), and the manifest
-// lists those models (truth_targets). Layout of OUTDIR: manifest.json (completes point
-// into DIR), partial/<class>_part<q>.off and .gt.txt, partial/<class>_scan<q>.off and
-// .gt.txt.
+// vertex id of its source mesh; it holds for every model of its class that numbers the
+// same vertices alike (as many points, at least half of the edges in common: TOSCA's and
+// SCAPE's poses of one class), and the manifest lists those models (truth_targets). Layout of
+// OUTDIR: manifest.json (completes point into DIR), partial/<class>_part<q>.off and .gt.txt,
+// partial/<class>_scan<q>.off and .gt.txt.
 #pragma once
 
 #include <cstdint>

@@ -49,13 +49,20 @@ struct TempFolder {
 };
 
 // blob0, blob1: one triangulation in two shapes; blob2: the same vertices renumbered (so
-// not the same triangles); egg0, egg1: another class.
+// not the same vertex ids); blob3: blob0's numbering with a tenth of its faces missing;
+// egg0, egg1: another class.
 void write_folder(const std::filesystem::path& folder) {
   write_off(ellipsoid(2, 1, 1), (folder / "blob0.off").string());
   write_off(ellipsoid(2, 1.2, 0.8), (folder / "blob1.off").string());
   std::vector<int> order(642);
   for (int i = 0; i < 642; ++i) order[i] = (i * 7) % 642;  // 7 and 642 are coprime
   write_off(permuted_vertices(ellipsoid(2, 1, 1), order), (folder / "blob2.off").string());
+  Mesh holed = ellipsoid(2.2, 1, 1);  // the same numbering, a tenth of the faces missing
+  std::vector<std::array<int, 3>> kept;
+  for (std::size_t f = 0; f < holed.triangles.size(); ++f)
+    if (f % 10 != 3) kept.push_back(holed.triangles[f]);
+  holed.triangles = kept;
+  write_off(holed, (folder / "blob3.off").string());
   write_off(ellipsoid(1, 1, 3), (folder / "egg0.off").string());
   write_off(ellipsoid(1, 1.5, 3), (folder / "egg1.off").string());
 }
@@ -125,7 +132,8 @@ TEST_CASE("folder queries: hold-out, truth through shared vertex ids, pairs", "[
   }
   CHECK(held_out == 2);               // one per class
   CHECK(queries == 2 * 2 * (3 + 1));  // per class, from stored and held out: 3 crops, 1 scan
-  CHECK(entry_named(manifest, "blob0").truth_targets == std::vector<std::string>{"blob0", "blob1"});
+  CHECK(entry_named(manifest, "blob0").truth_targets ==
+        std::vector<std::string>{"blob0", "blob1", "blob3"});
   CHECK(entry_named(manifest, "blob2").truth_targets == std::vector<std::string>{"blob2"});
   CHECK(entry_named(manifest, "egg0").truth_targets == std::vector<std::string>{"egg0", "egg1"});
 
