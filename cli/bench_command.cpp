@@ -175,7 +175,8 @@ void add_bench_command(CLI::App& app) {
   isopart_cli::add_match_options(*command, options->match);
   command->add_option("--refine", bench.refine, "Stage-1 survivors verified per query (R)")
       ->capture_default_str();
-  command->add_option("-j,--threads", bench.threads, "Indexing and matching workers")
+  isopart_cli::add_threads_option(*command, "-j,--threads", bench.threads,
+                                  "Indexing and matching workers")
       ->capture_default_str();
   command->add_flag("--force-index", bench.force_index, "Reindex every shape (measures indexing)");
   command->add_option("--probe-vertices", bench.speed_probe_vertices,

@@ -11,6 +11,7 @@
 #include "creature_catalog.hpp"
 #include "evaluation.hpp"
 #include "index_run.hpp"
+#include "match_options.hpp"
 #include "query_run.hpp"
 #include "report_format.hpp"
 #include "result_pages.hpp"
@@ -127,7 +128,7 @@ void add_demo_command(CLI::App& app) {
   auto options = std::make_shared<DemoOptions>();
   CLI::App* cmd = app.add_subcommand("demo", "Generate, index and query a small collection");
   cmd->add_option("--out", options->out, "folder for the collection and database");
-  cmd->add_option("-j,--threads", options->threads, "threads")->check(CLI::PositiveNumber);
+  isopart_cli::add_threads_option(*cmd, "-j,--threads", options->threads, "threads");
   cmd->add_flag("--json", options->json, "print one JSON object");
   cmd->callback([options] { run(*options); });
 }

@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "index_run.hpp"
+#include "match_options.hpp"
 #include "progress_line.hpp"
 #include "rank_world.hpp"
 #include "sharded_index.hpp"
@@ -387,8 +388,7 @@ void add_index_command(CLI::App& app) {
                   "shards of a sharded collection created by this run")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
-  cmd->add_option("-j,--jobs", options->jobs, "files described in parallel")
-      ->check(CLI::PositiveNumber)
+  isopart_cli::add_threads_option(*cmd, "-j,--jobs", options->jobs, "files described in parallel")
       ->capture_default_str();
   cmd->add_flag("--force", options->force, "recompute every file, changed or not");
   cmd->add_flag("--partials", options->include_partial_scans,

@@ -1,8 +1,34 @@
 #include "match_options.hpp"
 
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <charconv>
 #include <string>
 
+#include "worker_threads.hpp"
+
 namespace isopart_cli {
+
+CLI::Option* add_threads_option(CLI::App& command, const std::string& name, int& threads,
+                                const std::string& what) {
+  const int most = isopart::max_worker_threads();
+  const auto clamp = [most](std::string value) {
+    long long count = 0;
+    const char* end = value.data() + value.size();
+    const auto [stop, error] = std::from_chars(value.data(), end, count);
+    if (stop != end || value.empty()) return value;  // not a count: the check says so
+    if (error == std::errc::result_out_of_range) count = value[0] == '-' ? -1 : most;
+    if (count > most) count = most;
+    return std::to_string(count);
+  };
+  return command
+      .add_option(
+          name, threads,
+          fmt::format("{} (at most {}: four per core, at most 256; more are clamped)", what, most))
+      ->check(CLI::PositiveNumber)
+      ->transform(clamp);
+}
 
 void add_match_options(CLI::App& command, MatchOptions& options) {
   command.add_option("-M,--source-samples", options.m, "query samples matched (M)")
@@ -19,7 +45,7 @@ void add_match_options(CLI::App& command, MatchOptions& options) {
                   "sparse candidates densified (K; default " +
                       std::to_string(isopart::MatchParams{}.candidates) + ", the paper's " +
                       std::to_string(isopart::paper_candidates) + " with --paper)")
-      ->check(CLI::Range(1, 1000));
+      ->check(CLI::Range(1, isopart::max_candidates));
   command.add_option("--measure", options.measure, "search measure: d1 (eq. 1) or d2 (eq. 4)")
       ->check(CLI::IsMember({"d1", "d2"}))
       ->capture_default_str();

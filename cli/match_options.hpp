@@ -21,6 +21,11 @@ struct MatchOptions {
 
 void add_match_options(CLI::App& command, MatchOptions& options);
 
+// A worker count option (-j): positive, and clamped to isopart::max_worker_threads() (four
+// per core, at most 256), as its help says.
+CLI::Option* add_threads_option(CLI::App& command, const std::string& name, int& threads,
+                                const std::string& what);
+
 // The options as the engine takes them (pair_matching.hpp).
 isopart::MatchChoices match_choices(const MatchOptions& options);
 

@@ -242,9 +242,8 @@ void add_query_command(CLI::App& app) {
   cmd->add_option("--label", options->label, "only stored shapes with this label");
   cmd->add_option("--max-score", options->max_score, "only hits with D_iso at most this");
   isopart_cli::add_match_options(*cmd, options->match);
-  cmd->add_option("-j,--threads", options->threads,
-                  "threads for the ranking scan and stage 2 (default: all cores)")
-      ->check(CLI::PositiveNumber);
+  isopart_cli::add_threads_option(*cmd, "-j,--threads", options->threads,
+                                  "threads for the ranking scan and stage 2 (default: all cores)");
   cmd->add_flag("--exhaustive", options->exhaustive, "brute-force every map (for checking)");
   add_scoring_options(*cmd, options->scoring);
   cmd->add_option("--export", options->export_dir, "write colored PLY pairs of refined hits here");

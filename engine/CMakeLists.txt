@@ -25,6 +25,7 @@ add_library(isopart_engine STATIC
   mirror_symmetry.cpp
   area_balance.cpp
   chord_balance.cpp
+  worker_threads.cpp
 )
 target_include_directories(isopart_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_engine

@@ -12,6 +12,9 @@
 
 namespace isopart {
 
+// The most sparse candidates (K) a user may ask to densify (`-K`, Python's `candidates`).
+inline constexpr int max_candidates = 1000;
+
 // The matcher as a user chooses it; 0 for N or K is the default (the paper's with `paper`).
 struct MatchChoices {
   int source_samples = MatchParams{}.source_samples;  // M

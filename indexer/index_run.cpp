@@ -11,10 +11,11 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <thread>
+#include <stdexcept>
 
 #include "content_hash.hpp"
 #include "mesh_io.hpp"
+#include "worker_threads.hpp"
 
 namespace isopart {
 namespace {
@@ -248,7 +249,7 @@ IndexSummary index_entries(Store& store, std::span<const IndexEntry> entries,
     shared->stored.emplace(fingerprint.name, std::move(fingerprint));
 
   ResultQueue& queue = shared->queue;
-  const int threads = std::clamp(options.threads, 1, std::max(1, summary.total));
+  const int threads = std::min(worker_count(options.threads), std::max(1, summary.total));
   queue.running_workers = threads;
   auto stopped = [stop = options.stop] { return stop && stop->load(); };
   auto work = [shared, stopped] {
@@ -264,8 +265,13 @@ IndexSummary index_entries(Store& store, std::span<const IndexEntry> entries,
     --shared->queue.running_workers;
     shared->queue.ready.notify_one();
   };
-  std::vector<std::thread> workers;
-  for (int t = 0; t < threads; ++t) workers.emplace_back(work);
+  WorkerThreads workers(threads, work);
+  if (workers.started() < threads) {  // the system refused some: go on with the others
+    std::lock_guard lock(queue.mutex);
+    queue.running_workers -= threads - workers.started();
+  }
+  if (workers.started() == 0)
+    throw std::runtime_error("cannot start a worker thread (out of memory or a process limit)");
 
   BatchWriter writer(store, callbacks, summary);
   int done = 0;
@@ -300,12 +306,10 @@ IndexSummary index_entries(Store& store, std::span<const IndexEntry> entries,
       }
     }
   }
-  for (std::thread& worker : workers) {
-    if (summary.workers_abandoned)
-      worker.detach();
-    else
-      worker.join();
-  }
+  if (summary.workers_abandoned)
+    workers.detach();
+  else
+    workers.join();
 
   summary.not_started = summary.total - done;
   summary.interrupted = summary.not_started > 0;

@@ -22,6 +22,7 @@ namespace isopart {
 
 struct IndexOptions {
   DescriptorParams params;
+  // Workers, at most max_worker_threads() (engine/worker_threads.hpp).
   int threads = 1;
   bool force = false;                  // recompute every file, unchanged or not
   bool include_partial_scans = false;  // also the "partial" entries of manifests

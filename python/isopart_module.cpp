@@ -21,6 +21,7 @@
 #include "query_run.hpp"
 #include "scan_preparation.hpp"
 #include "store.hpp"
+#include "worker_threads.hpp"
 
 namespace py = pybind11;
 using namespace isopart;
@@ -28,6 +29,20 @@ using isopart_python::mesh_argument;
 using isopart_python::NamedMesh;
 
 namespace {
+
+// Arguments checked as the CLI checks its options, before any work: ValueError naming them.
+void require_at_least(const char* name, long long value, long long least) {
+  if (value < least)
+    throw py::value_error(std::string(name) + " must be at least " + std::to_string(least) +
+                          ", not " + std::to_string(value));
+}
+
+// None: every core; otherwise at least 1, clamped to max_worker_threads().
+int thread_count(const std::optional<int>& threads) {
+  if (!threads) return worker_count(static_cast<int>(std::thread::hardware_concurrency()));
+  require_at_least("threads", *threads, 1);
+  return worker_count(*threads);
+}
 
 py::array_t<int> pairs_array(const FileVertexCorrespondence& pairs) {
   py::array_t<int> out({static_cast<py::ssize_t>(pairs.size()), py::ssize_t{2}});
@@ -66,13 +81,16 @@ std::vector<int> file_ids(const Mesh& mesh) {
 }
 
 py::dict match(const py::handle& source_argument, const py::handle& target_argument, bool paper,
-               bool verify, int candidates) {
+               bool verify, const std::optional<int>& candidates) {
+  if (candidates && (*candidates < 1 || *candidates > max_candidates))
+    throw py::value_error("candidates must be within 1.." + std::to_string(max_candidates) +
+                          ", not " + std::to_string(*candidates));
   const NamedMesh source = mesh_argument(source_argument);
   const NamedMesh target = mesh_argument(target_argument);
   PairMatchOptions options;  // described as `isopart match` describes a pair
   options.match.paper = paper;
   options.match.verify = verify;
-  options.match.candidates = candidates;
+  options.match.candidates = candidates.value_or(0);  // 0: the default K
   PairMatch pair;
   {
     py::gil_scoped_release release;
@@ -140,9 +158,9 @@ class PyStore {
       : store_(Store::open(path, {.create_if_missing = !read_only, .read_only = read_only})) {}
 
   py::dict index(const std::vector<std::string>& paths, const std::optional<std::string>& label,
-                 int threads, bool force) {
+                 const std::optional<int>& threads, bool force) {
     IndexOptions options;
-    options.threads = threads > 0 ? threads : default_threads();
+    options.threads = thread_count(threads);
     options.force = force;
     IndexSummary summary;
     {
@@ -164,12 +182,14 @@ class PyStore {
   }
 
   py::list query(const py::handle& scan, int top, int refine,
-                 const std::optional<std::string>& label, int threads) {
+                 const std::optional<std::string>& label, const std::optional<int>& threads) {
+    require_at_least("top", top, 1);
+    require_at_least("refine", refine, 0);
     QueryParams params;
     params.top = top;
     params.refine = refine;
     params.label = label;
-    params.threads = threads > 0 ? threads : default_threads();
+    params.threads = thread_count(threads);
     QueryResult result;
     if (isopart_python::is_path(scan)) {
       const std::string path = py::str(py::module_::import("os").attr("fspath")(scan));
@@ -207,9 +227,6 @@ class PyStore {
   std::string path() const { return store_.path(); }
 
  private:
-  static int default_threads() {
-    return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  }
   Store store_;
   // The GIL is released while the store works: one Python thread at a time uses it.
   std::mutex mutex_;
@@ -290,19 +307,28 @@ PYBIND11_MODULE(isopart, m) {
       },
       py::arg("mesh"), "Farthest-point samples and their geodesics (what the store keeps)");
   m.def("match", &match, py::arg("source"), py::arg("target"), py::kw_only(),
-        py::arg("paper") = false, py::arg("verify") = true, py::arg("candidates") = 0,
+        py::arg("paper") = false, py::arg("verify") = true, py::arg("candidates") = std::nullopt,
         "Match a (partial) source into a target: kappa, d_iso, dhat_iso, verification, "
-        "orientation, and the sparse and dense maps as (k, 2) arrays of file vertex ids");
+        "orientation, and the sparse and dense maps as (k, 2) arrays of file vertex ids; "
+        "candidates: K within 1..1000 (None: the default)");
+  m.def("max_worker_threads", &max_worker_threads,
+        "The most workers index and query start (four per core, at most 256): larger "
+        "`threads` are clamped to it");
 
   py::class_<PyStore>(m, "Store", "A shape database (created if missing unless read_only)")
       .def(py::init<const std::string&, bool>(), py::arg("path"), py::kw_only(),
            py::arg("read_only") = false)
       .def("index", &PyStore::index, py::arg("paths"), py::kw_only(),
-           py::arg("label") = std::nullopt, py::arg("threads") = 0, py::arg("force") = false,
-           "Index mesh files and folders; returns the counts and the failures' messages")
+           py::arg("label") = std::nullopt, py::arg("threads") = std::nullopt,
+           py::arg("force") = false,
+           "Index mesh files and folders; returns the counts and the failures' messages "
+           "(threads: at least 1, None for every core, clamped to max_worker_threads())")
       .def("query", &PyStore::query, py::arg("scan"), py::kw_only(), py::arg("top") = 10,
-           py::arg("refine") = 20, py::arg("label") = std::nullopt, py::arg("threads") = 0,
-           "Rank the stored shapes against a scan (path or (V, F) arrays), refine the top")
+           py::arg("refine") = 20, py::arg("label") = std::nullopt,
+           py::arg("threads") = std::nullopt,
+           "Rank the stored shapes against a scan (path or (V, F) arrays), refine the top "
+           "(top >= 1, refine >= 0; threads: at least 1, None for every core, clamped to "
+           "max_worker_threads())")
       .def("list", &PyStore::list, "The stored shapes")
       .def_property_readonly("path", &PyStore::path);
 }

@@ -9,6 +9,7 @@
 
 #include "area_balance.hpp"
 #include "stopwatch.hpp"
+#include "worker_threads.hpp"
 
 namespace isopart {
 
@@ -153,7 +154,7 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
   // their refined maps). Under isopart's rule the score needs no
   // refined map, so survivors cut from the list are never matched; under the paper's rule
   // (and --no-verify) the score is the match's own, so every survivor is matched first.
-  tbb::task_arena workers(std::max(1, params.threads));
+  tbb::task_arena workers(worker_count(params.threads));
   const auto for_each_refined = [&](auto&& work) {
     const auto end =
         std::partition_point(hits.begin(), hits.end(), [](const QueryHit& h) { return h.refined; });

@@ -23,7 +23,7 @@ struct QueryParams {
   int refine = 20;
   std::optional<std::string> label;  // only shapes with this label
   double max_score = std::numeric_limits<double>::infinity();
-  int threads = 1;  // ranking scan and stage-2 workers
+  int threads = 1;  // ranking scan and stage-2 workers, at most max_worker_threads()
   bool exhaustive = false;
   Stage2Scoring scoring;  // the weights of the stage-2 score and the re-rank
 };

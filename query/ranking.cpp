@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <mutex>
-#include <thread>
+
+#include "worker_threads.hpp"
 
 namespace isopart {
 namespace {
@@ -91,10 +92,12 @@ std::vector<RankedShape> rank_shapes(const Eigen::MatrixXd& query_geodesics,
     totals.complete_maps_scored += local.complete_maps_scored;
     totals.partial_maps_visited += local.partial_maps_visited;
   };
-  std::vector<std::thread> workers;
-  for (int t = 1; t < std::max(1, params.threads); ++t) workers.emplace_back(work);
-  work();
-  for (auto& worker : workers) worker.join();
+  {
+    // This thread is one of the workers; those the system refuses are not waited for (the
+    // scan needs none but this one), and the others are joined even if this one throws.
+    WorkerThreads workers(worker_count(params.threads) - 1, work);
+    work();
+  }
 
   std::vector<RankedShape> ranked;
   for (std::size_t b = 0; b < blocks.size(); ++b)

@@ -29,6 +29,7 @@ struct RankingParams {
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
   int top = 10;  // hits wanted
   double max_score = std::numeric_limits<double>::infinity();
+  // Workers, clamped to [1, max_worker_threads()] (engine/worker_threads.hpp).
   int threads = 1;
   bool exhaustive = false;  // brute force every map of every shape, no shared bound
   // Optional (bounded scan only): a scan over other shapes whose k-th best also bounds

@@ -2,6 +2,8 @@
 scaled and shuffled copy of the bunny, a part of it found in a store, and errors that name
 their input."""
 import os
+import subprocess
+import sys
 import threading
 import time
 
@@ -201,3 +203,49 @@ def test_errors_are_exceptions_with_one_line_naming_the_input(tmp_path):
         isopart.Store(str(not_a_database))
     with pytest.raises(isopart.StoreError):
         isopart.Store(str(tmp_path / "absent.db"), read_only=True)
+
+
+def ellipsoid_store(tmp_path):
+    """A store of one small ellipsoid, and the ellipsoid's file."""
+    ellipsoid = tmp_path / "ellipsoid.off"
+    write_off(ellipsoid, *ellipsoid_arrays((0.1, 0.05, 0.03), rings=12, segments=24))
+    store = isopart.Store(str(tmp_path / "shapes.db"))
+    assert store.index([str(ellipsoid)], threads=1)["indexed"] == 1
+    return store, str(ellipsoid)
+
+
+def test_arguments_are_checked_as_the_cli_checks_them(tmp_path):
+    store, ellipsoid = ellipsoid_store(tmp_path)
+    for arguments, message in [
+        ({"top": -5}, "top must be at least 1, not -5"),
+        ({"top": 0}, "top must be at least 1"),
+        ({"refine": -1}, "refine must be at least 0, not -1"),
+        ({"threads": 0}, "threads must be at least 1, not 0"),
+        ({"threads": -3}, "threads must be at least 1"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            store.query(ellipsoid, **arguments)
+    with pytest.raises(ValueError, match="threads must be at least 1"):
+        store.index([ellipsoid], threads=0)
+    for k in (0, -1, 1001, 10**9):
+        with pytest.raises(ValueError, match=r"candidates must be within 1\.\.1000"):
+            isopart.match(ellipsoid, ellipsoid, candidates=k)
+    assert 4 <= isopart.max_worker_threads() <= 256
+
+
+def test_a_huge_thread_count_is_clamped_not_fatal(tmp_path):
+    store, ellipsoid = ellipsoid_store(tmp_path)
+    # In a child interpreter: before, thread creation failed and the process aborted.
+    script = (
+        "import sys, isopart\n"
+        "hits = isopart.Store(sys.argv[1], read_only=True).query(sys.argv[2], top=1, refine=1,"
+        " threads=100000)\n"
+        "print(hits[0]['name'])\n"
+    )
+    child = subprocess.run(
+        [sys.executable, "-c", script, store.path, ellipsoid],
+        capture_output=True, text=True, timeout=240,
+    )
+    assert child.returncode == 0, child.stderr
+    assert child.stdout.strip() == "ellipsoid"
+
