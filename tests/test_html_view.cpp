@@ -1,6 +1,7 @@
 // The HTML view's pieces: display decimation against the sphere it approximates, colours
 // carried through a known map, and a page that is self-contained.
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "correspondence_colors.hpp"
@@ -66,9 +67,10 @@ TEST_CASE("a page embeds three.js and its data and fetches nothing", "[view]") {
   page.hits.push_back(hit);
   const std::string html = html_page(page);
   CHECK(html.find("<title>a &lt;test&gt; &amp; page</title>") != std::string::npos);
-  CHECK(html.find("REVISION") != std::string::npos);         // three.js inlined
-  CHECK(html.find("OrbitControls") != std::string::npos);    // and its controls
-  CHECK(html.find("hit <\\/script>") != std::string::npos);  // cannot end the data element
+  CHECK(html.find("REVISION") != std::string::npos);       // three.js inlined
+  CHECK(html.find("OrbitControls") != std::string::npos);  // and its controls
+  // The hit's title cannot end the data element.
+  CHECK(html.find("hit \\u003c/script\\u003e") != std::string::npos);
   CHECK(html.find("<script src") == std::string::npos);
   CHECK(html.find("<link") == std::string::npos);
   CHECK(html.find("isopart-data") != std::string::npos);
@@ -94,6 +96,50 @@ TEST_CASE("the bench report's Markdown becomes HTML: headings, tables, images, i
   const auto links = page.find("<a href=\"views/b.html\">best</a>");
   CHECK(page.find("<p>first</p>") < links);
   CHECK(links < page.find("<p>second</p>"));
+}
+
+// The page's data: the text of its JSON script element.
+std::string page_data(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"isopart-data\">";
+  const std::size_t start = html.find(open);
+  REQUIRE(start != std::string::npos);
+  const std::size_t end = html.find("</script>", start);
+  REQUIRE(end != std::string::npos);
+  return html.substr(start + open.size(), end - start - open.size());
+}
+
+TEST_CASE("no name can open, end or comment out the page's data element", "[view]") {
+  const Mesh sphere = icosphere(1);
+  const std::string hostile = "<!--<script>&</script><!-- -->\xe2\x80\xa8\xe2\x80\xa9";
+  Page page;
+  page.title = hostile;
+  page.notes = {hostile};
+  page.scan_name = hostile;
+  page.scan = page_mesh(sphere);
+  PageHit hit;
+  hit.title = hostile;
+  hit.facts = {{hostile, hostile}};
+  hit.mesh = page_mesh(sphere);
+  hit.colors.assign(hit.mesh.mesh.positions.size(), Rgb{1, 2, 3});
+  hit.scan_colors = hit.colors;
+  page.hits.push_back(hit);
+  const std::string html = html_page(page);
+  const std::string data = page_data(html);
+  for (const char* banned : {"<", ">", "&", "\xe2\x80\xa8", "\xe2\x80\xa9"}) {
+    INFO(banned);
+    CHECK(data.find(banned) == std::string::npos);
+  }
+  CHECK(data.find("\\u003c!--\\u003cscript\\u003e\\u0026") != std::string::npos);
+  CHECK(data.find("\\u2028\\u2029") != std::string::npos);
+  // The same JSON: every name reads back as it was given.
+  const nlohmann::json parsed = nlohmann::json::parse(data);
+  CHECK(parsed["title"] == hostile);
+  CHECK(parsed["scan_name"] == hostile);
+  CHECK(parsed["hits"][0]["title"] == hostile);
+  CHECK(parsed["hits"][0]["facts"][0][1] == hostile);
+  // After the data element come the viewer's script and the page's end, as written.
+  CHECK(html.find("</script>\n<script>\n", html.find("isopart-data")) != std::string::npos);
+  CHECK(html.find("<title>&lt;!--&lt;script&gt;&amp;") != std::string::npos);
 }
 
 TEST_CASE("isopart match --html writes the page, and says so when it cannot, report printed",

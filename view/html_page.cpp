@@ -90,11 +90,33 @@ nlohmann::json page_json(const Page& page) {
           {"hits", hits}};
 }
 
-// JSON inside <script>: "</" could end the element; "<\/" is the same JSON string.
-std::string script_safe(std::string json) {
-  for (std::size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 3))
-    json.replace(at, 2, "<\\/");
-  return json;
+// JSON inside <script>: no '<', '>' or '&' may reach the HTML parser ("</script" ends the
+// element, "<!--" and "<script" switch it into its double-escaped state, which then
+// swallows the elements after it), nor U+2028/U+2029 (line ends to older JavaScript). They
+// can only stand inside JSON strings, where \u003c, \u003e, \u0026, \u2028 and \u2029 are
+// the same characters.
+std::string script_safe(const std::string& json) {
+  std::string out;
+  out.reserve(json.size());
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    const char c = json[i];
+    if (c == '<') {
+      out += "\\u003c";
+    } else if (c == '>') {
+      out += "\\u003e";
+    } else if (c == '&') {
+      out += "\\u0026";
+    } else if (c == '\xe2' && json.compare(i + 1, 2, "\x80\xa8") == 0) {
+      out += "\\u2028";
+      i += 2;
+    } else if (c == '\xe2' && json.compare(i + 1, 2, "\x80\xa9") == 0) {
+      out += "\\u2029";
+      i += 2;
+    } else {
+      out += c;
+    }
+  }
+  return out;
 }
 
 }  // namespace
