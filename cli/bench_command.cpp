@@ -12,6 +12,7 @@
 #include "bench_run.hpp"
 #include "commands.hpp"
 #include "match_options.hpp"
+#include "report_format.hpp"
 
 namespace {
 
@@ -108,7 +109,7 @@ void run_bench(BenchCommandOptions& options) {
   auto files = isopart::bench::write_report(results, bench.out);
   if (options.html) files.push_back(isopart_cli::write_bench_pages(results, bench.out));
   if (options.json) {
-    fmt::print("{}\n", isopart::bench::report_json(results).dump(2));
+    isopart_cli::print_json(isopart::bench::report_json(results));
   } else {
     print_summary(results, files);
     if (options.html) fmt::print("HTML report with 3D views: {}\n", files.back().string());

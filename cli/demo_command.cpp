@@ -106,10 +106,8 @@ void run(const DemoOptions& options) {
                same_class ? fmt::format("{:.3f}", error) : "wrong class"});
   }
   if (options.json) {
-    fmt::print("{}\n",
-               nlohmann::json{
-                   {"queries", rows}, {"top_hit_class_correct", correct}, {"query_count", queries}}
-                   .dump(2));
+    isopart_cli::print_json(nlohmann::json{
+        {"queries", rows}, {"top_hit_class_correct", correct}, {"query_count", queries}});
     return;
   }
   table.print();

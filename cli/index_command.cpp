@@ -17,6 +17,7 @@
 #include "match_options.hpp"
 #include "progress_line.hpp"
 #include "rank_world.hpp"
+#include "report_format.hpp"
 #include "sharded_index.hpp"
 #include "sharded_wire.hpp"
 #include "store.hpp"
@@ -231,7 +232,7 @@ void run_index(IndexCommandOptions& options) {
   reporter.finish();
   if (summary.total == 0) fmt::print(stderr, "isopart: no mesh files found in the given paths\n");
   if (options.json)
-    fmt::print("{}\n", summary_json(summary, options).dump(2));
+    isopart_cli::print_json(summary_json(summary, options));
   else
     print_summary(summary, options);
   if (summary.workers_abandoned) {
@@ -353,7 +354,7 @@ void sharded_index_on_rank(IndexCommandOptions& options, isopart::RankGroup& gro
   if (group.rank() == 0) {
     if (summary.total == 0) fmt::print(stderr, "isopart: no mesh files found in the given paths\n");
     if (options.json)
-      fmt::print("{}\n", summary_json(summary, options).dump(2));
+      isopart_cli::print_json(summary_json(summary, options));
     else
       print_summary(summary, options);
   }

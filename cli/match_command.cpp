@@ -165,9 +165,9 @@ nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
 }
 
 void print_report(const MatchReport& r, const MatchOptions& options) {
-  fmt::print("source {}: {} vertices, {} samples\n", options.source_path,
+  fmt::print("source {}: {} vertices, {} samples\n", isopart_cli::printable(options.source_path),
              r.source.mesh.vertex_count(), r.source_shape.samples.size());
-  fmt::print("target {}: {} vertices, {} samples\n\n", options.target_path,
+  fmt::print("target {}: {} vertices, {} samples\n\n", isopart_cli::printable(options.target_path),
              r.target.mesh.vertex_count(), r.target_shape.samples.size());
   isopart_cli::Table table(
       {"candidate", "D_iso(1)", "D_iso(2)", "kappa", "verified", "D^_iso", "orient.", "dense", ""});
@@ -218,7 +218,7 @@ void run_match(const MatchOptions& options) {
   // The report is printed all the same when the view cannot be written.
   const std::string view_error = options.html.empty() ? "" : write_page(report, options);
   if (options.json)
-    fmt::print("{}\n", report_json(report, options).dump(2));
+    isopart_cli::print_json(report_json(report, options));
   else
     print_report(report, options);
   if (!view_error.empty()) {

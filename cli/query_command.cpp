@@ -169,7 +169,7 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
                       {"maps_scored", result.ranking_stats.complete_maps_scored}};
     out["timings"] = timings;
     if (!sharded.is_null()) out["sharded"] = sharded;
-    fmt::print("{}\n", out.dump(2));
+    isopart_cli::print_json(out);
     return;
   }
   fmt::print("query {}: {} vertices, {} samples; {} stored shapes\n\n",

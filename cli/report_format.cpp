@@ -4,25 +4,17 @@
 
 #include <algorithm>
 
+#include "json_text.hpp"
+#include "text_escape.hpp"
+
 namespace isopart_cli {
 
 std::string printable(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    const bool c1 = c == 0xC2 && i + 1 < text.size() &&
-                    static_cast<unsigned char>(text[i + 1]) >= 0x80 &&
-                    static_cast<unsigned char>(text[i + 1]) <= 0x9F;
-    if (c < 0x20 || c == 0x7F) {
-      out += fmt::format("\\x{:02x}", c);
-    } else if (c1) {
-      out += fmt::format("\\x{:02x}", static_cast<unsigned char>(text[++i]));
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out;
+  return isopart::escaped_text(text, isopart::TextTarget::terminal);
+}
+
+void print_json(const nlohmann::json& value) {
+  fmt::print("{}\n", isopart::json_text(value, 2));
 }
 
 Table::Table(std::vector<std::string> header) {

@@ -128,7 +128,7 @@ void run_info(const StoreCommandOptions& options) {
   isopart::Store store = open_existing(options.database, true);
   const isopart::StoreStats stats = store.stats();
   if (options.json)
-    fmt::print("{}\n", stats_json(stats).dump(2));
+    isopart_cli::print_json(stats_json(stats));
   else
     print_stats(stats);
 }
@@ -149,7 +149,7 @@ void run_list(const StoreCommandOptions& options) {
                      {"area", s.area},
                      {"source", s.source_path},
                      {"indexed_at", s.indexed_at}});
-    fmt::print("{}\n", out.dump(2));
+    isopart_cli::print_json(out);
     return;
   }
   isopart_cli::Table table({"name", "label", "vertices", "faces", "samples", "source"});
@@ -164,11 +164,12 @@ void run_remove(const StoreCommandOptions& options) {
   const std::vector<std::string> missing = store.remove(options.names);
   const std::size_t removed = options.names.size() - missing.size();
   if (options.json) {
-    fmt::print("{}\n", nlohmann::json{{"removed", removed}, {"not_found", missing}}.dump(2));
+    isopart_cli::print_json(nlohmann::json{{"removed", removed}, {"not_found", missing}});
   } else {
     fmt::print("removed {} shape(s)\n", removed);
     for (const std::string& name : missing)
-      fmt::print(stderr, "{}: no shape named '{}'\n", options.database, name);
+      fmt::print(stderr, "{}: no shape named '{}'\n", isopart_cli::printable(options.database),
+                 isopart_cli::printable(name));
   }
   if (!missing.empty()) throw ExitStatus{1};
 }
@@ -178,11 +179,10 @@ void run_check(const StoreCommandOptions& options) {
   const std::vector<std::string> problems = store.check();
   const int shapes = store.shape_count();
   if (options.json) {
-    fmt::print("{}\n", nlohmann::json{{"database", options.database},
-                                      {"shapes", shapes},
-                                      {"ok", problems.empty()},
-                                      {"problems", problems}}
-                           .dump(2));
+    isopart_cli::print_json(nlohmann::json{{"database", options.database},
+                                           {"shapes", shapes},
+                                           {"ok", problems.empty()},
+                                           {"problems", problems}});
   } else {
     for (const std::string& problem : problems)
       fmt::print(stderr, "{}\n", isopart_cli::printable(problem));

@@ -78,7 +78,7 @@ void run_synth(SynthCommandOptions& options) {
   if (options.json) {
     nlohmann::json out = to_json(manifest);
     out["outdir"] = outdir.string();
-    fmt::print("{}\n", out.dump(2));
+    isopart_cli::print_json(out);
   } else {
     print_table(manifest);
     fmt::print("{} shapes, manifest {}\n", manifest.shapes.size(),

@@ -1,4 +1,6 @@
 // The `isopart` Python module: load_mesh, describe, match, and Store (index, query, list).
+// Names, labels and paths come back as str in the escaped form of engine/text_escape.hpp
+// (bytes that are not UTF-8 as \xHH, a backslash as \\), as the CLI prints them.
 // Meshes are paths, (V, F) arrays or isopart.Mesh; correspondences come back as (k, 2)
 // int32 arrays of file vertex ids (row numbers of V for arrays). Errors keep the engine's
 // one-line messages; the GIL is released while meshes load and shapes are described,
@@ -21,6 +23,7 @@
 #include "query_run.hpp"
 #include "scan_preparation.hpp"
 #include "store.hpp"
+#include "text_escape.hpp"
 #include "worker_threads.hpp"
 
 namespace py = pybind11;
@@ -119,9 +122,9 @@ py::dict match(const py::handle& source_argument, const py::handle& target_argum
 
 py::dict summary_dict(const ShapeSummary& s) {
   py::dict d;
-  d["name"] = s.name;
-  d["label"] = s.label;
-  d["source_path"] = s.source_path;
+  d["name"] = escaped_text(s.name);
+  d["label"] = escaped_text(s.label);
+  d["source_path"] = escaped_text(s.source_path);
   d["indexed_at"] = s.indexed_at;
   d["vertices"] = s.vertex_count;
   d["faces"] = s.face_count;
@@ -133,8 +136,8 @@ py::dict summary_dict(const ShapeSummary& s) {
 py::dict hit_dict(const QueryHit& hit, const QueryResult& result, int rank) {
   py::dict d;
   d["rank"] = rank;
-  d["name"] = hit.name;
-  d["label"] = hit.label;
+  d["name"] = escaped_text(hit.name);
+  d["label"] = escaped_text(hit.label);
   d["d_iso"] = hit.search_distortion;
   d["kappa"] = hit.kappa;
   d["refined"] = hit.refined;
@@ -175,7 +178,7 @@ class PyStore {
     d["failed"] = summary.failed;
     py::list errors;
     for (const FileOutcome& file : summary.files)
-      if (file.status == FileStatus::failed) errors.append(file.error);
+      if (file.status == FileStatus::failed) errors.append(escaped_text(file.error));
     d["errors"] = errors;
     d["seconds"] = summary.seconds;
     return d;
@@ -192,7 +195,7 @@ class PyStore {
     params.threads = thread_count(threads);
     QueryResult result;
     if (isopart_python::is_path(scan)) {
-      const std::string path = py::str(py::module_::import("os").attr("fspath")(scan));
+      const std::string path = isopart_python::path_bytes(scan);
       py::gil_scoped_release release;
       const std::lock_guard lock(mutex_);
       result = run_query(store_, path, params);

@@ -51,6 +51,10 @@ isopart::PolygonSoup soup_from_arrays(const py::handle& vertices_object,
 
 }  // namespace
 
+std::string path_bytes(const py::handle& path) {
+  return py::bytes(py::module_::import("os").attr("fsencode")(path));
+}
+
 bool is_path(const py::handle& argument) {
   return py::isinstance<py::str>(argument) ||
          py::isinstance(argument, py::module_::import("os").attr("PathLike"));
@@ -60,7 +64,7 @@ NamedMesh mesh_argument(const py::handle& argument) {
   if (py::isinstance<isopart::LoadedMesh>(argument))
     return {argument.cast<isopart::LoadedMesh>(), "mesh"};
   if (is_path(argument)) {
-    const std::string path = py::str(py::module_::import("os").attr("fspath")(argument));
+    const std::string path = path_bytes(argument);
     NamedMesh named{{}, path};
     py::gil_scoped_release release;
     named.loaded = isopart::load_mesh(path);

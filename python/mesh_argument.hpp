@@ -19,6 +19,10 @@ struct NamedMesh {
 // True when `argument` is a str or os.PathLike.
 bool is_path(const pybind11::handle& argument);
 
+// The path's bytes as the file system has them (os.fsencode): a name that is not UTF-8,
+// decoded by Python with surrogate escapes, reaches the file it names.
+std::string path_bytes(const pybind11::handle& path);
+
 // Converts while holding the GIL; loading a file happens with the GIL released. Throws
 // isopart::MeshError (one line naming the mesh) or std::invalid_argument for a wrong type.
 NamedMesh mesh_argument(const pybind11::handle& argument);

@@ -34,9 +34,10 @@ add_library(isopart_view STATIC
   hit_page.cpp
   markdown_page.cpp
   html_text.cpp
+  json_text.cpp
   ${isopart_view_assets}
 )
 target_include_directories(isopart_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(isopart_view PUBLIC isopart_engine
-  PRIVATE CGAL::CGAL nlohmann_json::nlohmann_json isopart_warnings)
+target_link_libraries(isopart_view PUBLIC isopart_engine nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL isopart_warnings)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_view)

@@ -6,7 +6,9 @@
 #include <stdexcept>
 
 #include "html_text.hpp"
+#include "json_text.hpp"
 #include "page_assets.hpp"
+#include "text_escape.hpp"
 
 namespace isopart {
 
@@ -124,7 +126,7 @@ std::string script_safe(const std::string& json) {
 std::string html_page(const Page& page) {
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>";
-  html += escaped_html(page.title);
+  html += escaped_html(escaped_text(page.title));
   html += "</title>\n<style>\n";
   html += page_assets::viewer_css;
   html += "</style>\n</head>\n<body>\n";
@@ -145,7 +147,7 @@ std::string html_page(const Page& page) {
   html += "\n</script>\n<script>\n";
   html += page_assets::orbit_controls_js;
   html += "\n</script>\n<script type=\"application/json\" id=\"isopart-data\">\n";
-  html += script_safe(page_json(page).dump());
+  html += script_safe(json_text(page_json(page)));
   html += "\n</script>\n<script>\n";
   html += page_assets::viewer_js;
   html += "\n</script>\n</body>\n</html>\n";

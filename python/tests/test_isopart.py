@@ -249,3 +249,16 @@ def test_a_huge_thread_count_is_clamped_not_fatal(tmp_path):
     assert child.returncode == 0, child.stderr
     assert child.stdout.strip() == "ellipsoid"
 
+
+def test_names_that_are_not_utf8_come_back_escaped_as_the_cli_prints_them(tmp_path):
+    folder = tmp_path / "shapes"
+    folder.mkdir()
+    bad = os.path.join(os.fsencode(folder), b"bad\xffname.off")
+    write_off(bad, *ellipsoid_arrays((0.1, 0.05, 0.03), rings=12, segments=24))
+    store = isopart.Store(str(tmp_path / "shapes.db"))
+    assert store.index([str(folder)], threads=1)["indexed"] == 1
+    (shape,) = store.list()
+    assert shape["name"] == "bad\\xffname"
+    assert shape["source_path"].endswith("bad\\xffname.off")
+    hits = store.query(os.fsdecode(bad), top=1, refine=1, threads=1)
+    assert [h["name"] for h in hits] == ["bad\\xffname"]

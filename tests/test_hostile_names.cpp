@@ -1,0 +1,118 @@
+// Names that are any bytes (not UTF-8, markup, backslashes): stored as given, shown in one
+// reversible escaped form by every front end (engine/text_escape.hpp), and every JSON text
+// and page still valid.
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "json_text.hpp"
+#include "test_indexer_support.hpp"
+#include "text_escape.hpp"
+
+using namespace isopart;
+using isopart_test::run_isopart;
+using isopart_test::TempDir;
+
+TEST_CASE("escaped text keeps valid UTF-8 and writes every other byte as \\xHH", "[names]") {
+  CHECK(escaped_text("plain-name_1") == "plain-name_1");
+  CHECK(escaped_text("caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x90\x87") ==
+        "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x90\x87");
+  CHECK(escaped_text("bad\xffname") == "bad\\xffname");
+  CHECK(escaped_text("a\\b") == "a\\\\b");
+  CHECK(escaped_text("a\\xffb") == "a\\\\xffb");             // the four characters, not the byte
+  CHECK(escaped_text("\xc0\xaf") == "\\xc0\\xaf");           // overlong '/'
+  CHECK(escaped_text("\xed\xa0\x80") == "\\xed\\xa0\\x80");  // a UTF-16 surrogate
+  CHECK(escaped_text("\xe2\x80") == "\\xe2\\x80");           // cut short
+  CHECK(escaped_text("\xf4\x90\x80\x80") == "\\xf4\\x90\\x80\\x80");  // past U+10FFFF
+  CHECK(escaped_text("esc\x1b[2J\xc2\x85") == "esc\x1b[2J\xc2\x85");
+  CHECK(escaped_text("esc\x1b[2J\xc2\x85", TextTarget::terminal) == "esc\\x1b[2J\\xc2\\x85");
+  CHECK(escaped_text("\x7f\t", TextTarget::terminal) == "\\x7f\\x09");
+  CHECK(unescaped_text("bad\\xFFname") == std::string("bad\xffname"));
+  CHECK_FALSE(unescaped_text("lone \\ backslash"));
+  CHECK_FALSE(unescaped_text("\\x4"));
+
+  // Any byte string: valid UTF-8 once escaped (JSON dumps it strictly), and read back whole.
+  std::mt19937 random(38);
+  for (int k = 0; k < 1000; ++k) {
+    std::string bytes(random() % 24, '\0');
+    for (char& c : bytes) c = static_cast<char>(random() % 256);
+    for (const TextTarget target : {TextTarget::data, TextTarget::terminal}) {
+      const std::string shown = escaped_text(bytes, target);
+      CHECK_NOTHROW(nlohmann::json(shown).dump());
+      CHECK(unescaped_text(shown) == bytes);
+    }
+  }
+  // JSON: every string and key escaped, so dumping never throws.
+  const nlohmann::json raw = {{"name", "bad\xffname"}, {"labels", {{"l\xfe", 1}}}};
+  CHECK(json_text(raw) == R"({"labels":{"l\\xfe":1},"name":"bad\\xffname"})");
+}
+
+namespace {
+
+// The text of a page's JSON data element.
+std::string page_data(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"isopart-data\">";
+  const std::size_t start = html.find(open);
+  if (start == std::string::npos) return {};
+  const std::size_t end = html.find("</script>", start);
+  return html.substr(start + open.size(), end - start - open.size());
+}
+
+}  // namespace
+
+TEST_CASE(
+    "a shape named with bytes that are not UTF-8 or with markup can be listed, queried "
+    "and matched in every format",
+    "[names][cli]") {
+  TempDir dir;
+  const auto shapes = dir.path() / "shapes";
+  std::filesystem::create_directories(shapes);
+  const std::string bad = (shapes / "bad\xffname.off").string();
+  const std::string markup = (shapes / "<!--<script>.off").string();
+  const std::string plain = (shapes / "plain.off").string();
+  write_off(isopart_test::stretched(icosphere(2), {1.0, 0.8, 0.6}), bad);
+  write_off(isopart_test::stretched(icosphere(2), {1.0, 0.7, 0.5}), markup);
+  write_off(isopart_test::stretched(icosphere(2), {1.0, 0.9, 0.4}), plain);
+  const std::string db = dir / "shapes.db";
+  REQUIRE(run_isopart({"index", db, shapes.string()}).exit_code == 0);
+
+  const auto table = run_isopart({"list", db});
+  REQUIRE(table.exit_code == 0);
+  CHECK_THAT(table.out, Catch::Contains("bad\\xffname"));
+  CHECK(table.out.find('\xff') == std::string::npos);
+
+  const auto listed = run_isopart({"list", db, "--json"});
+  REQUIRE(listed.exit_code == 0);
+  std::vector<std::string> names;
+  for (const nlohmann::json& shape : nlohmann::json::parse(listed.out))
+    names.push_back(shape["name"]);
+  CHECK(names == std::vector<std::string>{"<!--<script>", "bad\\xffname", "plain"});
+
+  const auto queried = run_isopart({"query", db, bad, "--top", "3", "--refine", "2", "--json"});
+  REQUIRE(queried.exit_code == 0);
+  const nlohmann::json result = nlohmann::json::parse(queried.out);
+  CHECK(result["query"] == escaped_text(bad));
+  CHECK(result["hits"][0]["name"] == "bad\\xffname");
+
+  const std::string page = dir / "page.html";
+  const auto viewed =
+      run_isopart({"query", db, markup, "--top", "3", "--refine", "3", "--html", page});
+  REQUIRE(viewed.exit_code == 0);
+  const std::string data = page_data(isopart_test::read_text(page));
+  REQUIRE(!data.empty());
+  CHECK(data.find("<!--") == std::string::npos);
+  CHECK(data.find("<script") == std::string::npos);
+  CHECK_THAT(data, Catch::Contains("bad\\\\xffname"));
+  CHECK_NOTHROW(nlohmann::json::parse(data));
+
+  const auto matched = run_isopart({"match", bad, markup, "--json"});
+  REQUIRE(matched.exit_code == 0);
+  CHECK_NOTHROW(nlohmann::json::parse(matched.out));
+  const std::string match_page = dir / "match.html";
+  const auto match_viewed = run_isopart({"match", markup, bad, "--html", match_page});
+  REQUIRE(match_viewed.exit_code == 0);
+  const std::string match_data = page_data(isopart_test::read_text(match_page));
+  CHECK(match_data.find("<!--") == std::string::npos);
+  CHECK(match_data.find('\xff') == std::string::npos);
+  CHECK_NOTHROW(nlohmann::json::parse(match_data));
+}
