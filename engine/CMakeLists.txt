@@ -27,6 +27,7 @@ add_library(isopart_engine STATIC
   chord_balance.cpp
   worker_threads.cpp
   text_escape.cpp
+  whole_file.cpp
 )
 target_include_directories(isopart_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_engine

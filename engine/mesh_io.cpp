@@ -13,10 +13,12 @@
 #include <filesystem>
 #include <fstream>
 #include <numeric>
+#include <sstream>
 #include <unordered_map>
 
 #include "outward_orientation.hpp"
 #include "position_key.hpp"
+#include "whole_file.hpp"
 
 namespace isopart {
 namespace {
@@ -361,8 +363,7 @@ void write_off(const Mesh& mesh, const std::string& path) {
 
 void write_colored_ply(const Mesh& mesh, const std::vector<std::array<unsigned char, 3>>& colors,
                        const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw MeshError(path + ": cannot open for writing");
+  std::ostringstream out;
   out << "ply\nformat ascii 1.0\nelement vertex " << mesh.vertex_count()
       << "\nproperty float x\nproperty float y\nproperty float z\n"
          "property uchar red\nproperty uchar green\nproperty uchar blue\n"
@@ -375,7 +376,11 @@ void write_colored_ply(const Mesh& mesh, const std::vector<std::array<unsigned c
         << int(c[1]) << ' ' << int(c[2]) << '\n';
   }
   for (const auto& t : mesh.triangles) out << "3 " << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
-  if (!out) throw MeshError(path + ": write failed");
+  try {
+    write_whole_file(path, out.view());
+  } catch (const std::runtime_error& e) {
+    throw MeshError(e.what());
+  }
 }
 
 }  // namespace isopart

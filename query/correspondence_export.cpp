@@ -4,7 +4,6 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
-#include <stdexcept>
 
 #include "mesh_io.hpp"
 
@@ -48,17 +47,6 @@ std::string safe_file_stem(std::string_view name) {
   return stem.empty() ? "shape" : stem;
 }
 
-namespace {
-
-// Writing through a link planted in the folder would write outside it.
-std::string checked_output(const std::filesystem::path& path) {
-  if (std::filesystem::is_symlink(path))
-    throw std::runtime_error(path.string() + ": exists as a symbolic link; not written through");
-  return path.string();
-}
-
-}  // namespace
-
 void export_correspondence(const std::string& directory, const std::string& stem, const Mesh& query,
                            const ShapeDescriptor& query_shape, const Mesh& target,
                            const ShapeDescriptor& target_shape,
@@ -74,9 +62,9 @@ void export_correspondence(const std::string& directory, const std::string& stem
   const std::string safe = safe_file_stem(stem);
   const auto folder = std::filesystem::path(directory);
   write_colored_ply(query, color_by_nearest_sample(query, on_query, 2 * kappa * radius),
-                    checked_output(folder / (safe + "_query.ply")));
+                    (folder / (safe + "_query.ply")).string());
   write_colored_ply(target, color_by_nearest_sample(target, on_target, 2 * radius),
-                    checked_output(folder / (safe + "_target.ply")));
+                    (folder / (safe + "_target.ply")).string());
 }
 
 }  // namespace isopart

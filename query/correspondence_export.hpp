@@ -27,7 +27,8 @@ std::vector<std::array<unsigned char, 3>> color_by_nearest_sample(
 std::string safe_file_stem(std::string_view name);
 
 // Writes DIR/STEM_query.ply and DIR/STEM_target.ply for pairs (query sample, target sample),
-// STEM made safe with safe_file_stem; refuses to write through a symbolic link.
+// STEM made safe with safe_file_stem; each file written whole or not at all, never through a
+// symbolic link (a link planted in the folder would write outside it: engine/whole_file.hpp).
 void export_correspondence(const std::string& directory, const std::string& stem, const Mesh& query,
                            const ShapeDescriptor& query_shape, const Mesh& target,
                            const ShapeDescriptor& target_shape,

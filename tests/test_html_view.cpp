@@ -159,6 +159,7 @@ TEST_CASE("isopart match --html writes the page, and says so when it cannot, rep
   const ProcessResult refused = run_isopart({"match", bunny, bunny, "--html", unwritable});
   CHECK(refused.exit_code == 1);
   CHECK(refused.out.find("kappa (source scale / target scale) = 1.0000") != std::string::npos);
-  CHECK(refused.err ==
-        "isopart match: view not written: " + unwritable + ": cannot open for writing\n");
+  CHECK(refused.err == "isopart match: view not written: " + unwritable +
+                           ": cannot open for writing (folder " + scratch / "missing" +
+                           " does not exist)\n");
 }

@@ -1,7 +1,6 @@
 #include "html_page.hpp"
 
 #include <cstring>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -9,6 +8,7 @@
 #include "json_text.hpp"
 #include "page_assets.hpp"
 #include "text_escape.hpp"
+#include "whole_file.hpp"
 
 namespace isopart {
 
@@ -155,10 +155,7 @@ std::string html_page(const Page& page) {
 }
 
 void write_html_page(const Page& page, const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  out << html_page(page);
-  if (!out) throw std::runtime_error(path + ": write failed");
+  write_whole_file(path, html_page(page));
 }
 
 }  // namespace isopart

@@ -45,7 +45,8 @@ struct Page {
 
 std::string html_page(const Page& page);
 
-// Throws std::runtime_error naming the file when it cannot be written.
+// Written whole or not at all, never through a symbolic link (engine/whole_file.hpp); throws
+// std::runtime_error naming the file when it cannot be written.
 void write_html_page(const Page& page, const std::string& path);
 
 }  // namespace isopart
