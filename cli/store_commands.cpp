@@ -91,7 +91,7 @@ void print_stats(const isopart::StoreStats& stats) {
   int classes = 0, labelled = 0;
   for (const auto& [label, count] : stats.labels)
     if (!label.empty()) ++classes, labelled += count;
-  fmt::print("database        {}\n", stats.path);
+  fmt::print("database        {}\n", isopart_cli::printable(stats.path));
   fmt::print("schema version  {} (this isopart writes {}), journal {}\n", stats.schema_version,
              isopart::latest_schema_version(), stats.journal_mode);
   fmt::print("shapes          {} ({} labelled, {} classes)\n", shapes, labelled, classes);
@@ -100,7 +100,7 @@ void print_stats(const isopart::StoreStats& stats) {
     for (const auto& [label, count] : stats.labels)
       list +=
           fmt::format("{}{} {}", list.empty() ? "" : ", ", label.empty() ? "(none)" : label, count);
-    fmt::print("labels          {}\n", list);
+    fmt::print("labels          {}\n", isopart_cli::printable(list));
   }
   fmt::print("vertices        {} ({:.0f} per shape), faces {}\n", stats.vertices,
              mean(double(stats.vertices)), stats.faces);

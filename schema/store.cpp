@@ -443,6 +443,11 @@ Store Store::open(const std::string& path, const StoreOptions& options) {
   const auto status = std::filesystem::status(path, error);
   if (!std::filesystem::exists(status)) {
     if (!options.create_if_missing || options.read_only) fail_open(path, "no such database");
+    // Said here, or the error would name the private file that creation writes first.
+    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    if (!folder.empty() && !std::filesystem::is_directory(folder, error))
+      fail_open(path,
+                fmt::format("cannot create database: folder {} does not exist", folder.string()));
     create_database(path, target);
   } else if (std::filesystem::is_directory(status)) {
     fail_open(path, "is a folder, not a database");

@@ -116,3 +116,20 @@ TEST_CASE(
   CHECK(match_data.find('\xff') == std::string::npos);
   CHECK_NOTHROW(nlohmann::json::parse(match_data));
 }
+
+TEST_CASE("info prints labels escaped as list does", "[names][cli]") {
+  TempDir dir;
+  const std::string mesh = dir / "ball.off";
+  write_off(icosphere(2), mesh);
+  const std::string db = dir / "shapes.db";
+  REQUIRE(run_isopart({"index", db, mesh, "--label", "evil\x1b[2J\xff"}).exit_code == 0);
+  const auto info = run_isopart({"info", db});
+  REQUIRE(info.exit_code == 0);
+  CHECK(info.out.find('\x1b') == std::string::npos);
+  CHECK_THAT(info.out, Catch::Contains("evil\\x1b[2J\\xff 1"));
+  const auto listed = run_isopart({"list", db});
+  CHECK_THAT(listed.out, Catch::Contains("evil\\x1b[2J\\xff"));
+  const auto json = run_isopart({"info", db, "--json"});
+  REQUIRE(json.exit_code == 0);
+  CHECK(nlohmann::json::parse(json.out)["labels"].contains("evil\x1b[2J\\xff"));
+}

@@ -251,6 +251,10 @@ TEST_CASE("store: missing files and foreign files are refused clearly", "[store]
   existing.create_if_missing = false;
   CHECK_THROWS_WITH(Store::open(dir / "missing.db", existing), Catch::Contains("no such database"));
   CHECK_FALSE(std::filesystem::exists(dir / "missing.db"));
+  // A database in a missing folder: that folder named, not the private file made first.
+  CHECK_THROWS_WITH(Store::open(dir / "no/such/folder/shapes.db"),
+                    dir / "no/such/folder/shapes.db" + ": cannot create database: folder " +
+                        (dir / "no/such/folder") + " does not exist");
 
   isopart_test::write_text(dir / "text.db", std::string(4096, 'x'));
   CHECK_THROWS_WITH(Store::open(dir / "text.db"), Catch::Contains("not an isopart database"));
