@@ -4,6 +4,7 @@
 #include <chrono>
 #include <stdexcept>
 
+#include <tbb/info.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -154,7 +155,8 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
   // their refined maps). Under isopart's rule the score needs no
   // refined map, so survivors cut from the list are never matched; under the paper's rule
   // (and --no-verify) the score is the match's own, so every survivor is matched first.
-  tbb::task_arena workers(worker_count(params.threads));
+  // TBB runs no more threads than the cores, and warns on stderr when an arena asks for more.
+  tbb::task_arena workers(std::min(worker_count(params.threads), tbb::info::default_concurrency()));
   const auto for_each_refined = [&](auto&& work) {
     const auto end =
         std::partition_point(hits.begin(), hits.end(), [](const QueryHit& h) { return h.refined; });

@@ -248,6 +248,7 @@ def test_a_huge_thread_count_is_clamped_not_fatal(tmp_path):
     )
     assert child.returncode == 0, child.stderr
     assert child.stdout.strip() == "ellipsoid"
+    assert "Warning" not in child.stderr
 
 
 def test_names_that_are_not_utf8_come_back_escaped_as_the_cli_prints_them(tmp_path):
