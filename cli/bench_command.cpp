@@ -12,6 +12,7 @@
 #include "bench_run.hpp"
 #include "commands.hpp"
 #include "match_options.hpp"
+#include "report_format.hpp"
 
 namespace {
 
@@ -108,7 +109,7 @@ void run_bench(BenchCommandOptions& options) {
   auto files = isopart::bench::write_report(results, bench.out);
   if (options.html) files.push_back(isopart_cli::write_bench_pages(results, bench.out));
   if (options.json) {
-    fmt::print("{}\n", isopart::bench::report_json(results).dump(2));
+    isopart_cli::print_json(isopart::bench::report_json(results));
   } else {
     print_summary(results, files);
     if (options.html) fmt::print("HTML report with 3D views: {}\n", files.back().string());
@@ -175,7 +176,8 @@ void add_bench_command(CLI::App& app) {
   isopart_cli::add_match_options(*command, options->match);
   command->add_option("--refine", bench.refine, "Stage-1 survivors verified per query (R)")
       ->capture_default_str();
-  command->add_option("-j,--threads", bench.threads, "Indexing and matching workers")
+  isopart_cli::add_threads_option(*command, "-j,--threads", bench.threads,
+                                  "Indexing and matching workers")
       ->capture_default_str();
   command->add_flag("--force-index", bench.force_index, "Reindex every shape (measures indexing)");
   command->add_option("--probe-vertices", bench.speed_probe_vertices,

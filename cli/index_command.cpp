@@ -14,8 +14,10 @@
 
 #include "commands.hpp"
 #include "index_run.hpp"
+#include "match_options.hpp"
 #include "progress_line.hpp"
 #include "rank_world.hpp"
+#include "report_format.hpp"
 #include "sharded_index.hpp"
 #include "sharded_wire.hpp"
 #include "store.hpp"
@@ -230,7 +232,7 @@ void run_index(IndexCommandOptions& options) {
   reporter.finish();
   if (summary.total == 0) fmt::print(stderr, "isopart: no mesh files found in the given paths\n");
   if (options.json)
-    fmt::print("{}\n", summary_json(summary, options).dump(2));
+    isopart_cli::print_json(summary_json(summary, options));
   else
     print_summary(summary, options);
   if (summary.workers_abandoned) {
@@ -352,7 +354,7 @@ void sharded_index_on_rank(IndexCommandOptions& options, isopart::RankGroup& gro
   if (group.rank() == 0) {
     if (summary.total == 0) fmt::print(stderr, "isopart: no mesh files found in the given paths\n");
     if (options.json)
-      fmt::print("{}\n", summary_json(summary, options).dump(2));
+      isopart_cli::print_json(summary_json(summary, options));
     else
       print_summary(summary, options);
   }
@@ -387,8 +389,7 @@ void add_index_command(CLI::App& app) {
                   "shards of a sharded collection created by this run")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
-  cmd->add_option("-j,--jobs", options->jobs, "files described in parallel")
-      ->check(CLI::PositiveNumber)
+  isopart_cli::add_threads_option(*cmd, "-j,--jobs", options->jobs, "files described in parallel")
       ->capture_default_str();
   cmd->add_flag("--force", options->force, "recompute every file, changed or not");
   cmd->add_flag("--partials", options->include_partial_scans,

@@ -1,12 +1,14 @@
 #include "html_page.hpp"
 
 #include <cstring>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
 #include "html_text.hpp"
+#include "json_text.hpp"
 #include "page_assets.hpp"
+#include "text_escape.hpp"
+#include "whole_file.hpp"
 
 namespace isopart {
 
@@ -90,11 +92,33 @@ nlohmann::json page_json(const Page& page) {
           {"hits", hits}};
 }
 
-// JSON inside <script>: "</" could end the element; "<\/" is the same JSON string.
-std::string script_safe(std::string json) {
-  for (std::size_t at = json.find("</"); at != std::string::npos; at = json.find("</", at + 3))
-    json.replace(at, 2, "<\\/");
-  return json;
+// JSON inside <script>: no '<', '>' or '&' may reach the HTML parser ("</script" ends the
+// element, "<!--" and "<script" switch it into its double-escaped state, which then
+// swallows the elements after it), nor U+2028/U+2029 (line ends to older JavaScript). They
+// can only stand inside JSON strings, where \u003c, \u003e, \u0026, \u2028 and \u2029 are
+// the same characters.
+std::string script_safe(const std::string& json) {
+  std::string out;
+  out.reserve(json.size());
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    const char c = json[i];
+    if (c == '<') {
+      out += "\\u003c";
+    } else if (c == '>') {
+      out += "\\u003e";
+    } else if (c == '&') {
+      out += "\\u0026";
+    } else if (c == '\xe2' && json.compare(i + 1, 2, "\x80\xa8") == 0) {
+      out += "\\u2028";
+      i += 2;
+    } else if (c == '\xe2' && json.compare(i + 1, 2, "\x80\xa9") == 0) {
+      out += "\\u2029";
+      i += 2;
+    } else {
+      out += c;
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -102,7 +126,7 @@ std::string script_safe(std::string json) {
 std::string html_page(const Page& page) {
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>";
-  html += escaped_html(page.title);
+  html += escaped_html(escaped_text(page.title));
   html += "</title>\n<style>\n";
   html += page_assets::viewer_css;
   html += "</style>\n</head>\n<body>\n";
@@ -123,7 +147,7 @@ std::string html_page(const Page& page) {
   html += "\n</script>\n<script>\n";
   html += page_assets::orbit_controls_js;
   html += "\n</script>\n<script type=\"application/json\" id=\"isopart-data\">\n";
-  html += script_safe(page_json(page).dump());
+  html += script_safe(json_text(page_json(page)));
   html += "\n</script>\n<script>\n";
   html += page_assets::viewer_js;
   html += "\n</script>\n</body>\n</html>\n";
@@ -131,10 +155,7 @@ std::string html_page(const Page& page) {
 }
 
 void write_html_page(const Page& page, const std::string& path) {
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error(path + ": cannot open for writing");
-  out << html_page(page);
-  if (!out) throw std::runtime_error(path + ": write failed");
+  write_whole_file(path, html_page(page));
 }
 
 }  // namespace isopart
