@@ -289,6 +289,10 @@ std::vector<CorrespondencePair> available_pairs(
     const std::map<std::string, ShapeDescriptor>& queries, std::vector<std::string>& failures) {
   PairPlanOptions plan;
   plan.hybrids = true;
+  // A real collection's classes can hold dozens of poses (SCAPE: 60): three complete pairs
+  // per class, as the project owner's protocol matches.
+  if (collection.manifest.generator == "isopart synth --from-folder")
+    plan.max_complete_pairs_per_class = 3;
   std::set<std::string> available;
   for (const ShapeSummary& s : store.list()) available.insert(s.name);
   for (const auto& [name, shape] : queries) available.insert(name);

@@ -64,6 +64,7 @@ std::vector<CorrespondencePair> plan_correspondence_pairs(const Manifest& manife
   }
   int complete_pairs = 0;
   for (const auto& [label, all] : completes) {
+    int class_pairs = 0;
     // Groups of completes sharing vertex ids: the whole class unless truth_targets split it.
     std::map<std::vector<std::string>, std::vector<const ManifestEntry*>> groups;
     for (const ManifestEntry* e : all)
@@ -72,9 +73,13 @@ std::vector<CorrespondencePair> plan_correspondence_pairs(const Manifest& manife
       if (list.size() < 2) continue;
       for (std::size_t i = 0; i < list.size(); ++i) {
         if (options.max_complete_pairs >= 0 && complete_pairs >= options.max_complete_pairs) break;
+        if (options.max_complete_pairs_per_class >= 0 &&
+            class_pairs >= options.max_complete_pairs_per_class)
+          break;
         if (list.size() == 2 && i == 1) break;  // the only pair, once
         pairs.push_back({list[i], list[(i + 1) % list.size()], PairType::complete});
         ++complete_pairs;
+        ++class_pairs;
       }
     }
   }

@@ -24,9 +24,10 @@ struct CorrespondencePair {
 };
 
 struct PairPlanOptions {
-  int max_partials = -1;        // -1: all
-  int max_complete_pairs = -1;  // -1: all
-  bool hybrids = false;         // first poses of classes of one family (no ground truth)
+  int max_partials = -1;                  // -1: all
+  int max_complete_pairs = -1;            // -1: all
+  int max_complete_pairs_per_class = -1;  // -1: all
+  bool hybrids = false;                   // first poses of classes of one family (no ground truth)
 };
 
 // Partial -> a stored complete of its class in another pose than its source that its
