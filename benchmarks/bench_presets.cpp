@@ -35,9 +35,9 @@ BenchPreset named_preset(const std::string& name) {
     return preset("large", "5 classes x 6 poses stored, 10 partial queries per class, ~8K vertices",
                   6, 10, 8000, {12500, 50000});
   if (name == "real-like") {
-    // Made to be about as hard as real held-out data: ten classes in two families of near
-    // duplicates (four humans and the gorilla; four quadrupeds) and the centaur, queries
-    // from unstored poses, two single-view range scans for every three plane cuts.
+    // Ten classes in two families of near duplicates (four humans and the gorilla; four
+    // quadrupeds) and the centaur, queries from unstored poses, two single-view range scans
+    // for every three plane cuts.
     BenchPreset p = preset("real-like",
                            "10 classes x 4 poses stored, 3 plane-cut partials and 2 range scans "
                            "per class, ~3.5K vertices; about 3 min on 2 cores",
@@ -47,6 +47,10 @@ BenchPreset named_preset(const std::string& name) {
     // Wider poses: probe geodesics change by 3.3% on average between two poses (2.5% at
     // amplitude 1; synth_pose_isometry, 3.5K vertices).
     p.collection.pose_amplitude = 1.4;
+    // Real bodies are front-back asymmetric: a nose, buttocks, a chest and calves (bulges
+    // of about 6 cm on the 1.75 m human); without them the half turn is as isometric as
+    // the truth (docs/experiments/2026-12-24-half-turn-as-isometric-as-truth.md).
+    p.collection.front_back_features = 3;
     p.collection.range_scan.remesh_probability = 1;  // a scan never has the stored connectivity
     p.collection.range_scan.depth_noise = 0.003;
     p.collection.range_scan.min_elevation_degrees = -15;  // a camera on a tripod
