@@ -13,7 +13,8 @@ add_library(isopart_fuzzed OBJECT
   ${PROJECT_SOURCE_DIR}/engine/outward_orientation.cpp
   ${PROJECT_SOURCE_DIR}/engine/mesh.cpp
   ${PROJECT_SOURCE_DIR}/engine/geodesics.cpp
-  ${PROJECT_SOURCE_DIR}/engine/bisected_cholesky.cpp)
+  ${PROJECT_SOURCE_DIR}/engine/bisected_cholesky.cpp
+  ${PROJECT_SOURCE_DIR}/engine/whole_file.cpp)
 target_include_directories(isopart_fuzzed PUBLIC ${PROJECT_SOURCE_DIR}/engine)
 target_compile_options(isopart_fuzzed PRIVATE -fsanitize=fuzzer-no-link ${isopart_fuzz_flags})
 target_link_libraries(isopart_fuzzed PUBLIC Eigen3::Eigen CGAL::CGAL TBB::tbb METIS::metis PRIVATE isopart_warnings)
