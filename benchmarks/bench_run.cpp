@@ -125,10 +125,11 @@ int stage1_rank_of(const std::vector<QueryHit>& hits, Wanted wanted) {
 
 // The query parameters of a bench query: the full ranking of the store, the top R
 // refined, one thread (the latency of one query on one core).
-QueryParams bench_query_params(Store& store, const BenchOptions& options,
-                               const MatchParams& match) {
+QueryParams bench_query_params(Store& store, const BenchOptions& options, const MatchParams& match,
+                               SurvivorSelection survivors_by) {
   QueryParams params;
   params.match = match;
+  params.survivors_by = survivors_by;
   params.top = store.shape_count();
   params.refine = options.refine;
   params.threads = 1;
@@ -226,11 +227,12 @@ void score_retrieval(RetrievalReport& retrieval) {
 // comparison and the scans' descriptors for the correspondence stage.
 RetrievalReport run_queries(Store& store, const synth::Collection& collection,
                             const BenchOptions& options, const MatchParams& match,
+                            SurvivorSelection survivors_by,
                             std::map<std::string, ShapeDescriptor>* query_shapes,
                             SpeedReport* speed, std::vector<std::string>& failures) {
   std::map<std::string, int> stored_of_label;
   for (const ShapeSummary& s : store.list()) ++stored_of_label[s.label];
-  const QueryParams params = bench_query_params(store, options, match);
+  const QueryParams params = bench_query_params(store, options, match, survivors_by);
   const std::vector<const ManifestEntry*> partials = partial_scans(collection);
 
   // Stored blocks once, for the bounded-vs-exhaustive comparison.
@@ -677,6 +679,7 @@ BenchResults run_bench(const BenchOptions& options) {
   results.match = options.match;
   results.refine = options.refine;
   results.threads = options.threads;
+  results.survivors_by = options.survivors_by;
 
   Store store = Store::open(results.database.string());
   index_collection(store, collection, options, results.speed, results.failures);
@@ -684,14 +687,15 @@ BenchResults run_bench(const BenchOptions& options) {
   results.indexing = indexing_params(store);
 
   std::map<std::string, ShapeDescriptor> query_shapes;
-  results.retrieval = run_queries(store, collection, options, options.match, &query_shapes,
-                                  &results.speed, results.failures);
+  results.retrieval = run_queries(store, collection, options, options.match, options.survivors_by,
+                                  &query_shapes, &results.speed, results.failures);
   if (options.compare_paper) {
     MatchParams paper = paper_match_params();
     paper.source_samples = options.match.source_samples;
     paper.measure = options.match.measure;
     results.paper_retrieval =
-        run_queries(store, collection, options, paper, nullptr, nullptr, results.failures);
+        run_queries(store, collection, options, paper, SurvivorSelection::distortion, nullptr,
+                    nullptr, results.failures);
   }
   results.correspondence.pairs = run_correspondences(
       store, collection, options, query_shapes, results.indexing, results.speed, results.failures);

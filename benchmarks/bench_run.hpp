@@ -37,6 +37,8 @@ struct BenchOptions {
   // Also run the paper's pipeline (paper_match_params, same M, R and measure) on every
   // query and pair, reported beside isopart's.
   bool compare_paper = true;
+  // What picks isopart's survivors (the paper's pipeline always picks by distortion).
+  SurvivorSelection survivors_by = SurvivorSelection::both;
   // (stage, done, total): called as work finishes.
   std::function<void(const std::string&, int, int)> progress;
 };
@@ -174,6 +176,7 @@ struct BenchResults {
   int stored_shapes = 0;
   MatchParams match;
   int refine = 5, threads = 1;
+  SurvivorSelection survivors_by = SurvivorSelection::both;
   DescriptorParams indexing;
   double total_seconds = 0;
   std::vector<std::string> failures;  // "PATH: reason" for queries and pairs left out

@@ -98,6 +98,7 @@ void run_bench(BenchCommandOptions& options) {
   bench.out = options.out;
   bench.database = options.database;
   bench.match = isopart_cli::match_params(options.match);
+  if (options.match.paper) bench.survivors_by = isopart::SurvivorSelection::distortion;
   if (options.no_probes) bench.speed_probe_vertices = {0};
   const bool show_progress = !options.json && isatty(STDERR_FILENO) == 1;
   if (show_progress)

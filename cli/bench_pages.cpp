@@ -56,6 +56,7 @@ std::filesystem::path write_bench_pages(const bench::BenchResults& results,
     params.top = store.shape_count();
     params.refine = results.refine;
     params.threads = results.threads;
+    params.survivors_by = results.survivors_by;
     for (const auto& [role, query] : {std::pair{"best", &*best}, std::pair{"worst", &*worst}}) {
       const auto entry =
           std::find_if(results.manifest.shapes.begin(), results.manifest.shapes.end(),

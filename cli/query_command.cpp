@@ -1,5 +1,6 @@
 // `isopart query DB SCAN`: rank the stored shapes against a partial scan, refine the top.
 #include <fmt/core.h>
+#include <cmath>
 
 #include <algorithm>
 #include <filesystem>
@@ -25,6 +26,7 @@ struct QueryOptions {
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   double max_score = std::numeric_limits<double>::infinity();
   bool exhaustive = false, json = false;
+  std::string survivors_by = "both";  // "both" | "signature" | "distortion" (with --paper)
   isopart::Stage2Scoring scoring;
 };
 
@@ -34,6 +36,7 @@ nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult
   nlohmann::json j = {{"rank", rank},       {"name", hit.name},
                       {"label", hit.label}, {"search_distortion", hit.search_distortion},
                       {"kappa", hit.kappa}, {"refined", hit.refined}};
+  if (!std::isnan(hit.signature_distance)) j["signature_distance"] = hit.signature_distance;
   if (hit.refined) {
     const MatchResult& match = hit.match;
     const ShapeDescriptor& stored = hit.shape.descriptor;
@@ -85,6 +88,10 @@ isopart::QueryParams query_params(const QueryOptions& options) {
   params.max_score = options.max_score;
   params.threads = options.threads;
   params.exhaustive = options.exhaustive;
+  params.survivors_by = options.survivors_by == "distortion" || options.match.paper
+                            ? SurvivorSelection::distortion
+                        : options.survivors_by == "signature" ? SurvivorSelection::pair_signature
+                                                              : SurvivorSelection::both;
   params.scoring = options.scoring;
   return params;
 }
@@ -245,6 +252,12 @@ void add_query_command(CLI::App& app) {
   isopart_cli::add_threads_option(*cmd, "-j,--threads", options->threads,
                                   "threads for the ranking scan and stage 2 (default: all cores)");
   cmd->add_flag("--exhaustive", options->exhaustive, "brute-force every map (for checking)");
+  cmd->add_option("--survivors-by", options->survivors_by,
+                  "what picks the R survivors: both (the two rankings in turn), signature (the "
+                  "pair signature nearest the scan's) or distortion (the paper's least D_iso; "
+                  "the default with --paper)")
+      ->check(CLI::IsMember({"both", "signature", "distortion"}))
+      ->capture_default_str();
   add_scoring_options(*cmd, options->scoring);
   cmd->add_option("--export", options->export_dir, "write colored PLY pairs of refined hits here");
   cmd->add_option("--html", options->html,

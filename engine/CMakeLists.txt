@@ -25,6 +25,7 @@ add_library(isopart_engine STATIC
   mirror_symmetry.cpp
   area_balance.cpp
   chord_balance.cpp
+  pair_signature.cpp
   worker_threads.cpp
   text_escape.cpp
   whole_file.cpp

@@ -1,5 +1,6 @@
 add_library(isopart_query STATIC
   ranking.cpp
+  signature_ranking.cpp
   scan_preparation.cpp
   stage2_scoring.cpp
   query_run.cpp

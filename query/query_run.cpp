@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <map>
 #include <stdexcept>
 
 #include <tbb/info.h>
@@ -9,6 +11,7 @@
 #include <tbb/task_arena.h>
 
 #include "area_balance.hpp"
+#include "pair_signature.hpp"
 #include "stopwatch.hpp"
 #include "worker_threads.hpp"
 
@@ -85,13 +88,13 @@ QueryResult run_query(Store& store, PreparedScan scan, const QueryParams& params
   start = std::chrono::steady_clock::now();
   const int m = params.match.source_samples;
   const Eigen::MatrixXd query_geodesics = result.scan_shape.samples.geodesics.topLeftCorner(m, m);
-  const auto ranked =
-      rank_shapes(query_geodesics, blocks, ranking_params(params), &result.ranking_stats);
+  result.hits =
+      stage_one_order(stage_one_candidates(query_geodesics, pair_signature(result.scan_shape),
+                                           blocks, params, &result.ranking_stats),
+                      params);
   result.timings.ranking_search = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
-  for (const RankedShape& r : ranked)
-    result.hits.push_back(stage_one_hit(r, blocks[r.block], query_geodesics));
   mark_survivors(result.hits, params);
   // Stored records are read here, one connection, one thread; matched below.
   for (QueryHit& hit : result.hits)
@@ -99,6 +102,84 @@ QueryResult run_query(Store& store, PreparedScan scan, const QueryParams& params
   result.survivors_verified = refine_hits(result.hits, result.scan_shape, params);
   result.timings.refinement = seconds_since(start);
   return result;
+}
+
+std::vector<QueryHit> stage_one_candidates(const Eigen::MatrixXd& query_geodesics,
+                                           std::span<const float> scan_signature,
+                                           const std::vector<ExtremityBlock>& blocks,
+                                           const QueryParams& params, RankingStats* stats) {
+  std::vector<QueryHit> hits;
+  const RankingParams ranking = ranking_params(params);
+  std::map<std::string, std::size_t, std::less<>> hit_of_name;
+  if (params.survivors_by != SurvivorSelection::distortion)
+    for (const SignatureRanked& r :
+         rank_by_signature(query_geodesics, scan_signature, blocks, ranking, stats)) {
+      hit_of_name.emplace(blocks[r.block].name, hits.size());
+      hits.push_back(stage_one_hit({r.block, r.best}, blocks[r.block], query_geodesics));
+      hits.back().signature_distance = r.distance;
+    }
+  if (params.survivors_by != SurvivorSelection::pair_signature) {
+    RankingStats distortion_stats;
+    for (const RankedShape& r :
+         rank_shapes(query_geodesics, blocks, ranking, stats ? &distortion_stats : nullptr)) {
+      const ExtremityBlock& block = blocks[r.block];
+      if (hit_of_name.contains(block.name)) continue;  // the same search found the same map
+      hits.push_back(stage_one_hit(r, block, query_geodesics));
+      if (params.survivors_by == SurvivorSelection::both &&
+          block.pair_signature.size() == scan_signature.size())
+        hits.back().signature_distance = signature_distance(scan_signature, block.pair_signature);
+    }
+    if (stats) {
+      stats->shapes_scanned += distortion_stats.shapes_scanned;
+      stats->shapes_abandoned += distortion_stats.shapes_abandoned;
+      stats->complete_maps_scored += distortion_stats.complete_maps_scored;
+      stats->partial_maps_visited += distortion_stats.partial_maps_visited;
+    }
+  }
+  return hits;
+}
+
+std::vector<QueryHit> stage_one_order(std::vector<QueryHit> candidates, const QueryParams& params) {
+  const auto by_distortion = [](const QueryHit& a, const QueryHit& b) {
+    return ranks_before(a.search_distortion, a.name, b.search_distortion, b.name);
+  };
+  // NaN (no signature) last.
+  const auto by_signature = [](const QueryHit& a, const QueryHit& b) {
+    if (std::isnan(a.signature_distance) != std::isnan(b.signature_distance))
+      return std::isnan(b.signature_distance);
+    if (std::isnan(a.signature_distance)) return a.name < b.name;
+    return signature_ranks_before(a.signature_distance, a.name, b.signature_distance, b.name);
+  };
+  const auto count = static_cast<std::size_t>(stage_one_survivors(params));
+  if (params.survivors_by != SurvivorSelection::both) {
+    if (params.survivors_by == SurvivorSelection::distortion)
+      std::sort(candidates.begin(), candidates.end(), by_distortion);
+    else
+      std::sort(candidates.begin(), candidates.end(), by_signature);
+    if (candidates.size() > count) candidates.resize(count);
+    return candidates;
+  }
+  // Each ranking over the candidates holds its own top `count` (a candidate of neither is
+  // worse than those in both): taken in turn, each shape once.
+  std::vector<std::size_t> signature_order(candidates.size()), distortion_order;
+  for (std::size_t i = 0; i < candidates.size(); ++i) signature_order[i] = i;
+  distortion_order = signature_order;
+  std::sort(signature_order.begin(), signature_order.end(), [&](std::size_t a, std::size_t b) {
+    return by_signature(candidates[a], candidates[b]);
+  });
+  std::sort(distortion_order.begin(), distortion_order.end(), [&](std::size_t a, std::size_t b) {
+    return by_distortion(candidates[a], candidates[b]);
+  });
+  std::vector<QueryHit> hits;
+  std::vector<bool> taken(candidates.size(), false);
+  for (std::size_t at = 0; at < candidates.size() && hits.size() < count; ++at)
+    for (const std::vector<std::size_t>* order : {&signature_order, &distortion_order}) {
+      const std::size_t c = (*order)[at];
+      if (taken[c] || hits.size() >= count) continue;
+      taken[c] = true;
+      hits.push_back(std::move(candidates[c]));
+    }
+  return hits;
 }
 
 QueryHit stage_one_hit(const RankedShape& ranked, const ExtremityBlock& block,

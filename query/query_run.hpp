@@ -3,7 +3,9 @@
 // those by D̂_iso and their local area and chord balance (QueryHit::stage2_score).
 #pragma once
 
+#include <limits>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -11,6 +13,7 @@
 #include "mesh_io.hpp"
 #include "ranking.hpp"
 #include "scan_preparation.hpp"
+#include "signature_ranking.hpp"
 #include "stage2_scoring.hpp"
 #include "store.hpp"
 
@@ -25,6 +28,8 @@ struct QueryParams {
   double max_score = std::numeric_limits<double>::infinity();
   int threads = 1;  // ranking scan and stage-2 workers, at most max_worker_threads()
   bool exhaustive = false;
+  // What picks the R survivors: the pair signature (isopart), or the paper's least D_iso.
+  SurvivorSelection survivors_by = SurvivorSelection::both;
   Stage2Scoring scoring;  // the weights of the stage-2 score and the re-rank
 };
 
@@ -32,9 +37,12 @@ struct QueryHit {
   std::string name;
   std::string label;
   std::string source_path;
-  double search_distortion = 0;  // stage-1 score: D_iso^(1) or D_iso^(2), the search measure
-  SparseMap best;                // the ranking's best map (query sample -> stored sample)
-  double kappa = 0;              // eq. 6 on `best`, or on the refined choice
+  double search_distortion = 0;  // D_iso^(1) or D_iso^(2) of `best`, the search measure
+  // Its pair signature's distance to the scan's (signature_ranking.hpp), the stage-1 score
+  // when survivors are picked by signature; NaN otherwise.
+  double signature_distance = std::numeric_limits<double>::quiet_NaN();
+  SparseMap best;    // the ranking's best map (query sample -> stored sample)
+  double kappa = 0;  // eq. 6 on `best`, or on the refined choice
   // Filled for refined hits.
   bool refined = false;
   MatchResult match;
@@ -59,8 +67,8 @@ struct QueryTimings {
 struct QueryResult {
   LoadedMesh scan;
   ShapeDescriptor scan_shape;
-  // Refined first (by verification score; by D̂_iso under the paper's rule), then the
-  // others (by the stage-1 score).
+  // Refined first (by their stage-2 score), then the others (by the stage-1 score: the
+  // signature distance, or D_iso under the paper's stage 1).
   std::vector<QueryHit> hits;
   RankingStats ranking_stats;
   int stored_shapes = 0;
@@ -88,6 +96,20 @@ int stage_one_survivors(const QueryParams& params);
 // (eq. 6) on that map; not yet a survivor.
 QueryHit stage_one_hit(const RankedShape& ranked, const ExtremityBlock& block,
                        const Eigen::MatrixXd& query_geodesics);
+
+// Stage 1's candidates among `blocks` (the scan's signature given): the
+// stage_one_survivors(params) best by signature distance and (or) by least distortion, as
+// params.survivors_by asks, each shape once with both scores where it has them (unordered).
+// Any subset of the blocks' candidates merged with stage_one_order gives the same hits as
+// the candidates of all blocks (a sharded query merges its ranks' this way).
+std::vector<QueryHit> stage_one_candidates(const Eigen::MatrixXd& query_geodesics,
+                                           std::span<const float> scan_signature,
+                                           const std::vector<ExtremityBlock>& blocks,
+                                           const QueryParams& params, RankingStats* stats);
+
+// Stage 1's hits from candidates (unique names): the first stage_one_survivors(params) in
+// the order params.survivors_by defines (SurvivorSelection).
+std::vector<QueryHit> stage_one_order(std::vector<QueryHit> candidates, const QueryParams& params);
 
 // Stage 1's hits, in rank order, cut to stage_one_survivors, the first R marked `refined`:
 // the survivors whose stored records stage 2 needs.

@@ -9,6 +9,7 @@
 #include <map>
 #include <thread>
 
+#include "pair_signature.hpp"
 #include "shard_manifest.hpp"
 #include "sharded_index.hpp"
 #include "sharded_wire.hpp"
@@ -120,10 +121,16 @@ std::vector<RankedShape> scan_with_shared_bound(const Eigen::MatrixXd& query_geo
   return ranked;
 }
 
-// Rank 0 prepares the scan once; every rank receives its M x M geodesics.
-Eigen::MatrixXd share_scan(const std::string& scan_path, const ShardManifest& manifest,
-                           const QueryParams& params, RankGroup& group, QueryResult& result,
-                           ShardedQueryStats& report) {
+// What every rank needs of the scan for stage 1.
+struct SharedScan {
+  Eigen::MatrixXd geodesics;     // M x M
+  std::vector<float> signature;  // its pair signature
+};
+
+// Rank 0 prepares the scan once; every rank receives its M x M geodesics and signature.
+SharedScan share_scan(const std::string& scan_path, const ShardManifest& manifest,
+                      const QueryParams& params, RankGroup& group, QueryResult& result,
+                      ShardedQueryStats& report) {
   const int m = params.match.source_samples;
   std::optional<std::string> failure;
   Message scan_message;
@@ -135,6 +142,8 @@ Eigen::MatrixXd share_scan(const std::string& scan_path, const ShardManifest& ma
       result.scan_shape = std::move(scan.shape);
       WireWriter writer;
       writer.put_matrix(result.scan_shape.samples.geodesics.topLeftCorner(m, m));
+      const std::vector<float> signature = pair_signature(result.scan_shape);
+      writer.put_doubles(std::vector<double>(signature.begin(), signature.end()));
       scan_message = std::move(writer.message());
     } catch (const std::exception& e) {
       failure = failure_text(e);
@@ -143,14 +152,18 @@ Eigen::MatrixXd share_scan(const std::string& scan_path, const ShardManifest& ma
   agree(group, failure);
   group.broadcast(scan_message, 0);
   report.scan_message_bytes = scan_message.size();
-  return WireReader(scan_message).get_matrix();
+  WireReader in(scan_message);
+  SharedScan shared;
+  shared.geodesics = in.get_matrix();
+  const std::vector<double> signature = in.get_doubles();
+  shared.signature.assign(signature.begin(), signature.end());
+  return shared;
 }
 
 // Every rank's stage-1 hits (and scan counts) to rank 0, merged there in rank order and cut
 // to the stage-1 survivors as one scan over every shard would give them. Returns, on rank 0,
 // the request for the survivors' records: each survivor's name after its owner's rank.
-Message gather_hits(const std::vector<RankedShape>& ranked, const LocalShards& local,
-                    const Eigen::MatrixXd& query_geodesics, const RankingStats& stats,
+Message gather_hits(const std::vector<QueryHit>& hits, const RankingStats& stats,
                     const QueryParams& params, RankGroup& group, QueryResult& result,
                     ShardedQueryStats& report) {
   WireWriter hits_out;
@@ -158,14 +171,14 @@ Message gather_hits(const std::vector<RankedShape>& ranked, const LocalShards& l
   hits_out.put_int(stats.shapes_abandoned);
   hits_out.put_int(stats.complete_maps_scored);
   hits_out.put_int(stats.partial_maps_visited);
-  hits_out.put_int(static_cast<std::int64_t>(ranked.size()));
-  for (const RankedShape& r : ranked) {
-    const QueryHit hit = stage_one_hit(r, local.blocks[r.block], query_geodesics);
+  hits_out.put_int(static_cast<std::int64_t>(hits.size()));
+  for (const QueryHit& hit : hits) {
     hits_out.put_string(hit.name);
     hits_out.put_string(hit.label);
     hits_out.put_double(hit.search_distortion);
     hits_out.put_ints(hit.best.target_of);
     hits_out.put_double(hit.kappa);
+    hits_out.put_double(hit.signature_distance);
   }
   const std::vector<Message> all_hits = group.gather(hits_out.message(), 0);
   if (group.rank() != 0) return {};
@@ -186,20 +199,23 @@ Message gather_hits(const std::vector<RankedShape>& ranked, const LocalShards& l
       hit.best.target_of = in.get_ints();
       hit.best.distortion = hit.search_distortion;
       hit.kappa = in.get_double();
+      hit.signature_distance = in.get_double();
       merged.emplace_back(std::move(hit), r);
     }
   }
-  std::sort(merged.begin(), merged.end(), [](const auto& x, const auto& y) {
-    return ranks_before(x.first.search_distortion, x.first.name, y.first.search_distortion,
-                        y.first.name);
-  });
+  std::map<std::string, int, std::less<>> owner_of_name;
+  std::vector<QueryHit> candidates;
+  for (auto& [hit, owner] : merged) {
+    owner_of_name.emplace(hit.name, owner);
+    candidates.push_back(std::move(hit));
+  }
+  result.hits = stage_one_order(std::move(candidates), params);
   WireWriter request;
-  for (auto& [hit, owner] : merged) result.hits.push_back(std::move(hit));
   mark_survivors(result.hits, params);
-  for (std::size_t h = 0; h < result.hits.size(); ++h)
-    if (result.hits[h].refined) {
-      request.put_int(merged[h].second);
-      request.put_string(result.hits[h].name);
+  for (const QueryHit& hit : result.hits)
+    if (hit.refined) {
+      request.put_int(owner_of_name.at(hit.name));
+      request.put_string(hit.name);
     }
   return std::move(request.message());
 }
@@ -272,19 +288,30 @@ ShardedQueryResult run_sharded_query(const std::filesystem::path& directory,
                                           directory.string(), manifest.shard_count())
                             : std::string(),
                        root);
-  const Eigen::MatrixXd query_geodesics =
-      share_scan(scan_path, manifest, params, group, result, report);
+  const SharedScan scan = share_scan(scan_path, manifest, params, group, result, report);
 
-  // Stage 1 on every rank, the bound shared; the hits merged at rank 0.
+  // Stage 1 on every rank (by least distortion alone: the bound shared); the hits merged at
+  // rank 0. Each rank's own top k by each score holds every shape of the combined top k.
   const auto ranking_start = Clock::now();
   result.timings.ranking_read = local.read_seconds;
   RankingStats stats;
-  const std::vector<RankedShape> ranked = scan_with_shared_bound(
-      query_geodesics, local.blocks, ranking_params(params), group, stats, report, failure);
+  std::vector<QueryHit> hits;
+  if (params.survivors_by != SurvivorSelection::distortion) {
+    const auto start = Clock::now();
+    try {
+      hits = stage_one_candidates(scan.geodesics, scan.signature, local.blocks, params, &stats);
+    } catch (const std::exception& e) {
+      failure = failure_text(e);
+    }
+    report.scan_seconds = seconds_since(start);
+  } else {
+    for (const RankedShape& r : scan_with_shared_bound(
+             scan.geodesics, local.blocks, ranking_params(params), group, stats, report, failure))
+      hits.push_back(stage_one_hit(r, local.blocks[r.block], scan.geodesics));
+  }
   agree(group, failure);
   auto start = Clock::now();
-  Message wanted =
-      gather_hits(ranked, local, query_geodesics, stats, params, group, result, report);
+  Message wanted = gather_hits(hits, stats, params, group, result, report);
   result.timings.ranking_search = seconds_since(ranking_start);
   report.gather_seconds = seconds_since(start);
 

@@ -11,6 +11,9 @@ namespace isopart {
 // the wrong size.
 // isopart_float32(values BLOB): a float64 array (versions 1 to 3) as float32 (version 4),
 // each value rounded to the nearest float; an error unless its length is a multiple of 8.
+// isopart_pair_signature(positions BLOB, normals BLOB, geodesics BLOB, U INTEGER): the pair
+// signature (engine/pair_signature.hpp) of a version-4 sample row, as float32; NULL when
+// the row cannot be read.
 void register_migration_functions(sqlite3* db);
 
 }  // namespace isopart

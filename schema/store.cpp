@@ -18,6 +18,7 @@
 
 #include "blob_codec.hpp"
 #include "migration_functions.hpp"
+#include "pair_signature.hpp"
 #include "sqlite_connection.hpp"
 
 namespace isopart {
@@ -39,9 +40,16 @@ constexpr std::string_view shape_columns =
     "s.sample_count, p.vertex_ids, p.file_vertex_ids, p.insertion_radii, p.positions, "
     "p.normals, p.geodesics";
 
-constexpr std::string_view extremity_columns =
-    "s.shape_id, s.name, s.label, s.vertex_count, s.sample_count, s.area, s.max_geodesic, "
-    "s.dense_radius_factor, s.extremity_count, s.extremity_geodesics";
+// From this version on, shapes hold their pair signature.
+constexpr int pair_signature_version = 5;
+
+// Columns of a ranking scan's row, in the order read_extremities() expects them.
+std::string extremity_columns(int schema_version) {
+  return fmt::format(
+      "s.shape_id, s.name, s.label, s.vertex_count, s.sample_count, s.area, s.max_geodesic, "
+      "s.dense_radius_factor, s.extremity_count, s.extremity_geodesics, {}",
+      schema_version >= pair_signature_version ? "s.pair_signature" : "NULL");
+}
 
 std::string full_record_query(std::string_view tail) {
   return fmt::format("SELECT {} FROM shapes s JOIN shape_samples p USING (shape_id) {}",
@@ -170,7 +178,8 @@ struct Store::Impl {
   // Prepared once, on first use (a table may not exist in an older test database).
   std::unique_ptr<SqliteStatement> insert_shape, insert_samples, delete_samples, delete_shape,
       select_by_name, select_all, select_extremities_by_name, select_all_extremities, select_matrix,
-      select_summaries, select_fingerprints, update_metadata, count_shapes, insert_run;
+      select_summaries, select_fingerprints, update_metadata, count_shapes, insert_run,
+      update_signature;
   // Messages for records the ranking scan skipped as damaged.
   std::vector<std::string> damaged_records;
 
@@ -284,6 +293,22 @@ struct Store::Impl {
       insert->run();
     }
     const std::int64_t shape_id = sqlite3_last_insert_rowid(connection.handle());
+    if (schema_version >= pair_signature_version) {
+      // From the values as stored (float32), so that a migrated record and a fresh one agree.
+      const auto as_stored = [](const std::vector<Eigen::Vector3d>& vectors) {
+        std::vector<Eigen::Vector3d> rounded;
+        for (const Eigen::Vector3d& v : vectors) rounded.push_back(v.cast<float>().cast<double>());
+        return rounded;
+      };
+      const std::vector<float> signature =
+          pair_signature(as_stored(d.sample_positions), as_stored(d.sample_normals),
+                         d.samples.geodesics.cast<float>().cast<double>());
+      StatementUse update(
+          statement(update_signature, "UPDATE shapes SET pair_signature = ? WHERE shape_id = ?"));
+      update->bind_blob(encode_float32(std::vector<double>(signature.begin(), signature.end())))
+          .bind(shape_id)
+          .run();
+    }
     const bool float32_samples = schema_version >= float32_samples_version;
     StatementUse insert(statement(insert_samples,
                                   "INSERT INTO shape_samples (shape_id, vertex_ids, "
@@ -346,6 +371,11 @@ struct Store::Impl {
         stored_extremities < 0 || stored_extremities > block.sample_count)
       throw StoreError(fmt::format("{}: damaged record: {} extremities of {} samples", owner,
                                    stored_extremities, block.sample_count));
+    if (const auto signature = row.column_blob(10); !signature.empty()) {
+      const std::vector<double> values = decode_float32(signature, signature.size() / sizeof(float),
+                                                        fmt::format("{}.pair_signature", owner));
+      block.pair_signature.assign(values.begin(), values.end());
+    }
     const int stored = static_cast<int>(stored_extremities);
     const int wanted = std::clamp(n, 0, block.sample_count);
     if (wanted <= stored) {
@@ -529,18 +559,18 @@ void Store::for_each_shape(const std::function<void(const StoredShape&)>& visit)
 }
 
 std::optional<ExtremityBlock> Store::extremities(std::string_view name, int n) {
-  StatementUse select(
-      impl_->statement(impl_->select_extremities_by_name,
-                       fmt::format("SELECT {} FROM shapes s WHERE s.name = ?", extremity_columns)));
+  StatementUse select(impl_->statement(impl_->select_extremities_by_name,
+                                       fmt::format("SELECT {} FROM shapes s WHERE s.name = ?",
+                                                   extremity_columns(impl_->schema_version))));
   select->bind(name);
   if (!select->step()) return std::nullopt;
   return impl_->read_extremities(*select, n);
 }
 
 void Store::scan_extremities(int n, const std::function<void(const ExtremityBlock&)>& visit) {
-  StatementUse select(
-      impl_->statement(impl_->select_all_extremities,
-                       fmt::format("SELECT {} FROM shapes s ORDER BY s.name", extremity_columns)));
+  StatementUse select(impl_->statement(impl_->select_all_extremities,
+                                       fmt::format("SELECT {} FROM shapes s ORDER BY s.name",
+                                                   extremity_columns(impl_->schema_version))));
   while (select->step()) {
     std::optional<ExtremityBlock> block;
     try {

@@ -45,6 +45,9 @@ struct ExtremityBlock {
   double max_geodesic = 0;
   double dense_radius_factor = 0;
   Eigen::MatrixXd geodesics;  // n x n, n = min(requested, U); float32 values as doubles
+  // Its pair signature (engine/pair_signature.hpp); empty in a database older than version
+  // 5 or where it could not be computed.
+  std::vector<float> pair_signature;
 };
 
 // What decides whether a file must be indexed again.

@@ -3,7 +3,8 @@
 # (scripts/build-studies); they share the measures of benchmarks/ (isopart_bench_measures).
 set(isopart_study_targets
   synth_accuracy verification_study stage1_study stage1_sampling_study search_benchmark
-  ordering_comparison half_turn_study synth_pose_isometry)
+  ordering_comparison half_turn_study synth_pose_isometry scan_geodesic_study
+  pair_signature_study)
 
 # D_grd of the matcher (sparse, dense, flips) on a synthetic or TOSCA-style collection.
 add_executable(synth_accuracy synth_accuracy.cpp)
@@ -46,6 +47,17 @@ target_link_libraries(half_turn_study PRIVATE isopart_engine isopart_collection 
 add_executable(synth_pose_isometry pose_isometry.cpp)
 target_link_libraries(synth_pose_isometry PRIVATE isopart_synth isopart_warnings fmt::fmt
   CLI11::CLI11)
+
+# A range scan's geodesics against the complete mesh's, at the true scale: where the
+# excess length comes from.
+add_executable(scan_geodesic_study scan_geodesic_study.cpp)
+target_link_libraries(scan_geodesic_study PRIVATE isopart_engine isopart_bench_measures
+  isopart_warnings fmt::fmt CLI11::CLI11)
+
+# Retrieval by a scale-free signature of sample pairs, alone and fused with stage 1.
+add_executable(pair_signature_study pair_signature_study.cpp)
+target_link_libraries(pair_signature_study PRIVATE isopart_bench_measures isopart_query
+  isopart_warnings fmt::fmt CLI11::CLI11)
 
 # `cmake --build build-studies --target isopart_studies` builds them all and nothing else.
 add_custom_target(isopart_studies DEPENDS ${isopart_study_targets})

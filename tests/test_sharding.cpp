@@ -276,24 +276,33 @@ TEST_CASE("mpirun: 2 and 4 ranks index and query shards as one database would", 
   CHECK(names_by_shard(shards).size() == 48);
 
   const std::string scan = folder + "/shape_031.off";
-  const std::vector<std::string> query = {"--top", "10", "--refine", "4", "-j1", "--json"};
-  std::vector<std::string> single_query = {"query", single, scan};
-  single_query.insert(single_query.end(), query.begin(), query.end());
-  const isopart_test::ProcessResult expected = isopart_test::run_isopart(single_query);
-  REQUIRE(expected.exit_code == 0);
-  const nlohmann::json expected_hits = hits_of(expected.out);
-  CHECK(expected_hits.size() == 10);
-  CHECK(expected_hits[0]["name"] == "shape_031");
-  for (int ranks : {2, 4}) {
-    std::vector<std::string> sharded_query = {"query", "--shards", shards, scan};
-    sharded_query.insert(sharded_query.end(), query.begin(), query.end());
-    const isopart_test::ProcessResult got = isopart_test::run_command(mpirun(ranks, sharded_query));
-    INFO(ranks << " ranks: " << got.err);
-    REQUIRE(got.exit_code == 0);
-    CHECK(hits_of(got.out) == expected_hits);
-    const nlohmann::json stats = nlohmann::json::parse(got.out).at("sharded");
-    CHECK(stats["ranks"] == ranks);
-    CHECK(stats["bound_exchanges"].get<int>() >= 1);
+  // Survivors by both rankings (no bound to share: each rank's own top k by each score is
+  // enough), and by distortion alone (the bound exchanged while the ranks scan).
+  for (const std::string selection : {"both", "distortion"}) {
+    const std::vector<std::string> query = {"--top",          "10",      "--refine", "4", "-j1",
+                                            "--survivors-by", selection, "--json"};
+    std::vector<std::string> single_query = {"query", single, scan};
+    single_query.insert(single_query.end(), query.begin(), query.end());
+    const isopart_test::ProcessResult expected = isopart_test::run_isopart(single_query);
+    REQUIRE(expected.exit_code == 0);
+    const nlohmann::json expected_hits = hits_of(expected.out);
+    CHECK(expected_hits.size() == 10);
+    CHECK(expected_hits[0]["name"] == "shape_031");
+    for (int ranks : {2, 4}) {
+      std::vector<std::string> sharded_query = {"query", "--shards", shards, scan};
+      sharded_query.insert(sharded_query.end(), query.begin(), query.end());
+      const isopart_test::ProcessResult got =
+          isopart_test::run_command(mpirun(ranks, sharded_query));
+      INFO(selection << ", " << ranks << " ranks: " << got.err);
+      REQUIRE(got.exit_code == 0);
+      CHECK(hits_of(got.out) == expected_hits);
+      const nlohmann::json stats = nlohmann::json::parse(got.out).at("sharded");
+      CHECK(stats["ranks"] == ranks);
+      if (selection == "distortion")
+        CHECK(stats["bound_exchanges"].get<int>() >= 1);
+      else
+        CHECK(stats["bound_exchanges"].get<int>() == 0);
+    }
   }
   // A bad scan: one line from rank 0, every rank ends.
   const isopart_test::ProcessResult bad =

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <catch2/catch.hpp>
 
+#include "pair_signature.hpp"
 #include "shape_descriptor.hpp"
 #include "store.hpp"
 #include "test_indexer_support.hpp"
@@ -288,4 +289,34 @@ TEST_CASE("store: a matrix that is not symmetric is refused, nothing written", "
   shape.descriptor.samples.geodesics(2, 1) += 0.5;
   CHECK_THROWS_WITH(store.put(shape), Catch::Contains("not symmetric"));
   CHECK(store.shape_count() == 0);
+}
+
+TEST_CASE("store: a version-4 database gains pair signatures equal to a fresh record's",
+          "[store][migration][pair_signature]") {
+  TempDir dir;
+  const std::string path = dir / "v4.db";
+  StoredShape larger = small_shape("larger");
+  larger.descriptor = describe_shape(isopart::icosphere(2), DescriptorParams{});
+  {
+    StoreOptions version_4;
+    version_4.schema_version = 4;
+    Store old = Store::open(path, version_4);
+    old.put(larger);
+    CHECK(old.extremities("larger", 16)->pair_signature.empty());  // none before version 5
+  }
+  Store store = Store::open(path);
+  REQUIRE(store.schema_version() == latest_schema_version());
+  const std::vector<float> migrated = store.extremities("larger", 16)->pair_signature;
+  REQUIRE(migrated.size() == static_cast<std::size_t>(PairSignatureBins{}.size()));
+  // The migration computes it from the stored (float32) samples; a fresh record from the
+  // same values, so the two agree bit for bit, and with the descriptor's own signature
+  // up to the rounding of a few pairs into a neighbouring bin.
+  StoredShape fresh = larger;
+  fresh.name = "fresh";
+  store.put(fresh);
+  CHECK(store.extremities("fresh", 16)->pair_signature == migrated);
+  CHECK(signature_distance(migrated, pair_signature(larger.descriptor)) < 1e-3);
+  double sum = 0;
+  for (float x : migrated) sum += x;
+  CHECK(sum == Approx(1.0).epsilon(1e-5));
 }
