@@ -1,5 +1,6 @@
-// `isopart info DB`, `isopart list DB`, `isopart check DB`, `isopart remove DB NAME...`:
-// looking into, checking and pruning a shape database. Tables by default, JSON with --json.
+// `isopart info DB`, `isopart list DB`, `isopart check DB`, `isopart remove DB NAME...`,
+// `isopart recover SRC DST`: looking into, checking, pruning and rescuing a shape
+// database. Tables by default, JSON with --json.
 #include <fmt/core.h>
 
 #include <nlohmann/json.hpp>
@@ -7,11 +8,13 @@
 #include "commands.hpp"
 #include "report_format.hpp"
 #include "store.hpp"
+#include "store_recovery.hpp"
 
 namespace {
 
 struct StoreCommandOptions {
   std::string database;
+  std::string destination;  // recover
   std::vector<std::string> names;
   std::string label;
   bool json = false;
@@ -22,6 +25,12 @@ isopart::Store open_existing(const std::string& path, bool read_only) {
   options.create_if_missing = false;
   options.read_only = read_only;
   return isopart::Store::open(path, options);
+}
+
+// For check: read-only, and read as far as it goes when damaged.
+isopart::Store open_to_check(const std::string& path) {
+  return isopart::Store::open(path,
+                              {.create_if_missing = false, .read_only = true, .salvage = true});
 }
 
 std::string format_bytes(double bytes) {
@@ -161,7 +170,16 @@ void run_list(const StoreCommandOptions& options) {
 
 void run_remove(const StoreCommandOptions& options) {
   isopart::Store store = open_existing(options.database, false);
-  const std::vector<std::string> missing = store.remove(options.names);
+  std::vector<std::string> missing;
+  try {
+    missing = store.remove(options.names);
+  } catch (const isopart::StoreError& e) {
+    fmt::print(stderr,
+               "isopart remove: {}; `isopart recover {} NEW.db` copies every readable shape into "
+               "a new database\n",
+               isopart_cli::printable(e.what()), isopart_cli::printable(options.database));
+    throw ExitStatus{1};
+  }
   const std::size_t removed = options.names.size() - missing.size();
   if (options.json) {
     isopart_cli::print_json(nlohmann::json{{"removed", removed}, {"not_found", missing}});
@@ -174,23 +192,69 @@ void run_remove(const StoreCommandOptions& options) {
   if (!missing.empty()) throw ExitStatus{1};
 }
 
+// Problems on stderr, one line each (notes on stdout), then "ok" or the way out.
+void print_check(const std::string& checked, const std::vector<std::string>& problems,
+                 const std::vector<std::string>& notes, const std::string& ok_line) {
+  for (const std::string& note : notes) fmt::print("{}\n", isopart_cli::printable(note));
+  for (const std::string& problem : problems)
+    fmt::print(stderr, "{}\n", isopart_cli::printable(problem));
+  if (problems.empty()) fmt::print("{}: {}\n", isopart_cli::printable(checked), ok_line);
+}
+
 void run_check(const StoreCommandOptions& options) {
-  isopart::Store store = open_existing(options.database, true);
-  const std::vector<std::string> problems = store.check();
-  const int shapes = store.shape_count();
+  isopart::Store store = open_to_check(options.database);
+  isopart::StoreCheckReport report = store.check_report();
+  const int shapes = report.shapes_read;
   if (options.json) {
     isopart_cli::print_json(nlohmann::json{{"database", options.database},
                                            {"shapes", shapes},
-                                           {"ok", problems.empty()},
-                                           {"problems", problems}});
+                                           {"ok", report.problems.empty()},
+                                           {"problems", report.problems},
+                                           {"damaged_shapes", report.damaged_shapes},
+                                           {"page_problems", report.page_problems}});
   } else {
-    for (const std::string& problem : problems)
-      fmt::print(stderr, "{}\n", isopart_cli::printable(problem));
-    if (problems.empty())
-      fmt::print("{}: ok ({} shapes, every record valid)\n",
-                 isopart_cli::printable(options.database), shapes);
+    print_check(options.database, report.problems, {},
+                fmt::format("ok ({} shapes, every record valid)", shapes));
+    if (!report.damaged_shapes.empty() || report.page_problems > 0)
+      fmt::print(stderr,
+                 "{} damaged shape(s); `isopart recover {} NEW.db` copies every readable shape "
+                 "into a new database; `isopart remove {} NAME...` removes shapes where SQLite "
+                 "can\n",
+                 report.damaged_shapes.size(), isopart_cli::printable(options.database),
+                 isopart_cli::printable(options.database));
   }
-  if (!problems.empty()) throw ExitStatus{1};
+  if (!report.problems.empty()) throw ExitStatus{1};
+}
+
+void run_recover(const StoreCommandOptions& options) {
+  const isopart::RecoveryReport report =
+      isopart::recover_store(options.database, options.destination);
+  if (options.json) {
+    nlohmann::json lost = nlohmann::json::array();
+    for (const isopart::LostShape& shape : report.lost)
+      lost.push_back(
+          {{"name", shape.name}, {"source", shape.source_path}, {"reason", shape.reason}});
+    isopart_cli::print_json(nlohmann::json{{"source", options.database},
+                                           {"destination", options.destination},
+                                           {"copied", report.shapes_copied},
+                                           {"lost", lost},
+                                           {"unreadable", report.unreadable}});
+    return;
+  }
+  fmt::print("{}: {} shape(s) copied from {}; {} lost{}\n",
+             isopart_cli::printable(options.destination), report.shapes_copied,
+             isopart_cli::printable(options.database), report.lost.size(),
+             report.unreadable.empty() ? "" : ", and the names of others (below)");
+  for (const isopart::LostShape& shape : report.lost)
+    fmt::print("lost {}{}\n", isopart_cli::printable(shape.reason),
+               shape.source_path.empty()
+                   ? std::string()
+                   : fmt::format(" (indexed from {})", isopart_cli::printable(shape.source_path)));
+  for (const std::string& line : report.unreadable)
+    fmt::print("lost {}\n", isopart_cli::printable(line));
+  if (!report.lost.empty() || !report.unreadable.empty())
+    fmt::print("`isopart index {} FILE...` describes lost shapes again from their files\n",
+               isopart_cli::printable(options.destination));
 }
 
 }  // namespace
@@ -213,8 +277,20 @@ void add_store_commands(CLI::App& app) {
   CLI::App* check = app.add_subcommand(
       "check", "SQLite's integrity check, then every stored record read and validated");
   check->add_option("DB", options->database, "database file")->required();
-  check->add_flag("--json", options->json, "print {database, shapes, ok, problems}");
+  check->add_flag("--json", options->json,
+                  "print {database, shapes, ok, problems, damaged_shapes, page_problems}");
   check->callback([options] { run_check(*options); });
+
+  CLI::App* recover = app.add_subcommand(
+      "recover",
+      "Copy every readable, valid record of a damaged database into a new one, and say what was "
+      "lost (SRC is only read)");
+  recover->add_option("SRC", options->database, "damaged database file")->required();
+  recover->add_option("DST", options->destination, "new database file (must not exist)")
+      ->required();
+  recover->add_flag("--json", options->json,
+                    "print {source, destination, copied, lost, unreadable}");
+  recover->callback([options] { run_recover(*options); });
 
   CLI::App* remove = app.add_subcommand("remove", "Remove shapes by name");
   remove->add_option("DB", options->database, "database file")->required();

@@ -16,6 +16,7 @@ add_library(isopart_schema STATIC
   migrations.cpp
   sqlite_connection.cpp
   store.cpp
+  store_recovery.cpp
   ${isopart_embedded_migrations}
 )
 target_include_directories(isopart_schema PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -382,6 +382,11 @@ Store::~Store() = default;
 
 namespace {
 
+// What opening a file SQLite finds damaged says (a salvaging opening reads it all the same).
+constexpr std::string_view damaged_file_advice =
+    "the file is damaged (database disk image is malformed); `isopart check` names the damaged "
+    "shapes, `isopart recover` copies the readable ones into a new database";
+
 [[noreturn]] void fail_open(const std::string& path, std::string_view problem) {
   throw StoreError(fmt::format("{}: {}", path, problem));
 }
@@ -456,17 +461,23 @@ Store Store::open(const std::string& path, const StoreOptions& options) {
     fail_open(path, "is an empty file, not an isopart database");
   }
 
-  if (options.read_only) {
+  if (options.read_only || options.salvage) {
     // In a folder SQLite cannot write, a WAL database cannot make its -shm file: then the
     // file is read as it is (immutable).
-    auto impl = std::make_unique<Impl>(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
+    const auto connect = [&](SqliteConnection::OpenMode mode) {
+      auto impl = std::make_unique<Impl>(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, mode);
+      // Lets SQLite read a file shorter than its header says (on a read-only connection).
+      if (options.salvage) impl->connection.execute("PRAGMA writable_schema = ON");
+      return impl;
+    };
+    auto impl = connect(SqliteConnection::OpenMode::normal);
     try {
       impl->check_identity();
     } catch (const StoreError&) {
       const int code = sqlite3_errcode(impl->connection.handle()) & 0xff;
+      if (code == SQLITE_CORRUPT) impl->fail(damaged_file_advice);
       if (code != SQLITE_CANTOPEN && code != SQLITE_READONLY) throw;
-      impl = std::make_unique<Impl>(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX,
-                                    SqliteConnection::OpenMode::immutable);
+      impl = connect(SqliteConnection::OpenMode::immutable);
       impl->check_identity();
     }
     if (impl->schema_version < target)
@@ -480,7 +491,13 @@ Store Store::open(const std::string& path, const StoreOptions& options) {
   // The identity is checked on a read-only connection before anything can write.
   {
     Impl probe(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX);
-    probe.check_identity();
+    try {
+      probe.check_identity();
+    } catch (const StoreError&) {
+      if ((sqlite3_errcode(probe.connection.handle()) & 0xff) == SQLITE_CORRUPT)
+        probe.fail(damaged_file_advice);
+      throw;
+    }
   }
   auto impl = std::make_unique<Impl>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX);
   impl->check_identity();
@@ -557,42 +574,130 @@ const std::vector<std::string>& Store::damaged_records_skipped() const {
   return impl_->damaged_records;
 }
 
-std::vector<std::string> Store::check() {
-  std::vector<std::string> problems;
-  const std::string integrity = integrity_check();
-  if (integrity != "ok") {
-    std::size_t start = 0;
-    while (start < integrity.size()) {
-      const std::size_t end = std::min(integrity.find('\n', start), integrity.size());
-      problems.push_back(
-          fmt::format("{}: integrity: {}", path(), integrity.substr(start, end - start)));
-      start = end + 1;
-    }
-    return problems;  // records of a damaged file are not read further
+namespace {
+
+// What SQLite said in a StoreError of `database` ("DB: database error: reason" -> "reason").
+std::string sqlite_reason(const StoreError& error, const std::string& database) {
+  std::string_view text = error.what();
+  for (const std::string& prefix : {database + ": ", std::string("database error: ")})
+    if (text.starts_with(prefix)) text.remove_prefix(prefix.size());
+  return std::string(text);
+}
+
+bool names_shape(const StoreError& error) {
+  return std::string_view(error.what()).find(": shape '") != std::string_view::npos;
+}
+
+}  // namespace
+
+std::optional<StoredShape> Store::get_valid(std::string_view name) {
+  try {
+    std::optional<StoredShape> shape = get(name);
+    if (!shape) return shape;
+    const std::string problem = record_problem(shape->descriptor);
+    if (!problem.empty()) impl_->fail(fmt::format("shape '{}': damaged record: {}", name, problem));
+    extremities(name, stored_extremity_count);
+    return shape;
+  } catch (const StoreError& e) {
+    if (names_shape(e)) throw;
+    impl_->fail(fmt::format("shape '{}': damaged record: {}", name, sqlite_reason(e, path())));
   }
-  const std::int64_t orphans = impl_->connection.query_integer(
-      "SELECT count(*) FROM shapes s WHERE NOT EXISTS "
-      "(SELECT 1 FROM shape_samples p WHERE p.shape_id = s.shape_id)");
-  if (orphans > 0)
-    problems.push_back(fmt::format("{}: {} shapes without samples", path(), orphans));
-  std::vector<std::string> names;
-  {
-    SqliteStatement select(impl_->connection, "SELECT name FROM shapes ORDER BY name");
-    while (select.step()) names.push_back(select.column_text(0));
-  }
-  for (const std::string& name : names) {
+}
+
+ReadableShapes Store::readable_shapes() {
+  ReadableShapes readable;
+  SqliteStatement select(impl_->connection,
+                         "SELECT shape_id, name, source_path FROM shapes WHERE shape_id > ? "
+                         "ORDER BY shape_id");
+  SqliteStatement next(impl_->connection,
+                       "SELECT shape_id FROM shapes WHERE shape_id > ? ORDER BY shape_id LIMIT 1");
+  std::int64_t after = 0;  // shape ids are positive
+  while (true) {
     try {
-      const std::optional<StoredShape> shape = get(name);
-      if (!shape) continue;  // removed meanwhile
-      const std::string problem = record_problem(shape->descriptor);
-      if (!problem.empty())
-        throw StoreError(fmt::format("{}: shape '{}': damaged record: {}", path(), name, problem));
-      extremities(name, stored_extremity_count);
+      select.reset();
+      select.bind(after);
+      while (select.step()) {
+        after = select.column_integer(0);
+        readable.shapes.push_back({select.column_text(1), select.column_text(2)});
+      }
+      select.reset();
+      return readable;
     } catch (const StoreError& e) {
-      problems.push_back(e.what());
+      select.reset();
+      // Seek past the unreadable stretch: the first id beyond it that SQLite can reach.
+      std::optional<std::int64_t> resume;
+      bool past_the_end = false;
+      for (std::int64_t gap = 1;
+           gap > 0 && gap <= (std::int64_t{1} << 40) && !resume && !past_the_end; gap *= 2) {
+        try {
+          next.reset();
+          next.bind(after + gap);
+          if (next.step())
+            resume = next.column_integer(0);
+          else
+            past_the_end = true;
+        } catch (const StoreError&) {
+        }
+        next.reset();
+      }
+      readable.unreadable.push_back(
+          resume ? fmt::format("{}: shapes with ids {} to {} cannot be listed ({}): their names "
+                               "are lost",
+                               path(), after + 1, *resume - 1, sqlite_reason(e, path()))
+                 : fmt::format("{}: shapes after id {} cannot be listed ({}): their names are lost",
+                               path(), after, sqlite_reason(e, path())));
+      if (!resume) return readable;
+      after = *resume - 1;
     }
   }
-  return problems;
+}
+
+StoreCheckReport Store::check_report() {
+  StoreCheckReport report;
+  std::string integrity;
+  try {
+    integrity = integrity_check();
+  } catch (const StoreError& e) {
+    integrity = sqlite_reason(e, path());
+  }
+  if (integrity != "ok") {
+    report.page_problems =
+        static_cast<int>(std::count(integrity.begin(), integrity.end(), '\n')) + 1;
+    report.problems.push_back(fmt::format(
+        "{}: SQLite's integrity check finds {} problem(s) in the file's pages; the shapes they "
+        "damage are named below",
+        path(), report.page_problems));
+  }
+  try {
+    const std::int64_t orphans = impl_->connection.query_integer(
+        "SELECT count(*) FROM shapes s WHERE NOT EXISTS "
+        "(SELECT 1 FROM shape_samples p WHERE p.shape_id = s.shape_id)");
+    if (orphans > 0)
+      report.problems.push_back(fmt::format("{}: {} shapes without samples", path(), orphans));
+  } catch (const StoreError& e) {
+    if (report.page_problems == 0)  // else said by the integrity check's line
+      report.problems.push_back(fmt::format("{}: shapes without samples cannot be counted ({})",
+                                            path(), sqlite_reason(e, path())));
+  }
+  ReadableShapes readable = readable_shapes();
+  for (std::string& line : readable.unreadable) report.problems.push_back(std::move(line));
+  std::sort(readable.shapes.begin(), readable.shapes.end(),
+            [](const ShapeListing& a, const ShapeListing& b) { return a.name < b.name; });
+  report.shapes_read = static_cast<int>(readable.shapes.size());
+  for (const ShapeListing& shape : readable.shapes) {
+    try {
+      get_valid(shape.name);
+    } catch (const StoreError& e) {
+      report.problems.push_back(e.what());
+      report.damaged_shapes.push_back(shape.name);
+    }
+  }
+  if (report.page_problems > 0 && report.damaged_shapes.empty() && readable.unreadable.empty())
+    report.problems.push_back(fmt::format(
+        "{}: every shape's record reads back whole: the damage is in SQLite's own pages "
+        "(indexes, free pages)",
+        path()));
+  return report;
 }
 
 std::vector<ShapeSummary> Store::list() {
@@ -642,8 +747,14 @@ int Store::shape_count() {
 std::vector<std::string> Store::remove(std::span<const std::string> names) {
   std::vector<std::string> missing;
   SqliteTransaction transaction(impl_->connection);
-  for (const std::string& name : names)
-    if (!impl_->delete_by_name(name)) missing.push_back(name);
+  for (const std::string& name : names) {
+    try {
+      if (!impl_->delete_by_name(name)) missing.push_back(name);
+    } catch (const StoreError& e) {
+      impl_->fail(fmt::format("cannot remove shape '{}': {}; nothing was removed", name,
+                              sqlite_reason(e, path())));
+    }
+  }
   transaction.commit();
   return missing;
 }

@@ -23,6 +23,9 @@ struct StoreOptions {
   // Never writes, nor creates, nor migrates (info, list, query); works on a read-only file
   // in a read-only folder.
   bool read_only = false;
+  // Read-only, and a file cut short is opened all the same (SQLite refuses it otherwise),
+  // to be read as far as it goes: for check and recovery.
+  bool salvage = false;
   // Migrate up to this version (tests build older databases with it); 0 = latest.
   int schema_version = 0;
 };
@@ -47,6 +50,10 @@ class Store {
                  std::span<const ShapeMetadataUpdate> updates = {});
 
   std::optional<StoredShape> get(std::string_view name);
+  // get() and the record validated (sizes, finite values, ids in range, its extremity
+  // block readable); throws StoreError "DB: shape 'NAME': damaged record: ..." otherwise,
+  // also when SQLite cannot read its pages.
+  std::optional<StoredShape> get_valid(std::string_view name);
   // Full records in name order, one at a time.
   void for_each_shape(const std::function<void(const StoredShape&)>& visit);
 
@@ -60,10 +67,15 @@ class Store {
   const std::vector<std::string>& damaged_records_skipped() const;
 
   std::vector<ShapeSummary> list();
+  // Every shape's name and file that can be read, going on past pages SQLite cannot read
+  // (which list() and scans stop at), with a line for each unreadable stretch.
+  ReadableShapes readable_shapes();
   std::vector<ShapeFingerprint> fingerprints();
   int shape_count();
 
   // Removes the named shapes in one transaction; returns the names that were not found.
+  // Throws StoreError naming the shape, nothing removed, when SQLite cannot delete it (its
+  // pages damaged).
   std::vector<std::string> remove(std::span<const std::string> names);
 
   void record_run(const IndexRunRecord& run);
@@ -72,9 +84,11 @@ class Store {
   StoreStats stats();
   // "ok", or SQLite's findings one per line.
   std::string integrity_check();
-  // SQLite's integrity check, then every record read and validated (sizes, finite values,
-  // ids in range); one line per problem naming the database and the shape. Empty = sound.
-  std::vector<std::string> check();
+  // SQLite's integrity check (its findings counted, summed up in one line), then every
+  // shape whose name can be read, read and validated (get_valid), each failure caught:
+  // one line per problem naming the database and the shape. No problems = sound.
+  StoreCheckReport check_report();
+  std::vector<std::string> check() { return check_report().problems; }
 
  private:
   struct Impl;

@@ -64,6 +64,26 @@ struct ShapeMetadataUpdate {
   std::string source_path;
 };
 
+// A shape's name and file, as a listing that reads past damaged pages finds them.
+struct ShapeListing {
+  std::string name;
+  std::string source_path;
+};
+
+struct ReadableShapes {
+  std::vector<ShapeListing> shapes;  // in shape id order
+  // One line per stretch of the shape table that cannot be read (its shapes' names lost).
+  std::vector<std::string> unreadable;
+};
+
+// What `check` found: every problem as one line, and which shapes they concern.
+struct StoreCheckReport {
+  std::vector<std::string> problems;
+  std::vector<std::string> damaged_shapes;  // names whose records cannot be read or are invalid
+  int page_problems = 0;                    // findings of SQLite's integrity check
+  int shapes_read = 0;                      // shapes whose names could be read
+};
+
 struct IndexRunRecord {
   std::string finished_at;  // UTC, ISO 8601 (set by the store when recording)
   int indexed = 0;
