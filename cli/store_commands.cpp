@@ -1,12 +1,16 @@
-// `isopart info DB`, `isopart list DB`, `isopart check DB`, `isopart remove DB NAME...`,
-// `isopart recover SRC DST`: looking into, checking, pruning and rescuing a shape
-// database. Tables by default, JSON with --json.
+// `isopart info DB`, `isopart list DB`, `isopart check DB`, `isopart check --shards DIR`,
+// `isopart remove DB NAME...`, `isopart recover SRC DST`: looking into, checking, pruning
+// and rescuing a shape database. Tables by default, JSON with --json.
 #include <fmt/core.h>
 
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "parameter_sets.hpp"
 #include "report_format.hpp"
+#include "shard_checks.hpp"
+#include "shard_manifest.hpp"
 #include "store.hpp"
 #include "store_recovery.hpp"
 
@@ -14,6 +18,7 @@ namespace {
 
 struct StoreCommandOptions {
   std::string database;
+  std::string shards;       // check: a sharded collection's folder instead of DB
   std::string destination;  // recover
   std::vector<std::string> names;
   std::string label;
@@ -38,14 +43,6 @@ std::string format_bytes(double bytes) {
   if (bytes < 1024 * 1024) return fmt::format("{:.1f} KiB", bytes / 1024);
   if (bytes < 1024.0 * 1024 * 1024) return fmt::format("{:.1f} MiB", bytes / (1024 * 1024));
   return fmt::format("{:.2f} GiB", bytes / (1024.0 * 1024 * 1024));
-}
-
-std::string describe_params(const isopart::DescriptorParams& p, int algorithm_version) {
-  return fmt::format(
-      "{} geodesics, {} base vertices, at most {} samples, radius factor {}, "
-      "sampling margin {}, algorithm {}",
-      isopart::to_string(p.backend), p.base_vertices, p.max_samples, p.dense_radius_factor,
-      p.sampling_margin, algorithm_version);
 }
 
 nlohmann::json stats_json(const isopart::StoreStats& stats) {
@@ -116,7 +113,7 @@ void print_stats(const isopart::StoreStats& stats) {
   fmt::print("samples         {} ({:.1f} per shape)\n", stats.samples, mean(double(stats.samples)));
   for (const auto& set : stats.parameter_sets)
     fmt::print("parameters      {}: {} shapes\n",
-               describe_params(set.params, set.algorithm_version), set.shapes);
+               isopart::describe_parameters(set.params, set.algorithm_version), set.shapes);
   fmt::print(
       "size            {} on disk, {:.0f} bytes per shape in use ({:.0f} of BLOBs), {} free\n",
       format_bytes(stats.file_bytes), mean(double(stats.file_bytes - stats.free_bytes)),
@@ -204,6 +201,13 @@ void print_check(const std::string& checked, const std::vector<std::string>& pro
 void run_check(const StoreCommandOptions& options) {
   isopart::Store store = open_to_check(options.database);
   isopart::StoreCheckReport report = store.check_report();
+  try {
+    const std::string mixed =
+        isopart::mixed_parameter_sets_problem(store.path(), store.parameter_sets());
+    if (!mixed.empty()) report.problems.push_back(mixed);
+  } catch (const isopart::StoreError&) {
+    // The table cannot be read whole: its damage is reported already.
+  }
   const int shapes = report.shapes_read;
   if (options.json) {
     isopart_cli::print_json(nlohmann::json{{"database", options.database},
@@ -224,6 +228,74 @@ void run_check(const StoreCommandOptions& options) {
                  isopart_cli::printable(options.database));
   }
   if (!report.problems.empty()) throw ExitStatus{1};
+}
+
+// `isopart check --shards DIR`: the folder against its manifest, then every shard's own
+// check, its parameters against the manifest's, and every name's shard.
+void run_check_shards(const StoreCommandOptions& options) {
+  namespace fs = std::filesystem;
+  const fs::path directory(options.shards);
+  const isopart::ShardManifest manifest = isopart::read_shard_manifest(directory);
+  std::vector<std::string> notes;
+  if (!manifest.recorded_shard_count)
+    notes.push_back(fmt::format(
+        "{}: the shard count is not recorded (written by an older isopart): the {} shards it "
+        "lists are taken as the count",
+        (directory / isopart::shard_manifest_file).string(), manifest.shard_count()));
+  std::vector<std::string> problems = isopart::collection_layout_problems(directory, manifest);
+  std::map<std::string, std::vector<int>> shards_of_name;
+  int shapes = 0;
+  for (int s = 0; s < manifest.shard_count(); ++s) {
+    const fs::path path = directory / manifest.shards[s];
+    std::error_code error;
+    if (!fs::is_regular_file(path, error)) continue;  // reported as missing
+    try {
+      isopart::Store store = open_to_check(path.string());
+      isopart::StoreCheckReport report = store.check_report();
+      problems.insert(problems.end(), report.problems.begin(), report.problems.end());
+      shapes += report.shapes_read;
+      for (const std::string& problem :
+           isopart::shard_parameter_problems(directory, manifest, s, store))
+        problems.push_back(problem);
+      for (const isopart::ShapeListing& shape : store.readable_shapes().shapes)
+        shards_of_name[shape.name].push_back(s);
+    } catch (const std::exception& e) {
+      problems.push_back(e.what());
+    }
+  }
+  for (const auto& [name, shards] : shards_of_name) {
+    if (shards.size() > 1) {
+      std::string files;
+      for (std::size_t k = 0; k < shards.size(); ++k)
+        files += fmt::format("{}{}",
+                             k == 0                   ? ""
+                             : k + 1 == shards.size() ? " and "
+                                                      : ", ",
+                             manifest.shards[shards[k]]);
+      problems.push_back(fmt::format("{}: shape '{}' is in {} shards: {}", directory.string(), name,
+                                     shards.size(), files));
+    } else if (isopart::misplaced_in(manifest, shards.front(), name) >= 0) {
+      problems.push_back(
+          isopart::misplaced_shape_problem(directory, manifest, shards.front(), name, 1));
+    }
+  }
+  if (options.json)
+    isopart_cli::print_json(
+        nlohmann::json{{"shards_folder", options.shards},
+                       {"shards", manifest.shard_count()},
+                       {"shard_count_recorded", manifest.recorded_shard_count
+                                                    ? nlohmann::json(*manifest.recorded_shard_count)
+                                                    : nlohmann::json(nullptr)},
+                       {"shapes", shapes},
+                       {"ok", problems.empty()},
+                       {"problems", problems},
+                       {"notes", notes}});
+  else
+    print_check(options.shards, problems, notes,
+                fmt::format("ok ({} shards, {} shapes, every record valid, each in its shard, "
+                            "described with the collection's parameters)",
+                            manifest.shard_count(), shapes));
+  if (!problems.empty()) throw ExitStatus{1};
 }
 
 void run_recover(const StoreCommandOptions& options) {
@@ -275,11 +347,23 @@ void add_store_commands(CLI::App& app) {
   list->callback([options] { run_list(*options); });
 
   CLI::App* check = app.add_subcommand(
-      "check", "SQLite's integrity check, then every stored record read and validated");
-  check->add_option("DB", options->database, "database file")->required();
+      "check",
+      "SQLite's integrity check, then every stored record read and validated; with --shards, "
+      "a sharded collection's shards, parameters and shape placement too");
+  check->add_option("DB", options->database, "database file");
+  check->add_option("--shards", options->shards, "check this sharded collection's folder instead");
   check->add_flag("--json", options->json,
-                  "print {database, shapes, ok, problems, damaged_shapes, page_problems}");
-  check->callback([options] { run_check(*options); });
+                  "print {database, shapes, ok, problems, damaged_shapes, page_problems} (with "
+                  "--shards: {shards_folder, shards, shard_count_recorded, shapes, ok, problems, "
+                  "notes})");
+  check->callback([options] {
+    if (options->shards.empty() == options->database.empty())
+      throw CLI::ValidationError("check", "give either DB or --shards DIR");
+    if (options->shards.empty())
+      run_check(*options);
+    else
+      run_check_shards(*options);
+  });
 
   CLI::App* recover = app.add_subcommand(
       "recover",

@@ -30,6 +30,7 @@ ShardManifest new_shard_manifest(int count, const SharedIndexingParameters& para
   ShardManifest manifest;
   for (int s = 0; s < count; ++s) manifest.shards.push_back(shard_file_name(s));
   manifest.parameters = parameters;
+  manifest.recorded_shard_count = count;
   return manifest;
 }
 
@@ -44,8 +45,13 @@ ShardManifest read_shard_manifest(const std::filesystem::path& directory) {
   if (!in) throw std::runtime_error(path.string() + ": cannot read (not a sharded collection?)");
   std::stringstream text;
   text << in.rdbuf();
+  return shard_manifest_from_text(text.str(), path);
+}
+
+ShardManifest shard_manifest_from_text(std::string_view text, const std::filesystem::path& path) {
   try {
-    const nlohmann::json json = nlohmann::json::parse(text.str());
+    const nlohmann::json json = nlohmann::json::parse(text);
+    if (!json.is_object()) throw std::invalid_argument("not a JSON object");
     if (json.at("format").get<std::string>() != format_name)
       throw std::invalid_argument(fmt::format("format is not \"{}\"", format_name));
     const int version = json.at("version").get<int>();
@@ -53,6 +59,11 @@ ShardManifest read_shard_manifest(const std::filesystem::path& directory) {
       throw std::invalid_argument(
           fmt::format("version {} (this build reads version {})", version, format_version));
     ShardManifest manifest;
+    if (json.contains("shard_count")) {
+      const int count = json.at("shard_count").get<int>();
+      if (count < 1) throw std::invalid_argument(fmt::format("shard_count {}", count));
+      manifest.recorded_shard_count = count;
+    }
     manifest.shards = json.at("shards").get<std::vector<std::string>>();
     if (manifest.shards.empty()) throw std::invalid_argument("no shards listed");
     std::set<std::string> seen;
@@ -78,16 +89,17 @@ ShardManifest read_shard_manifest(const std::filesystem::path& directory) {
 
 void write_shard_manifest(const ShardManifest& manifest, const std::filesystem::path& directory) {
   const SharedIndexingParameters& q = manifest.parameters;
-  const nlohmann::json json = {{"format", format_name},
-                               {"version", format_version},
-                               {"shards", manifest.shards},
-                               {"parameters",
-                                {{"geodesics", q.geodesics},
-                                 {"base_vertices", q.base_vertices},
-                                 {"max_samples", q.max_samples},
-                                 {"dense_radius_factor", q.dense_radius_factor},
-                                 {"sampling_margin", q.sampling_margin},
-                                 {"algorithm_version", q.algorithm_version}}}};
+  nlohmann::json json = {{"format", format_name},
+                         {"version", format_version},
+                         {"shards", manifest.shards},
+                         {"parameters",
+                          {{"geodesics", q.geodesics},
+                           {"base_vertices", q.base_vertices},
+                           {"max_samples", q.max_samples},
+                           {"dense_radius_factor", q.dense_radius_factor},
+                           {"sampling_margin", q.sampling_margin},
+                           {"algorithm_version", q.algorithm_version}}}};
+  if (manifest.recorded_shard_count) json["shard_count"] = *manifest.recorded_shard_count;
   const std::filesystem::path path = directory / shard_manifest_file;
   const std::filesystem::path temporary =
       directory / fmt::format(".{}.{}.tmp", shard_manifest_file, getpid());

@@ -37,6 +37,12 @@ ShardManifest create_or_open_sharded_collection(const std::filesystem::path& dir
   const SharedIndexingParameters wanted = shared_parameters(params);
   if (has_shard_manifest(directory)) {
     ShardManifest manifest = read_shard_manifest(directory);
+    // Shapes placed by another count than the one they were placed by would be in two shards.
+    if (manifest.recorded_shard_count && *manifest.recorded_shard_count != manifest.shard_count())
+      throw std::runtime_error(fmt::format(
+          "{}: records {} shards but lists {} (an entry dropped or added since it was written)",
+          (directory / shard_manifest_file).string(), *manifest.recorded_shard_count,
+          manifest.shard_count()));
     if (manifest.parameters != wanted) {
       const SharedIndexingParameters& q = manifest.parameters;
       throw std::runtime_error(fmt::format(

@@ -23,7 +23,8 @@ SharedIndexingParameters shared_parameters(const DescriptorParams& params);
 DescriptorParams descriptor_params(const SharedIndexingParameters& parameters);
 
 // Creates DIR, its manifest and every (empty, migrated) shard database when DIR has no
-// manifest; otherwise reads the manifest and checks that `params` are the ones it names.
+// manifest; otherwise reads the manifest and checks that `params` are the ones it names
+// and that it lists the number of shards it records.
 // `shard_count` is used only when creating. Throws std::runtime_error naming the file.
 ShardManifest create_or_open_sharded_collection(const std::filesystem::path& directory,
                                                 const DescriptorParams& params, int shard_count);

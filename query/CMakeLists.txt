@@ -7,6 +7,8 @@ add_library(isopart_query STATIC
   rank_group.cpp
   sharded_wire.cpp
   sharded_query.cpp
+  parameter_sets.cpp
+  shard_checks.cpp
 )
 target_include_directories(isopart_query PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_query PUBLIC isopart_engine isopart_schema isopart_indexer Threads::Threads

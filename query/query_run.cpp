@@ -9,14 +9,17 @@
 #include <tbb/task_arena.h>
 
 #include "area_balance.hpp"
+#include "parameter_sets.hpp"
 #include "stopwatch.hpp"
 #include "worker_threads.hpp"
 
 namespace isopart {
 
 DescriptorParams indexing_params(Store& store) {
-  // Sorted most shapes first: no sizes or run logs need reading for a query.
+  // No sizes or run logs need reading for a query.
   const std::vector<ParameterSetCount> sets = store.parameter_sets();
+  const std::string mixed = mixed_parameter_sets_problem(store.path(), sets);
+  if (!mixed.empty()) throw std::runtime_error(mixed);
   return sets.empty() ? DescriptorParams{} : sets.front().params;
 }
 

@@ -107,8 +107,10 @@ void attach_record(QueryHit& hit, StoredShape record);
 int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
                 const QueryParams& params);
 
-// The descriptor parameters the store's shapes were indexed with (the most common set),
-// so that a scan is sampled the same way; defaults for an empty store.
+// The descriptor parameters the store's shapes were indexed with, so that a scan is
+// sampled the same way; defaults for an empty store. Throws std::runtime_error naming the
+// database, its parameter sets and the cure when its shapes were described with more than
+// one set (mixed_parameter_sets_problem): their scores cannot be compared.
 DescriptorParams indexing_params(Store& store);
 
 }  // namespace isopart

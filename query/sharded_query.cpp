@@ -9,6 +9,7 @@
 #include <map>
 #include <thread>
 
+#include "shard_checks.hpp"
 #include "shard_manifest.hpp"
 #include "sharded_index.hpp"
 #include "sharded_wire.hpp"
@@ -36,22 +37,49 @@ struct LocalShards {
   double read_seconds = 0;
 };
 
+// Refuses, naming the file and the way to see every problem, what would make the answer
+// differ from one database's (shard_checks.hpp).
+[[noreturn]] void refuse_collection(const std::filesystem::path& directory,
+                                    const std::string& problem) {
+  throw std::runtime_error(fmt::format("{}; `isopart check --shards {}` lists every problem",
+                                       problem, directory.string()));
+}
+
+// Every rank checks the folder against the manifest (no shard opened), then its own
+// shards' parameters and each of their shapes' placement as it reads their blocks.
 LocalShards open_local_shards(const std::filesystem::path& directory, const ShardManifest& manifest,
                               const QueryParams& params, const RankGroup& group) {
+  const std::vector<std::string> layout = collection_layout_problems(directory, manifest);
+  if (!layout.empty()) refuse_collection(directory, layout.front());
   LocalShards local;
+  std::vector<int> shard_of_store;
   for (int s = group.rank(); s < manifest.shard_count(); s += group.size()) {
     local.stores.push_back(Store::open((directory / manifest.shards[s]).string(),
                                        {.create_if_missing = false, .read_only = true}));
+    const std::vector<std::string> parameters =
+        shard_parameter_problems(directory, manifest, s, local.stores.back());
+    if (!parameters.empty()) refuse_collection(directory, parameters.front());
     local.shapes += local.stores.back().shape_count();
+    shard_of_store.push_back(s);
   }
   const auto start = Clock::now();
-  for (std::size_t i = 0; i < local.stores.size(); ++i)
-    local.stores[i].scan_extremities(params.match.target_extremities,
-                                     [&](const ExtremityBlock& block) {
-                                       if (params.label && block.label != *params.label) return;
-                                       local.blocks.push_back(block);
-                                       local.store_of_block.push_back(static_cast<int>(i));
-                                     });
+  for (std::size_t i = 0; i < local.stores.size(); ++i) {
+    std::string first_misplaced;
+    int misplaced = 0;
+    local.stores[i].scan_extremities(
+        params.match.target_extremities, [&](const ExtremityBlock& block) {
+          if (misplaced_in(manifest, shard_of_store[i], block.name) >= 0) {
+            if (misplaced++ == 0) first_misplaced = block.name;
+            return;
+          }
+          if (params.label && block.label != *params.label) return;
+          local.blocks.push_back(block);
+          local.store_of_block.push_back(static_cast<int>(i));
+        });
+    if (misplaced > 0)
+      refuse_collection(directory, misplaced_shape_problem(directory, manifest, shard_of_store[i],
+                                                           first_misplaced, misplaced));
+  }
   local.read_seconds = seconds_since(start);
   return local;
 }

@@ -1,7 +1,9 @@
 // Sharded collections (issue 16): the manifest, shard assignment, indexing into shards by
 // one process and by several ranks, and the sharded query against a single database
 // holding the same shapes, in one process and (when built with MPI) under mpirun with 2
-// and 4 ranks, killed mid-index and completed by a rerun.
+// and 4 ranks, killed mid-index and completed by a rerun; collections whose shards, count,
+// parameters or placement would make a query's answer differ from one database's, refused
+// by the query and reported by `isopart check --shards`.
 #include <signal.h>
 
 #include <catch2/catch.hpp>
@@ -13,16 +15,19 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <set>
+#include <sstream>
 #include <thread>
 
 #include "query_run.hpp"
 #include "ranking.hpp"
+#include "shard_checks.hpp"
 #include "shard_manifest.hpp"
 #include "sharded_index.hpp"
 #include "sharded_query.hpp"
 #include "test_indexer_support.hpp"
 
 using namespace isopart;
+using isopart_test::run_isopart;
 using isopart_test::TempDir;
 
 namespace {
@@ -216,6 +221,218 @@ TEST_CASE("sharded query in one process: the hits of one database holding every 
                     Catch::Contains("shards.json: cannot read"));
   CHECK_THROWS_WITH(run_sharded_query(sharded, dir / "missing.off", params, alone),
                     Catch::Contains("missing.off"));
+}
+
+TEST_CASE("shard manifest: the shard count is recorded; older manifests without it still read",
+          "[sharding]") {
+  TempDir dir;
+  const SharedIndexingParameters parameters{"heat", 32, 400, 0.17, 0.8, 2};
+  write_shard_manifest(new_shard_manifest(3, parameters), dir.path());
+  const auto manifest_path = dir.path() / shard_manifest_file;
+  CHECK(nlohmann::json::parse(isopart_test::read_text(manifest_path))["shard_count"] == 3);
+  CHECK(read_shard_manifest(dir.path()).recorded_shard_count == 3);
+
+  nlohmann::json older = nlohmann::json::parse(isopart_test::read_text(manifest_path));
+  older.erase("shard_count");
+  isopart_test::write_text(manifest_path, older.dump());
+  const ShardManifest old = read_shard_manifest(dir.path());
+  CHECK_FALSE(old.recorded_shard_count);
+  CHECK(old.shard_count() == 3);
+  CHECK(placement_shard_count(old) == 3);
+
+  for (const std::string bad : {"0", "-2", "\"three\""}) {
+    older["shard_count"] = nlohmann::json::parse(bad);
+    CHECK_THROWS_WITH(shard_manifest_from_text(older.dump(), manifest_path),
+                      Catch::Contains(manifest_path.string() + ": malformed"));
+  }
+  CHECK_THROWS_WITH(shard_manifest_from_text("[1, 2]", manifest_path),
+                    Catch::Contains("malformed"));
+}
+
+namespace {
+
+// A collection of `count` shapes in `shards` shards, indexed by one process.
+ShardManifest sharded_collection(const std::filesystem::path& sharded, const std::string& folder,
+                                 int count, int shards) {
+  write_varied_collection(folder, count, 3);
+  IndexOptions options;
+  options.threads = 2;
+  const ShardManifest manifest = create_or_open_sharded_collection(sharded, options.params, shards);
+  const std::vector<std::string> paths = {folder};
+  REQUIRE(index_sharded(sharded, manifest, paths, std::nullopt, options, {0, 1}).indexed == count);
+  return manifest;
+}
+
+// The message a sharded query in one process refuses with; empty when it answers.
+std::string sharded_query_refusal(const std::filesystem::path& sharded, const std::string& scan) {
+  QueryParams params;
+  params.top = 3;
+  params.refine = 1;
+  LocalGroup alone;
+  try {
+    run_sharded_query(sharded, scan, params, alone);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+// The lines of a text.
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
+TEST_CASE("a sharded collection is checked when opened: a dropped, missing or extra shard",
+          "[sharding][query][cli]") {
+  TempDir dir;
+  const std::string folder = dir / "collection";
+  const std::filesystem::path sharded = dir.path() / "sharded";
+  const ShardManifest manifest = sharded_collection(sharded, folder, 12, 3);
+  const std::string scan = folder + "/shape_004.off";
+  const auto manifest_path = sharded / shard_manifest_file;
+  const std::string original = isopart_test::read_text(manifest_path);
+  REQUIRE(sharded_query_refusal(sharded, scan).empty());
+  const auto sound = run_isopart({"check", "--shards", sharded.string()});
+  CHECK(sound.exit_code == 0);
+  CHECK_THAT(sound.out, Catch::Contains("ok (3 shards, 12 shapes"));
+
+  // The last entry dropped: the query answered from the first two shards before.
+  nlohmann::json dropped = nlohmann::json::parse(original);
+  dropped["shards"].erase(2);
+  isopart_test::write_text(manifest_path, dropped.dump());
+  CHECK_THAT(
+      sharded_query_refusal(sharded, scan),
+      Catch::Contains("records 3 shards but lists 2") && Catch::Contains("isopart check --shards"));
+  const auto cli = run_isopart({"query", "--shards", sharded.string(), scan});
+  CHECK(cli.exit_code == 1);
+  CHECK(lines_of(cli.err).size() == 1);
+  CHECK_THAT(cli.err, Catch::Contains("records 3 shards but lists 2"));
+  CHECK_THROWS_WITH(create_or_open_sharded_collection(sharded, IndexOptions{}.params, 3),
+                    Catch::Contains("records 3 shards but lists 2"));  // index refuses too
+  auto checked = run_isopart({"check", "--shards", sharded.string()});
+  CHECK(checked.exit_code == 1);
+  CHECK_THAT(checked.err, Catch::Contains("records 3 shards but lists 2") &&
+                              Catch::Contains("shard_002.db: a database in the collection's "
+                                              "folder that shards.json does not list"));
+
+  // The same in a manifest written before the count was recorded: the extra database, and
+  // the shapes whose names hash to another shard among two.
+  dropped.erase("shard_count");
+  isopart_test::write_text(manifest_path, dropped.dump());
+  CHECK_THAT(sharded_query_refusal(sharded, scan), Catch::Contains("does not list"));
+  checked = run_isopart({"check", "--shards", sharded.string()});
+  CHECK(checked.exit_code == 1);
+  CHECK_THAT(checked.out, Catch::Contains("the shard count is not recorded"));
+  CHECK_THAT(checked.err, Catch::Contains("by its name's hash"));
+
+  // An old manifest of a sound collection: read, checked, the count said to be unrecorded.
+  nlohmann::json old = nlohmann::json::parse(original);
+  old.erase("shard_count");
+  isopart_test::write_text(manifest_path, old.dump());
+  CHECK(sharded_query_refusal(sharded, scan).empty());
+  checked = run_isopart({"check", "--shards", sharded.string()});
+  CHECK(checked.exit_code == 0);
+  CHECK_THAT(checked.out, Catch::Contains("not recorded") && Catch::Contains("ok (3 shards"));
+
+  // A shard missing from the folder, then an extra database beside the listed ones.
+  isopart_test::write_text(manifest_path, original);
+  std::filesystem::rename(sharded / manifest.shards[1], dir.path() / "away.db");
+  CHECK_THAT(sharded_query_refusal(sharded, scan),
+             Catch::Contains("shard_001.db: listed in shards.json but missing"));
+  std::filesystem::rename(dir.path() / "away.db", sharded / manifest.shards[1]);
+  std::filesystem::copy_file(sharded / manifest.shards[1], sharded / "shard_003.db");
+  CHECK_THAT(sharded_query_refusal(sharded, scan), Catch::Contains("shard_003.db: a database"));
+  std::filesystem::remove(sharded / "shard_003.db");
+  CHECK(sharded_query_refusal(sharded, scan).empty());
+}
+
+TEST_CASE("a sharded collection is checked when opened: other parameters, names in two shards",
+          "[sharding][query][cli]") {
+  TempDir dir;
+  const std::string folder = dir / "collection";
+  const std::filesystem::path sharded = dir.path() / "sharded";
+  const ShardManifest manifest = sharded_collection(sharded, folder, 12, 3);
+  const std::string scan = folder + "/shape_004.off";
+
+  // One shape of shard 0 described again with Dijkstra geodesics, straight into its shard.
+  std::string victim;
+  for (int k = 0; k < 12 && victim.empty(); ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, "shape_%03d", k);
+    if (shard_of(name, 3) == 0) victim = name;
+  }
+  REQUIRE(!victim.empty());
+  const std::string shard0 = (sharded / manifest.shards[0]).string();
+  REQUIRE(run_isopart({"index", shard0, folder + "/" + victim + ".off", "--geodesics", "dijkstra",
+                       "--force", "--quiet"})
+              .exit_code == 0);
+  const std::string refusal = sharded_query_refusal(sharded, scan);
+  CHECK_THAT(refusal, Catch::Contains(shard0 + ": 1 shape described with dijkstra geodesics") &&
+                          Catch::Contains("not with the collection's heat geodesics"));
+  auto checked = run_isopart({"check", "--shards", sharded.string()});
+  CHECK(checked.exit_code == 1);
+  CHECK_THAT(checked.err, Catch::Contains("1 shape described with dijkstra"));
+  // The cure named: that shape described again with the collection's parameters.
+  REQUIRE(run_isopart({"index", "--shards", sharded.string(), folder, "--force", "--quiet"})
+              .exit_code == 0);
+  CHECK(sharded_query_refusal(sharded, scan).empty());
+
+  // Shard 1 copied over shard 2: every shape of shard 1 is then in two shards.
+  const std::size_t in_shard_1 = Store::open((sharded / manifest.shards[1]).string()).shape_count();
+  REQUIRE(in_shard_1 > 0);
+  std::filesystem::copy_file(sharded / manifest.shards[1], sharded / manifest.shards[2],
+                             std::filesystem::copy_options::overwrite_existing);
+  CHECK_THAT(sharded_query_refusal(sharded, scan),
+             Catch::Contains("shard_002.db: shape 'shape_") &&
+                 Catch::Contains("belongs in shard_001.db by its name's hash"));
+  checked = run_isopart({"check", "--shards", sharded.string()});
+  CHECK(checked.exit_code == 1);
+  std::size_t in_two = 0;
+  for (const std::string& line : lines_of(checked.err))
+    if (line.find("is in 2 shards: shard_001.db and shard_002.db") != std::string::npos) ++in_two;
+  CHECK(in_two == in_shard_1);
+  const auto json = run_isopart({"check", "--shards", sharded.string(), "--json"});
+  CHECK(json.exit_code == 1);
+  const nlohmann::json report = nlohmann::json::parse(json.out);
+  CHECK(report["ok"] == false);
+  CHECK(report["shard_count_recorded"] == 3);
+  CHECK(report["problems"].size() == in_shard_1);
+}
+
+TEST_CASE("a single database with mixed parameter sets is refused by query and reported by check",
+          "[query][cli]") {
+  TempDir dir;
+  const std::string folder = dir / "collection";
+  isopart_test::write_test_collection(folder, 4);
+  const std::string db = dir / "shapes.db";
+  REQUIRE(run_isopart({"index", db, folder, "--quiet"}).exit_code == 0);
+  const std::string scan = folder + "/shape_001.off";
+  REQUIRE(run_isopart({"query", db, scan, "--top", "2", "--refine", "1"}).exit_code == 0);
+  REQUIRE(run_isopart({"check", db}).exit_code == 0);
+
+  REQUIRE(run_isopart({"index", db, folder + "/shape_002.off", "--geodesics", "dijkstra", "--force",
+                       "--quiet"})
+              .exit_code == 0);
+  const auto refused = run_isopart({"query", db, scan, "--top", "2", "--refine", "1"});
+  CHECK(refused.exit_code == 1);
+  CHECK(refused.out.empty());
+  CHECK(lines_of(refused.err).size() == 1);
+  CHECK_THAT(refused.err, Catch::Contains(db + ": shapes described with 2 parameter sets") &&
+                              Catch::Contains("3 shapes with heat geodesics") &&
+                              Catch::Contains("1 shape with dijkstra geodesics") &&
+                              Catch::Contains("isopart index --force " + db));
+  const auto checked = run_isopart({"check", db});
+  CHECK(checked.exit_code == 1);
+  CHECK_THAT(checked.err, Catch::Contains("2 parameter sets"));
+
+  REQUIRE(run_isopart({"index", db, folder, "--force", "--quiet"}).exit_code == 0);
+  CHECK(run_isopart({"query", db, scan, "--top", "2", "--refine", "1"}).exit_code == 0);
+  CHECK(run_isopart({"check", db}).exit_code == 0);
 }
 
 #ifdef ISOPART_MPIEXEC
