@@ -42,6 +42,7 @@ struct IndexCommandOptions {
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool force = false;
   bool include_partial_scans = false;
+  bool allow_outside_paths = false;
   bool json = false;
   bool quiet = false;
   std::string backend = isopart::to_string(isopart::DescriptorParams{}.backend);
@@ -199,6 +200,7 @@ isopart::IndexOptions index_options_of(const IndexCommandOptions& options) {
   index_options.threads = options.jobs;
   index_options.force = options.force;
   index_options.include_partial_scans = options.include_partial_scans;
+  index_options.allow_outside_paths = options.allow_outside_paths;
   index_options.stop = &stop_requested;
   return index_options;
 }
@@ -392,6 +394,9 @@ void add_index_command(CLI::App& app) {
   isopart_cli::add_threads_option(*cmd, "-j,--jobs", options->jobs, "files described in parallel")
       ->capture_default_str();
   cmd->add_flag("--force", options->force, "recompute every file, changed or not");
+  cmd->add_flag("--allow-outside-paths", options->allow_outside_paths,
+                "index manifest entries that resolve outside their manifest's folder (a "
+                "\"../\" path, an absolute path, a link out of it); refused otherwise");
   cmd->add_flag("--partials", options->include_partial_scans,
                 "also index the partial scans (queries) a manifest lists");
   CLI::Option* label =

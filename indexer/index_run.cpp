@@ -321,7 +321,8 @@ IndexSummary index_paths(Store& store, std::span<const std::string> paths,
                          const std::optional<std::string>& label, const IndexOptions& options,
                          const IndexCallbacks& callbacks) {
   const auto start = Clock::now();
-  const Discovery discovery = discover_mesh_files(paths, label, options.include_partial_scans);
+  const Discovery discovery = discover_mesh_files(
+      paths, label, {options.include_partial_scans, options.allow_outside_paths});
   if (callbacks.on_note)
     for (const std::string& note : discovery.notes) callbacks.on_note(note);
   std::vector<FileOutcome> discovery_failures;

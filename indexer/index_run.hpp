@@ -26,6 +26,7 @@ struct IndexOptions {
   int threads = 1;
   bool force = false;                  // recompute every file, unchanged or not
   bool include_partial_scans = false;  // also the "partial" entries of manifests
+  bool allow_outside_paths = false;    // manifest entries outside their folder (DiscoveryRules)
   // When set (e.g. by a signal handler) no new file is started; the run then ends with
   // what was finished written, within about half a second (files still being described
   // are abandoned).

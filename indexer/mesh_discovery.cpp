@@ -20,7 +20,7 @@ constexpr const char* manifest_file_name = "manifest.json";
 
 struct Scan {
   const std::optional<std::string>& label;
-  bool include_partial_scans;
+  const DiscoveryRules& rules;
   Discovery& discovery;
 };
 
@@ -43,12 +43,19 @@ void add_manifest(Scan& scan, const fs::path& folder) {
   }
   int partial_scans = 0, held_out = 0;
   for (ListedShape& shape : listed) {
-    if (shape.kind == "partial" && !scan.include_partial_scans) {
+    if (shape.kind == "partial" && !scan.rules.include_partial_scans) {
       ++partial_scans;
       continue;
     }
     if (shape.kind == "held_out") {
       ++held_out;
+      continue;
+    }
+    if (!scan.rules.allow_outside_paths && !resolves_inside(folder, shape.file)) {
+      scan.discovery.errors.push_back(fmt::format(
+          "{}: entry \"{}\" resolves outside the manifest's folder: refused (index with "
+          "--allow-outside-paths to accept it)",
+          (folder / manifest_file_name).string(), shape.file));
       continue;
     }
     const fs::path path = folder / shape.file;
@@ -120,6 +127,21 @@ void drop_repeated_files(Discovery& discovery) {
 
 }  // namespace
 
+bool resolves_inside(const fs::path& folder, const std::string& entry) {
+  const fs::path written(entry);
+  if (written.is_absolute()) return false;
+  std::error_code error;
+  const fs::path root = fs::weakly_canonical(fs::absolute(folder), error);
+  if (error) return false;
+  const fs::path resolved = fs::weakly_canonical(root / written, error);
+  if (error) return false;
+  // Inside: the folder's own parts are a prefix of the resolved path's.
+  auto r = resolved.begin();
+  for (auto f = root.begin(); f != root.end(); ++f, ++r)
+    if (r == resolved.end() || *r != *f) return false;
+  return r != resolved.end();
+}
+
 bool has_mesh_extension(const fs::path& path) {
   std::string extension = path.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
@@ -128,9 +150,10 @@ bool has_mesh_extension(const fs::path& path) {
 }
 
 Discovery discover_mesh_files(std::span<const std::string> paths,
-                              const std::optional<std::string>& label, bool include_partial_scans) {
+                              const std::optional<std::string>& label,
+                              const DiscoveryRules& rules) {
   Discovery discovery;
-  Scan scan{label, include_partial_scans, discovery};
+  Scan scan{label, rules, discovery};
   for (const std::string& given : paths) {
     const fs::path path(given);
     std::error_code error;

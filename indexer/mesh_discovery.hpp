@@ -25,12 +25,26 @@ struct Discovery {
   std::vector<std::string> notes;   // renamed duplicates, repeated files
 };
 
+struct DiscoveryRules {
+  bool include_partial_scans = false;  // also the "partial" entries of manifests
+  // Also manifest entries that resolve outside their manifest's folder (`../x.off`, an
+  // absolute path, a symbolic link out of it); refused otherwise.
+  bool allow_outside_paths = false;
+};
+
 bool has_mesh_extension(const std::filesystem::path& path);
 
+// True when `entry` (a manifest's "file", as written) names a file inside `folder` once
+// every symbolic link of it is followed; the parts that do not exist are judged as
+// written, so the answer is the same whether the file exists or not.
+bool resolves_inside(const std::filesystem::path& folder, const std::string& entry);
+
 // `label`, when given, is the label of every file (it overrides manifests). Names are
-// the manifest's or the file name without extension, made unique.
+// the manifest's or the file name without extension, made unique. A manifest entry that
+// resolves outside its folder is an error naming the entry as written (unless allowed),
+// whether or not its file exists.
 Discovery discover_mesh_files(std::span<const std::string> paths,
                               const std::optional<std::string>& label,
-                              bool include_partial_scans = false);
+                              const DiscoveryRules& rules = {});
 
 }  // namespace isopart

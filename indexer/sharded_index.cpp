@@ -74,7 +74,8 @@ IndexSummary index_sharded(const std::filesystem::path& directory, const ShardMa
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  const Discovery discovery = discover_mesh_files(paths, label, options.include_partial_scans);
+  const Discovery discovery = discover_mesh_files(
+      paths, label, {options.include_partial_scans, options.allow_outside_paths});
   IndexSummary summary;
   if (part.rank == 0) {
     if (callbacks.on_note)

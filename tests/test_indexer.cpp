@@ -62,7 +62,8 @@ TEST_CASE("indexer: folders are scanned recursively, manifests give names and la
   CHECK_FALSE(found.entries.front().label);
   for (const IndexEntry& entry : found.entries) CHECK(fs::path(entry.absolute_path).is_absolute());
   // Partial scans (queries) only when asked for.
-  const Discovery with_partials = discover_mesh_files(paths, std::nullopt, true);
+  const Discovery with_partials =
+      discover_mesh_files(paths, std::nullopt, {.include_partial_scans = true});
   CHECK(with_partials.entries.back().name == "horse_cut");
 
   // --label overrides everything; a file given twice is indexed once; an explicit file of
