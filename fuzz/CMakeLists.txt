@@ -1,6 +1,7 @@
-# One libFuzzer executable per reader: fuzz_off, fuzz_obj, fuzz_ply, fuzz_stl. The reader,
-# cleaning and geodesic sources are compiled once with coverage instrumentation,
-# AddressSanitizer and UndefinedBehaviorSanitizer, and linked into each.
+# One libFuzzer executable per reader: fuzz_off, fuzz_obj, fuzz_ply, fuzz_stl, and
+# fuzz_shards for shards.json. The mesh reader, cleaning and geodesic sources are compiled
+# once with coverage instrumentation, AddressSanitizer and UndefinedBehaviorSanitizer, and
+# linked into each mesh target.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "ISOPART_FUZZ needs clang (CXX=clang++)")
 endif()
@@ -25,3 +26,10 @@ foreach(format off obj ply stl)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_libraries(fuzz_${format} PRIVATE isopart_fuzzed isopart_warnings)
 endforeach()
+# The shards.json parser, with the JSON library it reads through.
+add_executable(fuzz_shards fuzz_shard_manifest.cpp
+  ${PROJECT_SOURCE_DIR}/collection/shard_manifest.cpp)
+target_include_directories(fuzz_shards PRIVATE ${PROJECT_SOURCE_DIR}/collection)
+target_compile_options(fuzz_shards PRIVATE -fsanitize=fuzzer ${isopart_fuzz_flags})
+target_link_options(fuzz_shards PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(fuzz_shards PRIVATE nlohmann_json::nlohmann_json fmt::fmt isopart_warnings)
