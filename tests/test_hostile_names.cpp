@@ -4,8 +4,10 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <set>
 
 #include "json_text.hpp"
+#include "store.hpp"
 #include "test_indexer_support.hpp"
 #include "text_escape.hpp"
 
@@ -132,4 +134,70 @@ TEST_CASE("info prints labels escaped as list does", "[names][cli]") {
   const auto json = run_isopart({"info", db, "--json"});
   REQUIRE(json.exit_code == 0);
   CHECK(nlohmann::json::parse(json.out)["labels"].contains("evil\x1b[2J\\xff"));
+}
+
+TEST_CASE(
+    "a corpus of 1,000 random byte strings as names and labels: list and query JSON parse, "
+    "the page's data has no '<'",
+    "[names][cli]") {
+  TempDir dir;
+  const std::string db = dir / "hostile.db";
+  const std::string scan = dir / "ball.off";
+  write_off(icosphere(1), scan);
+  const ShapeDescriptor descriptor = describe_shape(icosphere(1), DescriptorParams{});
+  std::mt19937 random(1000);
+  std::set<std::string> names;
+  std::vector<StoredShape> shapes;
+  for (const std::string fixed : {"<!--<script>", "</script><b>x", "a\xe2\x80\xa8z", "bad\xffname"})
+    names.insert(fixed);
+  while (names.size() < 1000) {
+    std::string bytes(1 + random() % 24, '\0');
+    for (char& c : bytes) c = static_cast<char>(random() % 256);
+    names.insert(bytes);
+  }
+  for (const std::string& name : names) {
+    StoredShape& shape = shapes.emplace_back();
+    shape.name = name;
+    std::string label(random() % 12, '\0');
+    for (char& c : label) c = static_cast<char>(random() % 256);
+    shape.label = label;
+    shape.source_path = scan;  // the page loads each hit's mesh
+    shape.content_hash = "fnv1a64:0000000000000001";
+    shape.descriptor = descriptor;
+  }
+  Store::open(db).put_batch(shapes);
+  std::set<std::string> shown;
+  for (const std::string& name : names) shown.insert(escaped_text(name));
+
+  const auto listed = run_isopart({"list", db, "--json"});
+  REQUIRE(listed.exit_code == 0);
+  const nlohmann::json list = nlohmann::json::parse(listed.out);
+  REQUIRE(list.size() == 1000);
+  for (const nlohmann::json& shape : list) {
+    CHECK(shown.contains(shape["name"].get<std::string>()));
+    CHECK(unescaped_text(shape["label"].get<std::string>()));
+  }
+
+  const std::string page = dir / "page.html";
+  const auto queried = run_isopart(
+      {"query", db, scan, "--top", "30", "--refine", "30", "--json", "--html", page, "-j", "2"});
+  INFO(queried.err);
+  REQUIRE(queried.exit_code == 0);
+  const nlohmann::json result = nlohmann::json::parse(queried.out);
+  REQUIRE(result["hits"].size() == 30);
+  for (const nlohmann::json& hit : result["hits"])
+    CHECK(shown.contains(hit["name"].get<std::string>()));
+
+  const std::string html = isopart_test::read_text(page);
+  const std::string data = page_data(html);
+  REQUIRE(!data.empty());
+  CHECK(data.find('<') == std::string::npos);
+  CHECK(data.find('>') == std::string::npos);
+  CHECK(data.find("\xe2\x80\xa8") == std::string::npos);
+  // The data element ends at its own closing tag: nothing in it opened another element.
+  CHECK(html.find("</script>", html.find("id=\"isopart-data\">")) ==
+        html.find("id=\"isopart-data\">") + std::string("id=\"isopart-data\">").size() +
+            data.size());
+  CHECK_NOTHROW(nlohmann::json::parse(data));
+  CHECK(nlohmann::json::parse(data).dump().find("\\\\x") != std::string::npos);
 }
