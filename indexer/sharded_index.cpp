@@ -101,6 +101,19 @@ IndexSummary index_sharded(const std::filesystem::path& directory, const ShardMa
   }
   summary.total += mine;
 
+  // A shape found in another shard than its name's (a shard copied over another) would be
+  // skipped as stored and stay in two shards: refused before anything is written.
+  for (int s = part.rank; s < shard_count; s += part.ranks) {
+    Store store = Store::open((directory / manifest.shards[s]).string(),
+                              {.create_if_missing = false, .read_only = true});
+    for (const ShapeSummary& shape : store.list())
+      if (const int home = shard_of(shape.name, shard_count); home != s)
+        throw std::runtime_error(fmt::format(
+            "{}: shape '{}' belongs in {} by its name's hash (a shard copied over another, or "
+            "renamed?); nothing indexed; `isopart check --shards {}` lists every problem",
+            store.path(), shape.name, manifest.shards[home], directory.string()));
+  }
+
   int done_before = 0;
   int finished = 0;  // this rank's entries indexed, skipped or failed
   for (int s = part.rank; s < shard_count; s += part.ranks) {

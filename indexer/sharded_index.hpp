@@ -36,7 +36,9 @@ struct ShardedIndexPart {
 
 // Discovers `paths` (as index_paths does; discovery errors are counted by rank 0 only),
 // then indexes this rank's entries shard by shard, recording one run in each shard.
-// Per-shard progress is reported as progress over this rank's entries.
+// Per-shard progress is reported as progress over this rank's entries. Throws
+// std::runtime_error, nothing written, when one of this rank's shards holds a shape whose
+// name belongs in another shard.
 IndexSummary index_sharded(const std::filesystem::path& directory, const ShardManifest& manifest,
                            std::span<const std::string> paths,
                            const std::optional<std::string>& label, const IndexOptions& options,

@@ -390,6 +390,10 @@ TEST_CASE("a sharded collection is checked when opened: other parameters, names 
   CHECK_THAT(sharded_query_refusal(sharded, scan),
              Catch::Contains("shard_002.db: shape 'shape_") &&
                  Catch::Contains("belongs in shard_001.db by its name's hash"));
+  const auto reindexed = run_isopart({"index", "--shards", sharded.string(), folder, "--quiet"});
+  CHECK(reindexed.exit_code == 1);  // it skipped every file before, as stored
+  CHECK_THAT(reindexed.err,
+             Catch::Contains("belongs in shard_001.db") && Catch::Contains("nothing indexed"));
   checked = run_isopart({"check", "--shards", sharded.string()});
   CHECK(checked.exit_code == 1);
   std::size_t in_two = 0;
