@@ -37,6 +37,12 @@ ShardManifest create_or_open_sharded_collection(const std::filesystem::path& dir
   const SharedIndexingParameters wanted = shared_parameters(params);
   if (has_shard_manifest(directory)) {
     ShardManifest manifest = read_shard_manifest(directory);
+    // Shapes placed by another count than the one they were placed by would be in two shards.
+    if (manifest.recorded_shard_count && *manifest.recorded_shard_count != manifest.shard_count())
+      throw std::runtime_error(fmt::format(
+          "{}: records {} shards but lists {} (an entry dropped or added since it was written)",
+          (directory / shard_manifest_file).string(), *manifest.recorded_shard_count,
+          manifest.shard_count()));
     if (manifest.parameters != wanted) {
       const SharedIndexingParameters& q = manifest.parameters;
       throw std::runtime_error(fmt::format(
@@ -68,7 +74,8 @@ IndexSummary index_sharded(const std::filesystem::path& directory, const ShardMa
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  const Discovery discovery = discover_mesh_files(paths, label, options.include_partial_scans);
+  const Discovery discovery = discover_mesh_files(
+      paths, label, {options.include_partial_scans, options.allow_outside_paths});
   IndexSummary summary;
   if (part.rank == 0) {
     if (callbacks.on_note)
@@ -93,6 +100,19 @@ IndexSummary index_sharded(const std::filesystem::path& directory, const ShardMa
     ++mine;
   }
   summary.total += mine;
+
+  // A shape found in another shard than its name's (a shard copied over another) would be
+  // skipped as stored and stay in two shards: refused before anything is written.
+  for (int s = part.rank; s < shard_count; s += part.ranks) {
+    Store store = Store::open((directory / manifest.shards[s]).string(),
+                              {.create_if_missing = false, .read_only = true});
+    for (const ShapeSummary& shape : store.list())
+      if (const int home = shard_of(shape.name, shard_count); home != s)
+        throw std::runtime_error(fmt::format(
+            "{}: shape '{}' belongs in {} by its name's hash (a shard copied over another, or "
+            "renamed?); nothing indexed; `isopart check --shards {}` lists every problem",
+            store.path(), shape.name, manifest.shards[home], directory.string()));
+  }
 
   int done_before = 0;
   int finished = 0;  // this rank's entries indexed, skipped or failed

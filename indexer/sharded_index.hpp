@@ -23,7 +23,8 @@ SharedIndexingParameters shared_parameters(const DescriptorParams& params);
 DescriptorParams descriptor_params(const SharedIndexingParameters& parameters);
 
 // Creates DIR, its manifest and every (empty, migrated) shard database when DIR has no
-// manifest; otherwise reads the manifest and checks that `params` are the ones it names.
+// manifest; otherwise reads the manifest and checks that `params` are the ones it names
+// and that it lists the number of shards it records.
 // `shard_count` is used only when creating. Throws std::runtime_error naming the file.
 ShardManifest create_or_open_sharded_collection(const std::filesystem::path& directory,
                                                 const DescriptorParams& params, int shard_count);
@@ -35,7 +36,9 @@ struct ShardedIndexPart {
 
 // Discovers `paths` (as index_paths does; discovery errors are counted by rank 0 only),
 // then indexes this rank's entries shard by shard, recording one run in each shard.
-// Per-shard progress is reported as progress over this rank's entries.
+// Per-shard progress is reported as progress over this rank's entries. Throws
+// std::runtime_error, nothing written, when one of this rank's shards holds a shape whose
+// name belongs in another shard.
 IndexSummary index_sharded(const std::filesystem::path& directory, const ShardManifest& manifest,
                            std::span<const std::string> paths,
                            const std::optional<std::string>& label, const IndexOptions& options,
