@@ -2,6 +2,7 @@ add_library(isopart_engine STATIC
   allocator_policy.cpp
   mesh.cpp
   mesh_io.cpp
+  input_changes.cpp
   outward_orientation.cpp
   bisected_cholesky.cpp
   polygon_soup.cpp

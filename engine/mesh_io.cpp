@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numeric>
 #include <sstream>
 #include <unordered_map>
@@ -121,6 +122,18 @@ std::vector<int> first_point_at_same_position(const PolygonSoup& soup) {
   return representative;
 }
 
+// The vertices of `triangles` at the position of a lower-numbered vertex (merged into it).
+int merged_vertex_count(const std::vector<Triangle>& triangles,
+                        const std::vector<int>& first_at_position) {
+  std::vector<bool> referenced(first_at_position.size(), false);
+  for (const Triangle& t : triangles)
+    for (const int v : t) referenced[v] = true;
+  int merged = 0;
+  for (std::size_t v = 0; v < first_at_position.size(); ++v)
+    if (referenced[v] && first_at_position[v] != static_cast<int>(v)) ++merged;
+  return merged;
+}
+
 // True when the triangles already form an oriented 2-manifold (possibly with boundary and
 // several components): around every vertex the incident triangles form one fan, wound the
 // same way. Repair and orientation would then change nothing. The fan of vertex v is its
@@ -167,9 +180,10 @@ bool is_oriented_manifold(const std::vector<Triangle>& triangles, std::size_t po
   return true;
 }
 
-// Keeps the triangles of the connected component (through shared vertices) with most faces.
+// Keeps the triangles of the connected component (through shared vertices) with most faces;
+// counts the components and the vertices of each one dropped (largest first).
 std::vector<Triangle> largest_component(const std::vector<Triangle>& triangles, std::size_t points,
-                                        int& components) {
+                                        LoadReport& report) {
   std::vector<std::size_t> parent(points);
   std::iota(parent.begin(), parent.end(), 0);
   auto find = [&](std::size_t x) {
@@ -180,16 +194,30 @@ std::vector<Triangle> largest_component(const std::vector<Triangle>& triangles, 
     for (int k = 1; k < 3; ++k) parent[find(t[k])] = find(t[0]);
   std::vector<std::size_t> faces_per_root(points, 0);
   for (const Triangle& t : triangles) ++faces_per_root[find(t[0])];
-  components = 0;
+  report.components = 0;
   std::size_t best_root = 0, best_count = 0;
   for (std::size_t root = 0; root < points; ++root) {
-    if (faces_per_root[root] > 0) ++components;
+    if (faces_per_root[root] > 0) ++report.components;
     if (faces_per_root[root] > best_count) best_root = root, best_count = faces_per_root[root];
   }
   std::vector<Triangle> kept;
   kept.reserve(best_count);
   for (const Triangle& t : triangles)
     if (find(t[0]) == best_root) kept.push_back(t);
+  report.dropped_piece_vertices.clear();
+  report.dropped_piece_faces = static_cast<int>(triangles.size() - kept.size());
+  if (report.components > 1) {
+    std::vector<int> vertices_per_root(points, 0);
+    std::vector<bool> counted(points, false);
+    for (const Triangle& t : triangles)
+      for (const int v : t)
+        if (!counted[v]) counted[v] = true, ++vertices_per_root[find(v)];
+    for (std::size_t root = 0; root < points; ++root)
+      if (faces_per_root[root] > 0 && root != best_root)
+        report.dropped_piece_vertices.push_back(vertices_per_root[root]);
+    std::sort(report.dropped_piece_vertices.begin(), report.dropped_piece_vertices.end(),
+              std::greater<>());
+  }
   return kept;
 }
 
@@ -247,7 +275,7 @@ Mesh repaired_mesh(const PolygonSoup& soup, const std::vector<Triangle>& triangl
   std::vector<Triangle> repaired;
   repaired.reserve(polygons.size());
   for (const Polygon& p : polygons) repaired.push_back({int(p[0]), int(p[1]), int(p[2])});
-  repaired = largest_component(repaired, points.size(), report.components);
+  repaired = largest_component(repaired, points.size(), report);
   return mesh_of(
       repaired, points.size(),
       [&](int v) { return Eigen::Vector3d(points[v].x(), points[v].y(), points[v].z()); },
@@ -327,12 +355,13 @@ LoadedMesh mesh_from_soup(const PolygonSoup& soup, const std::string& path, Repa
   // The cheap path first: merge points at the same position (each to the lowest-numbered),
   // and when that leaves an oriented manifold, nothing else needs repair.
   const std::vector<int> first_at_position = first_point_at_same_position(soup);
+  report.merged_vertices = merged_vertex_count(triangles, first_at_position);
   std::vector<Triangle> merged = triangles;
   for (Triangle& t : merged)
     for (int& v : t) v = first_at_position[v];
   Mesh mesh;
   if (repair == RepairPath::automatic && is_oriented_manifold(merged, soup.points.size())) {
-    merged = largest_component(merged, soup.points.size(), report.components);
+    merged = largest_component(merged, soup.points.size(), report);
     mesh = mesh_of(
         merged, soup.points.size(), [&](int v) { return vector_of(soup.points[v]); },
         [](int v) { return v; });

@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "mesh.hpp"
 #include "polygon_soup.hpp"
@@ -20,10 +21,15 @@ struct MeshError : std::runtime_error {
 struct LoadReport {
   int file_vertices = 0;
   int file_faces = 0;
-  int components = 0;               // connected components after repair
-  int dropped_vertices = 0;         // not in the kept component, unreferenced or merged
-  int dropped_faces = 0;            // degenerate, duplicate, or outside the kept component
-  int split_vertices = 0;           // copies made to resolve non-manifold vertices
+  int components = 0;        // connected components after repair
+  int dropped_vertices = 0;  // not in the kept component, unreferenced or merged
+  int dropped_faces = 0;     // degenerate, duplicate, or outside the kept component
+  int split_vertices = 0;    // copies made to resolve non-manifold vertices
+  int merged_vertices = 0;   // at the position of a lower-numbered vertex, merged into it
+  // The vertex count of each connected component dropped (all but the largest), largest
+  // first; in the file's vertices, split copies counted.
+  std::vector<int> dropped_piece_vertices;
+  int dropped_piece_faces = 0;      // faces of those components (counted in dropped_faces too)
   int triangulated_polygons = 0;    // faces with more than three corners, fanned
   bool reoriented_outward = false;  // all faces flipped so that normals point outward
   bool repaired = false;            // took CGAL's soup repair and orientation path

@@ -45,6 +45,7 @@ ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params,
       mesh.vertex_count() > vertex_budget ? decimated(mesh, vertex_budget) : std::nullopt;
   const Mesh& surface = coarse ? coarse->mesh : mesh;
   shape.area = surface_area(surface);
+  shape.measured_vertex_count = surface.vertex_count();
 
   const auto solver = make_geodesic_solver(surface, params.backend);
   SamplingParams sampling;

@@ -73,6 +73,9 @@ struct ShapeDescriptor {
   // The lengthening divided out of an open mesh's lengths (1 for a closed mesh); computed,
   // not stored.
   double noise_lengthening = 1;
+  // Vertices of the mesh the intrinsic quantities were measured on: the decimated copy's
+  // above the budget, else vertex_count; computed, not stored (0 in a record read back).
+  int measured_vertex_count = 0;
   DescriptorParams params;
   int algorithm_version = descriptor_algorithm_version;
 
