@@ -38,8 +38,8 @@ int write_query_page(const QueryResult& result, const std::string& scan_path,
   page.notes.push_back(fmt::format(
       "{} stored shapes ranked; the refined hits below, best first. Colours: each stored shape's "
       "position field, carried to the scan through the hit's dense map; numbers: the sparse "
-      "extremity pairs. kappa = the scan's scale relative to the hit.",
-      result.stored_shapes));
+      "extremity pairs. kappa = the scan's scale relative to the hit. {}.",
+      result.stored_shapes, order_score_legend()));
   int failures = 0;
   for (std::size_t r = 0; r < result.hits.size(); ++r) {
     const QueryHit& hit = result.hits[r];
@@ -54,8 +54,11 @@ int write_query_page(const QueryResult& result, const std::string& scan_path,
       view.facts = {{"rank", fmt::format("{}", r + 1)},
                     {"name", hit.name},
                     {"label", hit.label},
+                    {"order score", fmt::format("{:.6f}", order_score(hit.ordering))},
+                    {"placed by", fmt::format("{} {:.4f}", to_string(hit.ordering.tier),
+                                              hit.ordering.tier_score)},
                     {"D_iso", fmt::format("{:.4f}", hit.search_distortion)},
-                    {"stage 2", fmt::format("{:.4f}", hit.stage2_score)}};
+                    {"stage 2", fmt::format("{:.4f}", hit.ordering.stage2_score)}};
       add_match_facts(view, hit.match, hit.kappa);
       page.hits.push_back(std::move(view));
     } catch (const std::exception& e) {  // the stored file may have moved since indexing

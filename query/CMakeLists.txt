@@ -3,6 +3,7 @@ add_library(isopart_query STATIC
   scan_preparation.cpp
   stage2_scoring.cpp
   query_run.cpp
+  hit_order.cpp
   correspondence_export.cpp
   rank_group.cpp
   sharded_wire.cpp

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <set>
 #include <stdexcept>
 
 #include <tbb/info.h>
@@ -30,7 +31,13 @@ void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
       std::min(match.target_extremities, hit.shape.descriptor.samples.size());
   hit.match = match_shapes(scan, hit.shape.descriptor, match);
   hit.kappa = hit.match.kappa();
-  if (!match.verify) hit.stage2_score = hit.match.dense().dhat_iso;
+  if (!match.verify) {
+    hit.stage2_score = hit.match.dense().dhat_iso;
+    hit.ordering.tier = OrderTier::stage2;
+    hit.ordering.tier_score = hit.ordering.stage2_score = hit.stage2_score;
+    hit.ordering.stage2 = {hit.stage2_score, 0, 0};
+    hit.ordering.stage2_weighted = false;
+  }
   hit.refine_seconds += seconds_since(start);
 }
 
@@ -50,7 +57,20 @@ void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   // The matcher measured the chord imbalance of every dense map it made (0 when none).
   hit.stage2_score = stage2_score(scoring, map.dense().dhat_iso, imbalance.value_or(0),
                                   map.best().chord_imbalance);
+  hit.ordering.tier = OrderTier::stage2;
+  hit.ordering.tier_score = hit.ordering.stage2_score = hit.stage2_score;
+  hit.ordering.stage2 = {map.dense().dhat_iso, imbalance.value_or(0), map.best().chord_imbalance};
   hit.refine_seconds += seconds_since(start);
+}
+
+// "DB: no stored shape has the label 'L' (labels: a, b, c)".
+std::string no_such_label(Store& store, const std::string& label,
+                          const std::set<std::string>& labels) {
+  std::string known;
+  for (const std::string& l : labels)
+    if (!l.empty()) known += (known.empty() ? "" : ", ") + l;
+  return store.path() + ": no stored shape has the label '" + label + "' (" +
+         (known.empty() ? "no stored shape is labelled" : "labels: " + known) + ")";
 }
 
 }  // namespace
@@ -77,9 +97,13 @@ QueryResult run_query(Store& store, PreparedScan scan, const QueryParams& params
 
   auto start = std::chrono::steady_clock::now();
   std::vector<ExtremityBlock> blocks;
+  std::set<std::string> labels;
   store.scan_extremities(params.match.target_extremities, [&](const ExtremityBlock& block) {
     if (!params.label || block.label == *params.label) blocks.push_back(block);
+    if (params.label && blocks.empty()) labels.insert(block.label);
   });
+  if (params.label && blocks.empty())
+    throw std::runtime_error(no_such_label(store, *params.label, labels));
   result.timings.ranking_read = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
@@ -157,6 +181,10 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
   // (and --no-verify) the score is the match's own, so every survivor is matched first.
   // TBB runs no more threads than the cores, and warns on stderr when an arena asks for more.
   tbb::task_arena workers(std::min(worker_count(params.threads), tbb::info::default_concurrency()));
+  for (QueryHit& hit : hits) {
+    hit.ordering = {};
+    hit.ordering.tier_score = hit.ordering.stage1_distortion = hit.search_distortion;
+  }
   const auto for_each_refined = [&](auto&& work) {
     const auto end =
         std::partition_point(hits.begin(), hits.end(), [](const QueryHit& h) { return h.refined; });
@@ -198,6 +226,9 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
             .value_or(0);
     hit->stage2_score = rerank_score(params.scoring, hit->stage2_score, map.dense().dhat_iso, area,
                                      map.best().chord_imbalance);
+    hit->ordering.tier = OrderTier::rerank;
+    hit->ordering.tier_score = hit->stage2_score;
+    hit->ordering.refined = {map.dense().dhat_iso, area, map.best().chord_imbalance};
   }
   std::stable_sort(hits.begin(), rerank_end, by_stage2_score);
   keep_first(params.top);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "hit_order.hpp"
 #include "match.hpp"
 #include "mesh_io.hpp"
 #include "ranking.hpp"
@@ -45,6 +46,9 @@ struct QueryHit {
   // it and reports `match`'s map; under the paper's rule (and --no-verify) it is eq. 7 of
   // `match`'s map.
   double stage2_score = 0;
+  // The tier and score that placed the hit in the list and their terms (hit_order.hpp),
+  // filled by refine_hits: order_score(ordering) is non-decreasing down the list.
+  HitOrdering ordering;
   StoredShape shape;
   double refine_seconds = 0;
 };

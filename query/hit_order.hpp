@@ -1,0 +1,57 @@
+// The one number a query's hits are listed by (lower first), and the parts it is made of.
+//
+// The list has up to three tiers, in this order, each sorted by its own score
+// (stage2_scoring.hpp): the first Stage2Scoring::rerank_count survivors by the re-rank's
+// s (their refined maps weighed in), the other survivors by stage 2's s2 (the paper's
+// dense map; D̂_iso of the match's map under the paper's rule and --no-verify), and the
+// shapes not refined by stage 1's D_iso. The scores of two tiers are not on one scale, so
+// the order score is the tier (0, 1 or 2) plus the tier's score x squashed into [0, 1) as
+// x / (1 + x): non-decreasing down every list, and the same for the same tier and score
+// in any query.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace isopart {
+
+enum class OrderTier { rerank = 0, stage2 = 1, stage1 = 2 };
+
+// "re-rank", "stage 2" or "stage 1".
+std::string to_string(OrderTier tier);
+
+// The terms of a stage-2 or re-rank score: D̂_iso of the map, its local area imbalance and
+// chord imbalance (0 where not measured or not used).
+struct Stage2Terms {
+  double dhat_iso = 0;
+  double area_imbalance = 0;
+  double chord_imbalance = 0;
+};
+
+// How a hit was placed, filled by stage 1 and refine_hits (query_run.hpp).
+struct HitOrdering {
+  OrderTier tier = OrderTier::stage1;
+  double tier_score = 0;         // the score the tier sorts by (s, s2 or D_iso)
+  double stage1_distortion = 0;  // D_iso^(1) (or ^(2)) of stage 1
+  // Stage 2's s2 and its terms (the paper's dense map), for the tiers rerank and stage2.
+  double stage2_score = 0;
+  Stage2Terms stage2;
+  bool stage2_weighted = true;  // false under the paper's rule: s2 is D̂_iso alone
+  // The refined map's terms, for the tier rerank.
+  Stage2Terms refined;
+};
+
+// tier + x / (1 + x), x = the tier's score (clamped at 0).
+double order_score(const HitOrdering& ordering);
+
+// The named figures the order score is made of, in a fixed order: "tier_score", then the
+// tier's terms: "stage1_distortion" for stage 1; "stage2_score", "dhat_iso" and (unless
+// under the paper's rule) "area_imbalance", "chord_imbalance" for stage 2; and for the
+// re-rank also "refined_dhat_iso", "refined_area_imbalance", "refined_chord_imbalance".
+std::vector<std::pair<std::string, double>> order_parts(const HitOrdering& ordering);
+
+// The table legend's sentence.
+std::string order_score_legend();
+
+}  // namespace isopart
