@@ -4,3 +4,4 @@ add_executable(isopart ${isopart_cli_sources})
 target_link_libraries(isopart PRIVATE isopart_cli_libs isopart_warnings CLI11::CLI11
   nlohmann_json::nlohmann_json fmt::fmt)
 set_target_properties(isopart PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_compile_definitions(isopart PRIVATE ISOPART_VERSION="${PROJECT_VERSION}")

@@ -14,6 +14,7 @@
 
 #include "commands.hpp"
 #include "index_run.hpp"
+#include "input_report.hpp"
 #include "match_options.hpp"
 #include "progress_line.hpp"
 #include "rank_world.hpp"
@@ -143,6 +144,7 @@ nlohmann::json summary_json(const IndexSummary& summary, const IndexCommandOptio
       entry["vertices"] = file.vertices;
       entry["samples"] = file.samples;
       entry["seconds"] = file.seconds;
+      if (file.input.load.file_vertices > 0) entry["input"] = isopart_cli::input_json(file.input);
     }
     files.push_back(std::move(entry));
   }
@@ -391,7 +393,9 @@ void add_index_command(CLI::App& app) {
       ->capture_default_str();
   isopart_cli::add_threads_option(*cmd, "-j,--jobs", options->jobs, "files described in parallel")
       ->capture_default_str();
-  cmd->add_flag("--force", options->force, "recompute every file, changed or not");
+  cmd->add_flag(
+      "--force", options->force,
+      "recompute every file, changed or not, and replace shapes indexed from other files");
   cmd->add_flag("--partials", options->include_partial_scans,
                 "also index the partial scans (queries) a manifest lists");
   CLI::Option* label =

@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "evaluation.hpp"
+#include "input_report.hpp"
 #include "match.hpp"
 #include "match_options.hpp"
 #include "mesh_io.hpp"
@@ -26,6 +27,7 @@ struct MatchOptions {
   isopart_cli::MatchOptions match;
   std::string backend = "heat";
   std::optional<double> radius_factor;  // unset: pair_match_radius_factor, or the paper's
+  int top = 10;                         // candidate rows in the table (JSON lists every one)
   bool json = false;
 };
 
@@ -112,10 +114,12 @@ nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
   using namespace isopart;
   const auto mesh_json = [](const std::string& file, const LoadedMesh& mesh,
                             const ShapeDescriptor& shape) {
-    return nlohmann::json{{"file", file},
-                          {"vertices", mesh.mesh.vertex_count()},
-                          {"components", mesh.report.components},
-                          {"samples", shape.samples.size()}};
+    return nlohmann::json{
+        {"file", file},
+        {"vertices", mesh.mesh.vertex_count()},
+        {"components", mesh.report.components},
+        {"samples", shape.samples.size()},
+        {"input", isopart_cli::input_json(input_changes(mesh, shape.measured_vertex_count))}};
   };
   nlohmann::json out;
   out["source"] = mesh_json(options.source_path, r.source, r.source_shape);
@@ -131,7 +135,8 @@ nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
   nlohmann::json candidates = nlohmann::json::array();
   for (std::size_t i = 0; i < r.candidates.size(); ++i) {
     const MatchCandidate& c = r.result.candidates[i];
-    candidates.push_back({{"d_iso1", r.candidates[i].d_iso1},
+    candidates.push_back({{"candidate", i},
+                          {"d_iso1", r.candidates[i].d_iso1},
                           {"d_iso2", r.candidates[i].d_iso2},
                           {"kappa", c.kappa},
                           {"orientation", c.orientation},
@@ -165,15 +170,22 @@ nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
 }
 
 void print_report(const MatchReport& r, const MatchOptions& options) {
-  fmt::print("source {}: {} vertices, {} samples\n", isopart_cli::printable(options.source_path),
-             r.source.mesh.vertex_count(), r.source_shape.samples.size());
-  fmt::print("target {}: {} vertices, {} samples\n\n", isopart_cli::printable(options.target_path),
-             r.target.mesh.vertex_count(), r.target_shape.samples.size());
+  const auto changes = [](const isopart::LoadedMesh& mesh, const isopart::ShapeDescriptor& shape) {
+    return input_changes_text(input_changes(mesh, shape.measured_vertex_count));
+  };
+  fmt::print("source {}: {} vertices, {} samples\n  input: {}\n",
+             isopart_cli::printable(options.source_path), r.source.mesh.vertex_count(),
+             r.source_shape.samples.size(), changes(r.source, r.source_shape));
+  fmt::print("target {}: {} vertices, {} samples\n  input: {}\n\n",
+             isopart_cli::printable(options.target_path), r.target.mesh.vertex_count(),
+             r.target_shape.samples.size(), changes(r.target, r.target_shape));
   isopart_cli::Table table(
       {"candidate", "D_iso(1)", "D_iso(2)", "kappa", "verified", "D^_iso", "orient.", "dense", ""});
+  const std::size_t shown = std::min(r.candidates.size(), static_cast<std::size_t>(options.top));
   for (std::size_t c = 0; c < r.candidates.size(); ++c) {
+    if (c >= shown && static_cast<int>(c) != r.result.chosen) continue;
     const isopart::MatchCandidate& candidate = r.result.candidates[c];
-    table.add({fmt::format("{}", c + 1), fmt::format("{:.4f}", r.candidates[c].d_iso1),
+    table.add({fmt::format("{}", c), fmt::format("{:.4f}", r.candidates[c].d_iso1),
                fmt::format("{:.4f}", r.candidates[c].d_iso2),
                fmt::format("{:.4f}", candidate.kappa),
                fmt::format("{:.3f}{}", candidate.verification.score, candidate.refined ? "" : "*"),
@@ -184,9 +196,15 @@ void print_report(const MatchReport& r, const MatchOptions& options) {
                    (int(c) == r.result.chosen ? "<- chosen" : "")});
   }
   table.print();
+  const std::size_t hidden =
+      r.candidates.size() - shown - (r.result.chosen >= static_cast<int>(shown) ? 1 : 0);
+  if (hidden > 0)
+    fmt::print("... {} more candidates (--top {} shows every one; --json lists them all)\n", hidden,
+               r.candidates.size());
   fmt::print(
-      "(verified: fraction of the source's dense samples in a geodesically consistent map; "
-      "* screened only, not fully refined)\n");
+      "(candidates numbered as in --json's candidates[i] and chosen; verified: fraction of the "
+      "source's dense samples in a geodesically consistent map; * screened only, not fully "
+      "refined)\n");
   fmt::print("\nsparse map (source vertex -> target vertex):");
   for (const auto& [s, t] : r.chosen().sparse) fmt::print(" {}->{}", s, t);
   fmt::print("\nkappa (source scale / target scale) = {:.4f}\n", r.result.kappa());
@@ -249,6 +267,13 @@ void add_match_command(CLI::App& app) {
                   "ground truth: line i = target vertex of source vertex i");
   cmd->add_option("--html", options->html,
                   "write a self-contained HTML page: the source beside the target in 3D");
+  cmd->add_option("--top", options->top,
+                  "candidates listed in the table, in search order, and the chosen one (--json "
+                  "lists every one)")
+      ->capture_default_str();
   cmd->add_flag("--json", options->json, "print one JSON object");
-  cmd->callback([options] { run_match(*options); });
+  cmd->callback([options] {
+    isopart_cli::require_at_least("--top", options->top, 1);
+    run_match(*options);
+  });
 }

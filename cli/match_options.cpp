@@ -72,4 +72,10 @@ isopart::MatchParams match_params(const MatchOptions& options, int target_sample
   return isopart::match_params(match_choices(options), target_samples);
 }
 
+void require_at_least(const std::string& name, long long value, long long least) {
+  if (value < least)
+    throw CLI::ValidationError(name + " must be at least " + std::to_string(least) + ", not " +
+                               std::to_string(value));
+}
+
 }  // namespace isopart_cli

@@ -26,6 +26,9 @@ void add_match_options(CLI::App& command, MatchOptions& options);
 CLI::Option* add_threads_option(CLI::App& command, const std::string& name, int& threads,
                                 const std::string& what);
 
+// Throws CLI::ValidationError "NAME must be at least LEAST" when `value` is below it.
+void require_at_least(const std::string& name, long long value, long long least);
+
 // The options as the engine takes them (pair_matching.hpp).
 isopart::MatchChoices match_choices(const MatchOptions& options);
 

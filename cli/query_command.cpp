@@ -8,6 +8,8 @@
 
 #include "commands.hpp"
 #include "correspondence_export.hpp"
+#include "hit_order.hpp"
+#include "input_report.hpp"
 #include "match_options.hpp"
 #include "query_run.hpp"
 #include "rank_world.hpp"
@@ -34,6 +36,10 @@ nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult
   nlohmann::json j = {{"rank", rank},       {"name", hit.name},
                       {"label", hit.label}, {"search_distortion", hit.search_distortion},
                       {"kappa", hit.kappa}, {"refined", hit.refined}};
+  j["order_score"] = order_score(hit.ordering);
+  nlohmann::json order = {{"tier", to_string(hit.ordering.tier)}};
+  for (const auto& [part, value] : order_parts(hit.ordering)) order[part] = value;
+  j["order"] = std::move(order);
   if (hit.refined) {
     const MatchResult& match = hit.match;
     const ShapeDescriptor& stored = hit.shape.descriptor;
@@ -74,6 +80,10 @@ int export_hits(const QueryOptions& options, const isopart::QueryResult& result)
 
 void print_result(const QueryOptions& options, const isopart::QueryResult& result,
                   const nlohmann::json& sharded = nullptr);
+
+isopart::InputChanges scan_changes(const isopart::QueryResult& result) {
+  return isopart::input_changes(result.scan, result.scan_shape.measured_vertex_count);
+}
 
 isopart::QueryParams query_params(const QueryOptions& options) {
   using namespace isopart;
@@ -159,6 +169,7 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
     out["stored_shapes"] = result.stored_shapes;
     out["survivors_verified"] = result.survivors_verified;
     out["query_vertices"] = result.scan.mesh.vertex_count();
+    out["input"] = isopart_cli::input_json(scan_changes(result));
     out["measure"] = options.match.measure;
     out["exhaustive"] = options.exhaustive;
     out["hits"] = nlohmann::json::array();
@@ -172,34 +183,39 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
     isopart_cli::print_json(out);
     return;
   }
-  fmt::print("query {}: {} vertices, {} samples; {} stored shapes\n\n",
+  fmt::print("query {}: {} vertices, {} samples; {} stored shapes\n",
              isopart_cli::printable(options.scan), result.scan.mesh.vertex_count(),
              result.scan_shape.samples.size(), result.stored_shapes);
+  fmt::print("input: {}\n\n", input_changes_text(scan_changes(result)));
   if (result.hits.empty()) {
     fmt::print("no stored shape scores within the limits given\n");
     return;
   }
-  isopart_cli::Table table(
-      {"rank", "name", "label", "D_iso", "stage 2", "verified", "kappa", "time (s)"});
+  isopart_cli::Table table({"rank", "name", "label", "order score", "placed by", "D_iso", "stage 2",
+                            "verified", "kappa", "time (s)"});
   for (std::size_t r = 0; r < result.hits.size(); ++r) {
     const QueryHit& hit = result.hits[r];
+    const HitOrdering& order = hit.ordering;
     table.add({fmt::format("{}", r + 1), hit.name, hit.label,
+               fmt::format("{:.6f}", order_score(order)),
+               fmt::format("{} {:.4f}", to_string(order.tier), order.tier_score),
                fmt::format("{:.4f}", hit.search_distortion),
-               hit.refined ? fmt::format("{:.4f}", hit.stage2_score) : "-",
+               order.tier != OrderTier::stage1 ? fmt::format("{:.4f}", order.stage2_score) : "-",
                hit.refined ? fmt::format("{:.3f}", hit.match.score()) : "-",
                fmt::format("{:.4f}", hit.kappa),
                hit.refined ? fmt::format("{:.3f}", hit.refine_seconds) : "-"});
   }
   table.print();
   fmt::print(
-      "\nD_iso = stage 1 (ranking scan); stage 2 = D^_iso (eq. 7) of the paper's dense map, "
-      "which orders the refined hits; verified = fraction of the scan's dense samples in the "
+      "\n{}.\nD_iso = stage 1 (ranking scan); stage 2 = s2, D^_iso (eq. 7) of the paper's dense "
+      "map weighted by its area and chord imbalances; verified = fraction of the scan's dense "
+      "samples in the "
       "reported map that are geodesically consistent; kappa = the query's scale relative to "
       "the hit. Timings (s): preparation "
       "{:.3f}, "
       "ranking {:.3f} (read {:.3f}), refinement {:.3f}; {} of {} shapes abandoned early\n",
-      t.preparation, t.ranking_read + t.ranking_search, t.ranking_read, t.refinement,
-      result.ranking_stats.shapes_abandoned, result.ranking_stats.shapes_scanned);
+      order_score_legend(), t.preparation, t.ranking_read + t.ranking_search, t.ranking_read,
+      t.refinement, result.ranking_stats.shapes_abandoned, result.ranking_stats.shapes_scanned);
 }
 
 // The weights of the stage-2 score and the re-rank (query/stage2_scoring.hpp).
@@ -236,9 +252,9 @@ void add_query_command(CLI::App& app) {
   cmd->add_option("--shards", options->shards,
                   "query this sharded collection's folder instead of DB (under mpirun the "
                   "ranks scan its shards together)");
-  cmd->add_option("--top", options->top, "hits reported")->check(CLI::PositiveNumber);
+  cmd->add_option("--top", options->top, "hits reported (at least 1)")->capture_default_str();
   cmd->add_option("--refine", options->refine, "top hits refined with dense matching (R)")
-      ->check(CLI::NonNegativeNumber);
+      ->capture_default_str();
   cmd->add_option("--label", options->label, "only stored shapes with this label");
   cmd->add_option("--max-score", options->max_score, "only hits with D_iso at most this");
   isopart_cli::add_match_options(*cmd, options->match);
@@ -251,6 +267,8 @@ void add_query_command(CLI::App& app) {
                   "write a self-contained HTML page: the scan beside each refined hit in 3D");
   cmd->add_flag("--json", options->json, "print one JSON object");
   cmd->callback([options] {
+    isopart_cli::require_at_least("--top", options->top, 1);
+    isopart_cli::require_at_least("--refine", options->refine, 0);
     if (!options->shards.empty()) {
       if (options->scan.empty()) options->scan = options->database;
       options->database = options->shards;

@@ -59,11 +59,6 @@ std::optional<ShapeMetadataUpdate> metadata_change(const IndexEntry& entry,
   return update;
 }
 
-std::string components_note(const IndexEntry& entry, const LoadReport& report) {
-  return fmt::format("{}: {} connected components, kept the largest ({} vertices dropped)",
-                     entry.path, report.components, report.dropped_vertices);
-}
-
 WorkResult process_entry(const IndexEntry& entry, const FingerprintMap& stored,
                          const IndexOptions& options) {
   WorkResult result;
@@ -85,20 +80,23 @@ WorkResult process_entry(const IndexEntry& entry, const FingerprintMap& stored,
         result.metadata = metadata_change(entry, old);
         return result;
       }
-      if (old.source_path != entry.absolute_path)
-        result.notes.push_back(fmt::format("{}: replaces '{}', indexed before from {}", entry.path,
-                                           entry.name, old.source_path));
+      if (old.source_path != entry.absolute_path && !options.force)
+        throw std::runtime_error(
+            fmt::format("'{}' is indexed from {}, another file; --force replaces it", entry.name,
+                        old.source_path));
     }
 
     start = Clock::now();
     LoadedMesh loaded = load_mesh(entry.path);
     outcome.seconds.load = seconds_since(start);
-    if (loaded.report.components > 1) result.notes.push_back(components_note(entry, loaded.report));
 
     start = Clock::now();
     StoredShape shape;
     shape.descriptor = describe_shape(loaded.mesh, options.params);
     outcome.seconds.describe = seconds_since(start);
+    outcome.input = input_changes(loaded, shape.descriptor.measured_vertex_count);
+    if (outcome.input.changed())
+      result.notes.push_back(fmt::format("{}: {}", entry.path, input_changes_text(outcome.input)));
 
     shape.name = entry.name;
     // A file without a label given keeps its stored one, if any.

@@ -14,6 +14,7 @@
 #include <string_view>
 #include <vector>
 
+#include "input_changes.hpp"
 #include "mesh_discovery.hpp"
 #include "shape_descriptor.hpp"
 #include "store.hpp"
@@ -24,7 +25,9 @@ struct IndexOptions {
   DescriptorParams params;
   // Workers, at most max_worker_threads() (engine/worker_threads.hpp).
   int threads = 1;
-  bool force = false;                  // recompute every file, unchanged or not
+  // Recompute every file, unchanged or not, and let a file replace a shape indexed from
+  // another file (without it such a file fails, saying so).
+  bool force = false;
   bool include_partial_scans = false;  // also the "partial" entries of manifests
   // When set (e.g. by a signal handler) no new file is started; the run then ends with
   // what was finished written, within about half a second (files still being described
@@ -50,6 +53,7 @@ struct FileOutcome {
   std::string error;  // "PATH: reason" when failed
   int vertices = 0;
   int samples = 0;
+  InputChanges input;  // what the file became, for indexed files
   StageSeconds seconds;
 };
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <map>
 #include <set>
 #include <stdexcept>
 
@@ -22,6 +23,8 @@ struct Scan {
   const std::optional<std::string>& label;
   bool include_partial_scans;
   Discovery& discovery;
+  // The shapes listed by each manifest read so far, by folder (empty when unreadable).
+  std::map<fs::path, std::vector<ListedShape>> manifests = {};
 };
 
 void add_file(Scan& scan, const fs::path& path, std::optional<std::string> name,
@@ -68,6 +71,34 @@ void add_manifest(Scan& scan, const fs::path& folder) {
     scan.discovery.notes.push_back(
         fmt::format("{}: {} held-out shapes (sources of class queries) not indexed",
                     (folder / manifest_file_name).string(), held_out));
+}
+
+// The entry for the file of the nearest manifest.json above it that lists it, if any.
+const ListedShape* listing_of(Scan& scan, const fs::path& file) {
+  const fs::path target = fs::absolute(file).lexically_normal();
+  for (fs::path folder = target.parent_path();; folder = folder.parent_path()) {
+    auto known = scan.manifests.find(folder);
+    if (known == scan.manifests.end()) {
+      std::vector<ListedShape> listed;
+      if (fs::is_regular_file(folder / manifest_file_name)) try {
+          listed = read_listed_shapes(folder / manifest_file_name);
+        } catch (const std::exception&) {  // a file named alone does not need its manifest
+        }
+      known = scan.manifests.emplace(folder, std::move(listed)).first;
+    }
+    for (const ListedShape& shape : known->second)
+      if ((folder / shape.file).lexically_normal() == target) return &shape;
+    if (folder == folder.root_path() || folder.empty()) return nullptr;
+  }
+}
+
+// A file named on its own: with the name and label of a manifest above it that lists it.
+void add_named_file(Scan& scan, const fs::path& path) {
+  const ListedShape* listed = listing_of(scan, path);
+  if (listed)
+    add_file(scan, path, listed->name, listed->label);
+  else
+    add_file(scan, path, std::nullopt, std::nullopt);
 }
 
 void add_folder(Scan& scan, const fs::path& folder) {
@@ -138,7 +169,7 @@ Discovery discover_mesh_files(std::span<const std::string> paths,
     if (fs::is_directory(status))
       add_folder(scan, path);
     else if (fs::exists(status))
-      add_file(scan, path, std::nullopt, std::nullopt);  // any extension: the loader judges
+      add_named_file(scan, path);  // any extension: the loader judges
     else
       discovery.errors.push_back(fmt::format("{}: no such file or folder", given));
   }

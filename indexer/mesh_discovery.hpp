@@ -1,4 +1,5 @@
-// Finding the mesh files to index: explicit files, folders scanned recursively for
+// Finding the mesh files to index: explicit files (named and labelled by the nearest
+// manifest.json above them that lists them), folders scanned recursively for
 // .off .obj .ply .stl (sorted), and folders with a manifest.json, which lists the files,
 // names and labels of that folder's collection instead (its partial scans, the queries,
 // left out unless asked for).
