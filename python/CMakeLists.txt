@@ -12,3 +12,4 @@ add_test(NAME python_tests
 set_tests_properties(python_tests PROPERTIES
   ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ISOPART_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data"
   LABELS python)
+target_compile_definitions(isopart_python PRIVATE ISOPART_VERSION="${PROJECT_VERSION}")

@@ -2,6 +2,7 @@
 scaled and shuffled copy of the bunny, a part of it found in a store, and errors that name
 their input."""
 import os
+import re
 import subprocess
 import sys
 import threading
@@ -263,3 +264,84 @@ def test_names_that_are_not_utf8_come_back_escaped_as_the_cli_prints_them(tmp_pa
     assert shape["source_path"].endswith("bad\\xffname.off")
     hits = store.query(os.fsdecode(bad), top=1, refine=1, threads=1)
     assert [h["name"] for h in hits] == ["bad\\xffname"]
+
+
+def test_version_is_the_projects():
+    assert re.fullmatch(r"\d+\.\d+\.\d+", isopart.__version__)
+
+
+def test_store_takes_a_pathlib_path_and_is_a_context_manager(tmp_path):
+    ellipsoid = tmp_path / "ellipsoid.off"
+    write_off(ellipsoid, *ellipsoid_arrays((0.1, 0.05, 0.03), rings=12, segments=24))
+    other = tmp_path / "other.off"
+    write_off(other, *ellipsoid_arrays((0.1, 0.08, 0.03), rings=12, segments=24))
+    path = tmp_path / "shapes.db"
+    with isopart.Store(path) as store:
+        assert store.index([ellipsoid, other], threads=1)["indexed"] == 2
+        info = store.info()
+        assert (info["shapes"], info["path"]) == (2, str(path))
+        assert info["vertices"] == sum(s["vertices"] for s in store.list())
+        assert store.check() == []
+        assert store.remove(["other", "nosuch"]) == ["nosuch"]
+        assert [s["name"] for s in store.list()] == ["ellipsoid"]
+        assert not store.closed
+    assert store.closed
+    with pytest.raises(ValueError, match="closed"):
+        store.list()
+
+    reader = isopart.Store(path, read_only=True)
+    assert reader.read_only
+    with pytest.raises(isopart.StoreError, match="read-only"):
+        reader.index(other)
+    with pytest.raises(isopart.StoreError, match="read-only"):
+        reader.remove("ellipsoid")
+    assert [s["name"] for s in reader.list()] == ["ellipsoid"]
+    reader.close()
+    for bad in (42, None):
+        with pytest.raises(ValueError, match="path must be a str or os.PathLike"):
+            isopart.Store(bad)
+    with isopart.Store(path) as store:
+        with pytest.raises(ValueError, match="paths must be"):
+            store.index([ellipsoid, 3])
+        with pytest.raises(ValueError, match="names must be"):
+            store.remove(7)
+
+
+def test_query_hits_have_the_same_keys_refined_or_not(tmp_path):
+    store, ellipsoid = ellipsoid_store(tmp_path)
+    (refined,) = store.query(ellipsoid, top=1, refine=1, threads=1)
+    (unrefined,) = store.query(ellipsoid, top=1, refine=0, threads=1)
+    assert refined["refined"] and not unrefined["refined"]
+    assert refined.keys() == unrefined.keys()
+    assert unrefined["dense"].shape == (0, 2) and unrefined["sparse"].shape == (0, 2)
+    assert unrefined["dhat_iso"] is None and unrefined["verification"] is None
+    assert refined["order"]["tier"] == "re-rank" and unrefined["order"]["tier"] == "stage 1"
+    assert unrefined["order_score"] >= 2 and refined["order_score"] < 1
+    # Every key of a hit and of a match is named in the docstring that returns it.
+    for key in refined:
+        assert key in isopart.Store.query.__doc__, key
+    for key in isopart.match(ellipsoid, ellipsoid):
+        assert key in isopart.match.__doc__, key
+
+
+def test_mesh_arrays_are_documented_copies():
+    mesh = isopart.load_mesh(BUNNY)
+    vertices = mesh.vertices
+    vertices[:] = 0
+    assert np.abs(mesh.vertices).max() > 0
+    for cls in (isopart.Mesh, isopart.Descriptor, isopart.Store):
+        for name, member in vars(cls).items():
+            if isinstance(member, property):
+                assert member.__doc__, f"{cls.__name__}.{name} has no docstring"
+    for name in ("vertices", "faces", "file_vertex_ids"):
+        assert "copy" in getattr(isopart.Mesh, name).__doc__
+
+
+def test_mesh_says_what_cleaning_did(tmp_path):
+    vertices, faces = ellipsoid_arrays((0.1, 0.05, 0.03), rings=12, segments=24)
+    piece = np.array([[0, 0, 0], [0.01, 0, 0], [0, 0.01, 0], [0, 0, 0.01]]) + [3, 0, 0]
+    sides = np.array([[0, 2, 1], [0, 1, 3], [0, 3, 2], [1, 2, 3]])
+    both = np.vstack([vertices, piece])
+    mesh = isopart.load_mesh((both, np.vstack([faces, sides + len(vertices)])))
+    assert (mesh.components, mesh.dropped_pieces) == (2, [4])
+    assert "2 pieces, kept the largest" in mesh.changes
