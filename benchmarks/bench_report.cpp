@@ -256,7 +256,9 @@ std::string pipelines_markdown(const BenchResults& r) {
                           counts(a.dense_flips, b.dense_flips, a.flips_known),
                           both(a.kappa_error_median, b.kappa_error_median)});
   }
-  return md + table.text();
+  md += table.text();
+  for (const auto& [file, svg] : pipeline_svgs(r)) md += fmt::format("![{0}]({0})\n", file);
+  return md + "\n";
 }
 
 // Instance and class retrieval, isopart beside the paper's pipeline.
@@ -538,6 +540,42 @@ std::string report_markdown(const BenchResults& r) {
          left_out_markdown(r.failures);
 }
 
+std::vector<std::pair<std::string, std::string>> pipeline_svgs(const BenchResults& r) {
+  if (r.pipelines.empty()) return {};
+  const auto plot_of = [&](const std::string& title, const std::string& y_label,
+                           const auto& figure) {
+    BarPlot plot;
+    plot.title = title;
+    plot.y_label = y_label;
+    plot.series = {"isopart", "the paper's pipeline"};
+    double largest = 0;
+    for (const PipelineRow& row : r.pipelines) {
+      const double a = figure(row.isopart), b = figure(row.paper);
+      for (const double v : {a, b})
+        if (!std::isnan(v)) largest = std::max(largest, v);
+      plot.groups.push_back({row.group, {a, b}});
+    }
+    return plot;
+  };
+  const auto fraction = [](int count, int of) { return of > 0 ? double(count) / of : NAN; };
+  BarPlot nearest = plot_of("P@1 per kind of query, isopart beside the paper's pipeline", "P@1",
+                            [](const PipelineFigures& f) { return f.nearest_neighbour; });
+  BarPlot chosen = plot_of(
+      "Chosen map right (D_grd <= 0.1, no flip), per kind of pair", "fraction of pairs with truth",
+      [&](const PipelineFigures& f) { return fraction(f.chosen_right, f.with_truth); });
+  BarPlot kappa =
+      plot_of("Scale: median |kappa / true kappa - 1|, per kind of pair", "median kappa error",
+              [](const PipelineFigures& f) { return f.kappa_error_median; });
+  double largest = 0;
+  for (const BarGroup& g : kappa.groups)
+    for (const double v : g.values)
+      if (!std::isnan(v)) largest = std::max(largest, v);
+  kappa.y_max = largest > 0 ? 1.25 * largest : 0.1;
+  return {{"pipelines_p_at_1.svg", render_bar_svg(nearest)},
+          {"pipelines_chosen_right.svg", render_bar_svg(chosen)},
+          {"pipelines_kappa_error.svg", render_bar_svg(kappa)}};
+}
+
 std::string precision_recall_svg(const BenchResults& r) {
   LinePlot plot;
   plot.title = "Precision-recall (interpolated, mean over queries)";
@@ -573,11 +611,12 @@ std::string error_curve_svg(const BenchResults& r) {
 std::vector<std::filesystem::path> write_report(const BenchResults& results,
                                                 const std::filesystem::path& folder) {
   std::filesystem::create_directories(folder);
-  const std::vector<std::pair<std::string, std::string>> files = {
+  std::vector<std::pair<std::string, std::string>> files = {
       {"report.md", report_markdown(results)},
       {"report.json", report_json(results).dump(2) + "\n"},
       {"precision_recall.svg", precision_recall_svg(results)},
       {"error_curve.svg", error_curve_svg(results)}};
+  for (auto& plot : pipeline_svgs(results)) files.push_back(std::move(plot));
   std::vector<std::filesystem::path> written;
   for (const auto& [name, text] : files) {
     const std::filesystem::path path = folder / name;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench_run.hpp"
@@ -20,10 +21,13 @@ nlohmann::json report_json(const BenchResults& results);
 std::string report_markdown(const BenchResults& results);
 std::string precision_recall_svg(const BenchResults& results);
 std::string error_curve_svg(const BenchResults& results);
+// isopart beside the paper's pipeline per kind of query and pair, as grouped bars (file
+// name, SVG): P@1, chosen map right, κ error median. Empty when the paper's was not run.
+std::vector<std::pair<std::string, std::string>> pipeline_svgs(const BenchResults& results);
 
-// Writes report.md, report.json, precision_recall.svg and error_curve.svg into the
-// folder (created if needed) and returns their paths. Throws std::runtime_error naming a
-// file that cannot be written.
+// Writes report.md, report.json, precision_recall.svg, error_curve.svg and the
+// pipeline_svgs into the folder (created if needed) and returns their paths. Throws
+// std::runtime_error naming a file that cannot be written.
 std::vector<std::filesystem::path> write_report(const BenchResults& results,
                                                 const std::filesystem::path& folder);
 

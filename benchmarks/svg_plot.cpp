@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 
 namespace isopart::bench {
 
@@ -92,6 +93,65 @@ std::string render_svg(const LinePlot& plot) {
         width - right + 12, legend_y, width - right + 36, colour,
         series.dashed ? " stroke-dasharray=\"6 4\"" : "", width - right + 42, legend_y + 4,
         escaped(series.name));
+  }
+  svg += "</svg>\n";
+  return svg;
+}
+
+std::string render_bar_svg(const BarPlot& plot) {
+  const double frame_width = width - left - right, frame_height = height - top - bottom;
+  auto py = [&](double y) {
+    return top + (1 - std::clamp(y, 0.0, plot.y_max) / plot.y_max) * frame_height;
+  };
+  std::string svg = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} "
+      "{1}\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      "<rect width=\"{0}\" height=\"{1}\" fill=\"white\"/>\n"
+      "<text x=\"{2}\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">{3}</text>\n",
+      width, height, left + frame_width / 2, escaped(plot.title));
+  for (int i = 0; i <= plot.y_ticks; ++i) {
+    const double y = plot.y_max * i / plot.y_ticks;
+    svg += fmt::format(
+        "<line x1=\"{0:.1f}\" y1=\"{1:.1f}\" x2=\"{2:.1f}\" y2=\"{1:.1f}\" stroke=\"#ddd\"/>\n"
+        "<text x=\"{3:.1f}\" y=\"{4:.1f}\" text-anchor=\"end\">{5:g}</text>\n",
+        left, py(y), left + frame_width, left - 6, py(y) + 4, y);
+  }
+  const double group_width = plot.groups.empty() ? frame_width : frame_width / plot.groups.size();
+  const double bar_width =
+      0.8 * group_width / static_cast<double>(std::max<std::size_t>(1, plot.series.size()));
+  for (std::size_t g = 0; g < plot.groups.size(); ++g) {
+    const BarGroup& group = plot.groups[g];
+    const double x0 = left + group_width * static_cast<double>(g) + 0.1 * group_width;
+    svg += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n",
+                       left + group_width * (static_cast<double>(g) + 0.5), top + frame_height + 16,
+                       escaped(group.name));
+    for (std::size_t s = 0; s < group.values.size() && s < plot.series.size(); ++s) {
+      const double value = group.values[s];
+      const double x = x0 + bar_width * static_cast<double>(s);
+      if (std::isnan(value)) {
+        svg += fmt::format(
+            "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\" fill=\"#888\">n/a</text>\n",
+            x + bar_width / 2, top + frame_height - 4);
+        continue;
+      }
+      svg += fmt::format(
+          "<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"{}\"/>\n"
+          "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{:.3g}</text>\n",
+          x, py(value), bar_width * 0.95, top + frame_height - py(value),
+          colours[s % colours.size()], x + bar_width / 2, py(value) - 4, value);
+    }
+  }
+  svg += fmt::format(
+      "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"black\"/>\n"
+      "<text transform=\"translate(18 {}) rotate(-90)\" text-anchor=\"middle\">{}</text>\n",
+      left, top, frame_width, frame_height, top + frame_height / 2, escaped(plot.y_label));
+  for (std::size_t s = 0; s < plot.series.size(); ++s) {
+    const double legend_y = top + 10 + 18 * static_cast<double>(s);
+    svg += fmt::format(
+        "<rect x=\"{}\" y=\"{}\" width=\"24\" height=\"10\" fill=\"{}\"/>\n"
+        "<text x=\"{}\" y=\"{}\">{}</text>\n",
+        width - right + 12, legend_y - 5, colours[s % colours.size()], width - right + 42,
+        legend_y + 4, escaped(plot.series[s]));
   }
   svg += "</svg>\n";
   return svg;

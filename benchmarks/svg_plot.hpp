@@ -25,4 +25,22 @@ struct LinePlot {
 // legend. Points outside the ranges are clamped to the frame.
 std::string render_svg(const LinePlot& plot);
 
+// Grouped bars: per group (e.g. a kind of query) one bar per series (e.g. a pipeline).
+struct BarGroup {
+  std::string name;
+  std::vector<double> values;  // one per series; NaN: not measured (no bar, "n/a")
+};
+
+struct BarPlot {
+  std::string title, y_label;
+  double y_max = 1;  // bars from 0; taller values are clamped to the frame
+  int y_ticks = 5;
+  std::vector<std::string> series;
+  std::vector<BarGroup> groups;
+};
+
+// An SVG 1.1 document, 640 x 420: axes, grid, the bars with their values written above
+// them, the group names below and a legend of the series.
+std::string render_bar_svg(const BarPlot& plot);
+
 }  // namespace isopart::bench

@@ -5,13 +5,16 @@
 #include <fmt/core.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
+#include <string>
 
 #include "bench_pages.hpp"
 #include "bench_report.hpp"
 #include "bench_run.hpp"
 #include "commands.hpp"
 #include "match_options.hpp"
+#include "progress_line.hpp"
 #include "report_format.hpp"
 
 namespace {
@@ -67,6 +70,27 @@ void print_summary(const isopart::bench::BenchResults& r,
   fmt::print("{:.1f} s in all; report: {}\n", r.total_seconds, files.front().string());
 }
 
+// The progress line of a terminal: the stage, done/total, its elapsed time and the time
+// left at its rate so far.
+class StageProgress {
+ public:
+  void operator()(const std::string& stage, int done, int total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (stage != stage_) stage_ = stage, start_ = now;
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    const std::string eta = done > 0 && done < total
+                                ? isopart::format_duration(elapsed / done * (total - done))
+                                : "-:--";
+    fmt::print(stderr, "\rbench: {} {}/{}  {} elapsed  ETA {}\033[K", stage, done, total,
+               isopart::format_duration(elapsed), eta);
+    if (done == total) fmt::print(stderr, "\n");
+  }
+
+ private:
+  std::string stage_;
+  std::chrono::steady_clock::time_point start_{};
+};
+
 // The queries `isopart bench DIR --partials P ...` cuts from a folder of real meshes, by
 // the project owner's protocol: crops keep 45-75 % of the area in one piece, range scans
 // are one view without depth noise in the original triangulation, both rescaled by a
@@ -100,11 +124,7 @@ void run_bench(BenchCommandOptions& options) {
   bench.match = isopart_cli::match_params(options.match);
   if (options.no_probes) bench.speed_probe_vertices = {0};
   const bool show_progress = !options.json && isatty(STDERR_FILENO) == 1;
-  if (show_progress)
-    bench.progress = [](const std::string& stage, int done, int total) {
-      fmt::print(stderr, "\rbench: {} {}/{}\033[K", stage, done, total);
-      if (done == total) fmt::print(stderr, "\n");
-    };
+  if (show_progress) bench.progress = StageProgress{};
   const isopart::bench::BenchResults results = isopart::bench::run_bench(bench);
   auto files = isopart::bench::write_report(results, bench.out);
   if (options.html) files.push_back(isopart_cli::write_bench_pages(results, bench.out));

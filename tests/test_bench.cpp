@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "bench_report.hpp"
 #include "bench_run.hpp"
 #include "test_indexer_support.hpp"
 
@@ -171,7 +172,9 @@ TEST_CASE("the small default benchmark writes every report section, and reuses i
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
   const nlohmann::json report = nlohmann::json::parse(run.out);
-  for (const char* file : {"report.md", "report.json", "precision_recall.svg", "error_curve.svg"})
+  for (const char* file :
+       {"report.md", "report.json", "precision_recall.svg", "error_curve.svg",
+        "pipelines_p_at_1.svg", "pipelines_chosen_right.svg", "pipelines_kappa_error.svg"})
     REQUIRE(std::filesystem::exists(std::filesystem::path(out) / file));
   CHECK(nlohmann::json::parse(read_text(std::filesystem::path(out) / "report.json")) == report);
 
@@ -186,6 +189,7 @@ TEST_CASE("the small default benchmark writes every report section, and reuses i
         "paper, SCAPE", "isopart, synthetic human probe", "### Indexing", "### Queries",
         "### Bounded against exhaustive ranking"})
     CHECK(md.find(section) != std::string::npos);
+  CHECK_THAT(md, Catch::Contains("![pipelines_p_at_1.svg](pipelines_p_at_1.svg)"));
   for (const char* svg : {"precision_recall.svg", "error_curve.svg"}) {
     const std::string text = read_text(std::filesystem::path(out) / svg);
     CHECK(text.rfind("<svg", 0) == 0);
@@ -292,4 +296,34 @@ TEST_CASE("bench names what it left out and exits 1, keeping the rest of the rep
   CHECK(report["stored_shapes"] == 3);
   CHECK(report["retrieval"]["queries"].size() == 3);
   CHECK(std::filesystem::exists(std::filesystem::path(out) / "report.md"));
+}
+
+TEST_CASE("the plots draw isopart beside the paper's pipeline per kind of query") {
+  BenchResults r;
+  PipelineRow cuts, complete;
+  cuts.group = "plane cuts";
+  cuts.isopart.nearest_neighbour = 0.75;
+  cuts.paper.nearest_neighbour = 0.25;
+  cuts.isopart.with_truth = cuts.paper.with_truth = 4;
+  cuts.isopart.chosen_right = 3;
+  cuts.paper.chosen_right = 1;
+  cuts.isopart.kappa_error_median = 0.04;
+  cuts.paper.kappa_error_median = 0.12;
+  complete.group = "complete pairs";  // no queries: P@1 not measured
+  r.pipelines = {cuts, complete};
+  const auto plots = pipeline_svgs(r);
+  REQUIRE(plots.size() == 3);
+  CHECK(plots[0].first == "pipelines_p_at_1.svg");
+  for (const auto& [file, svg] : plots) {
+    INFO(file);
+    CHECK(svg.rfind("<svg", 0) == 0);
+    CHECK_THAT(svg, Catch::Contains(">isopart<") && Catch::Contains(">the paper's pipeline<"));
+    CHECK_THAT(svg, Catch::Contains(">plane cuts<") && Catch::Contains(">complete pairs<"));
+  }
+  // The bars carry the figures: P@1 0.75 against 0.25, chosen right 3 and 1 of 4, kappa error.
+  CHECK_THAT(plots[0].second,
+             Catch::Contains(">0.75<") && Catch::Contains(">0.25<") && Catch::Contains(">n/a<"));
+  CHECK_THAT(plots[1].second, Catch::Contains(">0.75<") && Catch::Contains(">0.25<"));
+  CHECK_THAT(plots[2].second, Catch::Contains(">0.04<") && Catch::Contains(">0.12<"));
+  CHECK(pipeline_svgs(BenchResults{}).empty());
 }
