@@ -20,6 +20,8 @@ add_library(isopart_engine STATIC
   match.cpp
   pair_matching.cpp
   evaluation.cpp
+  edge_distances.cpp
+  vertex_map.cpp
   primitive_meshes.cpp
   orientation.cpp
   mirror_symmetry.cpp

@@ -38,6 +38,10 @@ PairMatch match_meshes(const Mesh& source, const std::string& source_name, const
   require_samples(pair.source_shape, pair.params.source_samples, "M", source_name);
   require_samples(pair.target_shape, pair.params.target_extremities, "N", target_name);
   pair.result = match_shapes(pair.source_shape, pair.target_shape, pair.params);
+  const auto extension_start = std::chrono::steady_clock::now();
+  pair.vertex_image = vertex_map(source, pair.source_shape, target, pair.target_shape,
+                                 pair.result.dense().pairs, pair.result.kappa());
+  pair.vertex_map_seconds = seconds_since(extension_start);
   return pair;
 }
 

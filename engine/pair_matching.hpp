@@ -9,6 +9,7 @@
 #include <string>
 
 #include "match.hpp"
+#include "vertex_map.hpp"
 
 namespace isopart {
 
@@ -42,7 +43,11 @@ struct PairMatch {
   ShapeDescriptor source_shape, target_shape;
   MatchParams params;  // match_params(options.match, the target's samples)
   MatchResult result;
-  double describe_seconds = 0;  // both descriptors
+  // The chosen dense map extended to every source vertex (vertex_map.hpp): image[v] = the
+  // target vertex of source vertex v, internal ids, -1 for none.
+  std::vector<int> vertex_image;
+  double describe_seconds = 0;    // both descriptors
+  double vertex_map_seconds = 0;  // the extension to every vertex
 };
 
 // `source_name` and `target_name` (paths, or "(V, F) arrays") name the mesh in the
