@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -18,8 +19,13 @@
 #include "report_format.hpp"
 #include "result_pages.hpp"
 #include "stopwatch.hpp"
+#include "vertex_map.hpp"
 
 namespace {
+
+// The error curve of the per-vertex map in the JSON: fractions within 0, 0.01, ..., 0.25.
+constexpr int curve_steps = 25;
+constexpr double curve_end = 0.25;
 
 struct MatchOptions {
   std::string source_path, target_path, ground_truth_path, html;
@@ -41,7 +47,9 @@ struct MatchReport {
   };
   std::vector<Candidate> candidates;
   isopart::FileVertexCorrespondence dense;  // of the chosen candidate
+  std::vector<int> vertex_map;              // every source file vertex's target file vertex
   std::optional<double> d_grd_sparse, d_grd_dense;
+  std::optional<isopart::VertexMapErrors> vertex_map_errors;
   std::vector<std::pair<std::string, double>> timings;  // stage, seconds
 
   const Candidate& chosen() const { return candidates[result.chosen]; }
@@ -92,6 +100,9 @@ MatchReport match_report(const MatchOptions& options) {
   r.timings.emplace_back("feature_selection", pair.describe_seconds);
   r.timings.emplace_back("combinatorial", r.result.seconds_combinatorial);
   r.timings.emplace_back("dense", r.result.seconds_dense);
+  r.timings.emplace_back("vertex_map", pair.vertex_map_seconds);
+  r.vertex_map =
+      file_vertex_map(pair.vertex_image, r.source.mesh, vertex_map_length(r.source), r.target.mesh);
   r.candidates = candidate_figures(r);
   r.dense = to_file_vertices(r.result.dense().pairs, r.source_shape, r.target_shape);
 
@@ -103,6 +114,7 @@ MatchReport match_report(const MatchOptions& options) {
     r.d_grd_sparse =
         ground_truth_distortion(r.chosen().sparse, truth, r.target.mesh, *solver, max_geodesic);
     r.d_grd_dense = ground_truth_distortion(r.dense, truth, r.target.mesh, *solver, max_geodesic);
+    r.vertex_map_errors = vertex_map_errors(r.vertex_map, truth, r.target.mesh);
     r.timings.emplace_back("evaluation", seconds_since(start));
   }
   return r;
@@ -154,9 +166,26 @@ nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
   out["orientation"] = r.result.best().orientation;
   out["sparse"] = r.chosen().sparse;
   out["dense"] = r.dense;
+  out["vertex_map"] = r.vertex_map;
   if (r.d_grd_sparse) {
     out["d_grd_sparse"] = *r.d_grd_sparse;
     out["d_grd_dense"] = *r.d_grd_dense;
+    const VertexMapScore score = vertex_map_score(*r.vertex_map_errors);
+    std::vector<double> thresholds;
+    for (int i = 0; i <= curve_steps; ++i) thresholds.push_back(curve_end * i / curve_steps);
+    const std::vector<double> within = fraction_within(*r.vertex_map_errors, thresholds);
+    nlohmann::json curve = nlohmann::json::array();
+    for (int i = 0; i <= curve_steps; ++i) curve.push_back({thresholds[i], within[i]});
+    // NaN (no mapped vertex with a truth) is written as null.
+    out["vertex_map_error"] = {
+        {"mean_x100", std::isnan(score.mean_error_x100) ? nlohmann::json(nullptr)
+                                                        : nlohmann::json(score.mean_error_x100)},
+        {"within_0.05", score.within_005},
+        {"within_0.1", score.within_01},
+        {"within_0.25", score.within_025},
+        {"mapped", score.mapped_fraction},
+        {"vertices_with_truth", score.with_truth},
+        {"curve", curve}};
   }
   nlohmann::json timings;
   for (const auto& [stage, seconds] : r.timings) timings[stage] = seconds;
@@ -190,8 +219,16 @@ void print_report(const MatchReport& r, const MatchOptions& options) {
   fmt::print("\nsparse map (source vertex -> target vertex):");
   for (const auto& [s, t] : r.chosen().sparse) fmt::print(" {}->{}", s, t);
   fmt::print("\nkappa (source scale / target scale) = {:.4f}\n", r.result.kappa());
-  if (r.d_grd_sparse)
+  if (r.d_grd_sparse) {
     fmt::print("D_grd sparse = {:.4f}, dense = {:.4f}\n", *r.d_grd_sparse, *r.d_grd_dense);
+    const isopart::VertexMapScore s = isopart::vertex_map_score(*r.vertex_map_errors);
+    fmt::print(
+        "per-vertex error x100 / sqrt(area) = {:.2f} (mean over mapped vertices); within "
+        "0.05 {:.1f} %, 0.1 {:.1f} %, 0.25 {:.1f} %; mapped {:.1f} % of {} vertices with a "
+        "truth\n",
+        s.mean_error_x100, 100 * s.within_005, 100 * s.within_01, 100 * s.within_025,
+        100 * s.mapped_fraction, s.with_truth);
+  }
   // In the JSON's order (its keys sort), so that both list the stages alike.
   std::vector<std::pair<std::string, double>> timings = r.timings;
   std::sort(timings.begin(), timings.end());

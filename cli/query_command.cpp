@@ -14,6 +14,7 @@
 #include "report_format.hpp"
 #include "result_pages.hpp"
 #include "sharded_query.hpp"
+#include "vertex_map.hpp"
 
 namespace {
 
@@ -27,6 +28,17 @@ struct QueryOptions {
   bool exhaustive = false, json = false;
   isopart::Stage2Scoring scoring;
 };
+
+// The scan's map for every vertex into a refined hit's stored mesh, in file vertex ids, of
+// the scan file's length (-1: none).
+std::vector<int> hit_vertex_map(const isopart::QueryHit& hit, const isopart::QueryResult& result,
+                                const isopart::Mesh& stored) {
+  using namespace isopart;
+  const std::vector<int> image =
+      vertex_map(result.scan.mesh, result.scan_shape, stored, hit.shape.descriptor,
+                 hit.match.dense().pairs, hit.match.kappa());
+  return file_vertex_map(image, result.scan.mesh, vertex_map_length(result.scan), stored);
+}
 
 nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult& result,
                         int rank) {
@@ -47,6 +59,12 @@ nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult
     j["dense"] = to_file_vertices(match.dense().pairs, result.scan_shape, stored);
     j["chosen_candidate"] = match.chosen;
     j["seconds"] = hit.refine_seconds;
+    try {  // the stored file may have moved since indexing
+      j["vertex_map"] = hit_vertex_map(hit, result, load_mesh(hit.source_path).mesh);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "isopart query: hit {} '{}' has no vertex map: {}\n", rank,
+                 isopart_cli::printable(hit.name), isopart_cli::printable(e.what()));
+    }
   }
   return j;
 }
@@ -63,6 +81,8 @@ int export_hits(const QueryOptions& options, const isopart::QueryResult& result)
       export_correspondence(options.export_dir, fmt::format("{}_{}", r + 1, hit.name),
                             result.scan.mesh, result.scan_shape, stored, hit.shape.descriptor,
                             hit.match.dense().pairs, hit.kappa);
+      export_vertex_map(options.export_dir, fmt::format("{}_{}", r + 1, hit.name),
+                        hit_vertex_map(hit, result, stored));
     } catch (const std::exception& e) {  // the stored file may have moved since indexing
       fmt::print(stderr, "isopart query: hit {} '{}' not exported: {}\n", r + 1,
                  isopart_cli::printable(hit.name), isopart_cli::printable(e.what()));

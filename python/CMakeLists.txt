@@ -10,5 +10,5 @@ target_link_libraries(isopart_python PRIVATE isopart_query isopart_indexer isopa
 add_test(NAME python_tests
   COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
 set_tests_properties(python_tests PROPERTIES
-  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ISOPART_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data"
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;ISOPART_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data;ISOPART_BINARY=$<TARGET_FILE:isopart>"
   LABELS python)

@@ -117,6 +117,8 @@ py::dict match(const py::handle& source_argument, const py::handle& target_argum
       pairs_array(to_file_vertices(result.dense().pairs, pair.source_shape, pair.target_shape));
   out["candidates"] = result.candidates.size();
   out["chosen"] = result.chosen;
+  out["vertex_map"] = int_array(file_vertex_map(
+      pair.vertex_image, source.loaded.mesh, vertex_map_length(source.loaded), target.loaded.mesh));
   return out;
 }
 
@@ -313,6 +315,7 @@ PYBIND11_MODULE(isopart, m) {
         py::arg("paper") = false, py::arg("verify") = true, py::arg("candidates") = std::nullopt,
         "Match a (partial) source into a target: kappa, d_iso, dhat_iso, verification, "
         "orientation, and the sparse and dense maps as (k, 2) arrays of file vertex ids; "
+        "vertex_map: the target file vertex of every source file vertex (-1: none); "
         "candidates: K within 1..1000 (None: the default)");
   m.def("max_worker_threads", &max_worker_threads,
         "The most workers index and query start (four per core, at most 256): larger "

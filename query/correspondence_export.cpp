@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "mesh_io.hpp"
+#include "whole_file.hpp"
 
 namespace isopart {
 
@@ -65,6 +66,20 @@ void export_correspondence(const std::string& directory, const std::string& stem
                     (folder / (safe + "_query.ply")).string());
   write_colored_ply(target, color_by_nearest_sample(target, on_target, 2 * radius),
                     (folder / (safe + "_target.ply")).string());
+}
+
+std::string vertex_map_text(const std::vector<int>& file_map) {
+  std::string text;
+  text.reserve(file_map.size() * 7);
+  for (const int target : file_map) text += std::to_string(target) + "\n";
+  return text;
+}
+
+void export_vertex_map(const std::string& directory, const std::string& stem,
+                       const std::vector<int>& file_map) {
+  std::filesystem::create_directories(directory);
+  const auto path = std::filesystem::path(directory) / (safe_file_stem(stem) + "_vertex_map.txt");
+  write_whole_file(path.string(), vertex_map_text(file_map));
 }
 
 }  // namespace isopart

@@ -34,4 +34,13 @@ void export_correspondence(const std::string& directory, const std::string& stem
                            const ShapeDescriptor& target_shape,
                            const std::vector<std::pair<int, int>>& pairs, double kappa);
 
+// The per-vertex map as plain text: line f = the target file vertex of source file vertex f,
+// -1 for none (vertex_map.hpp's file_vertex_map).
+std::string vertex_map_text(const std::vector<int>& file_map);
+
+// Writes DIR/STEM_vertex_map.txt (vertex_map_text), STEM made safe as export_correspondence
+// makes it; written whole or not at all, never through a symbolic link.
+void export_vertex_map(const std::string& directory, const std::string& stem,
+                       const std::vector<int>& file_map);
+
 }  // namespace isopart

@@ -1,6 +1,7 @@
 """The isopart Python module against truths that could fail: the file's own numbers, a
 scaled and shuffled copy of the bunny, a part of it found in a store, and errors that name
 their input."""
+import json
 import os
 import subprocess
 import sys
@@ -109,6 +110,28 @@ def test_match_recovers_scale_and_identity_of_a_scaled_shuffled_copy():
     error = np.linalg.norm(bunny[order[dense[:, 0]]] - bunny[dense[:, 1]], axis=1)
     assert error.mean() < 0.02 * diagonal(bunny)
     assert result["verification"] > 0.8 and result["orientation"] > 0
+
+
+def test_vertex_map_covers_the_scan_and_agrees_with_the_cli(tmp_path):
+    # A scaled, shuffled copy of the bunny with one unreferenced vertex: the map has the
+    # file's length, -1 for the dropped vertex, the true image nearly everywhere, and is
+    # the map `isopart match --json` prints for the same files.
+    (vertices, faces), order, bunny = scaled_shuffled_bunny(0.37, seed=5)
+    vertices = np.vstack([vertices, [[9.0, 9.0, 9.0]]])
+    path = tmp_path / "source.off"
+    write_off(path, vertices, faces)
+    vertex_map = isopart.match(str(path), BUNNY)["vertex_map"]
+    assert vertex_map.shape == (len(vertices),) and vertex_map.dtype == np.int32
+    assert vertex_map[-1] == -1
+    mapped = vertex_map[:-1] >= 0
+    assert mapped.mean() > 0.99
+    error = np.linalg.norm(bunny[order[mapped]] - bunny[vertex_map[:-1][mapped]], axis=1)
+    assert np.median(error) == 0 and error.mean() < 0.005 * diagonal(bunny)
+    child = subprocess.run(
+        [os.environ["ISOPART_BINARY"], "match", str(path), BUNNY, "--json"],
+        capture_output=True, text=True, check=True,
+    )
+    assert json.loads(child.stdout)["vertex_map"] == vertex_map.tolist()
 
 
 def test_match_describes_the_pair_denser_than_the_papers_pipeline():
