@@ -1,5 +1,6 @@
 #include "edge_distances.hpp"
 
+#include <algorithm>
 #include <functional>
 #include <queue>
 #include <utility>
@@ -23,27 +24,44 @@ WeightedEdgeGraph weighted_edge_graph(const Mesh& mesh) {
   return weighted;
 }
 
-std::vector<float> edge_distances_within(const WeightedEdgeGraph& graph, int source,
-                                         double radius) {
+EdgeBall edge_ball(const WeightedEdgeGraph& graph, int source, double radius,
+                   EdgeBallScratch& scratch) {
+  constexpr float unreached = std::numeric_limits<float>::infinity();
   const EdgeGraph& g = graph.graph;
-  std::vector<double> distance(graph.vertex_count(), std::numeric_limits<double>::infinity());
-  MinQueue queue;
+  std::vector<float>& distance = scratch.distance;
+  if (static_cast<int>(distance.size()) != graph.vertex_count())
+    distance.assign(graph.vertex_count(), unreached);
+  auto& heap = scratch.heap;  // a min-heap by distance
+  const auto later = [](const std::pair<float, int>& a, const std::pair<float, int>& b) {
+    return a.first > b.first;
+  };
+  heap.clear();
+  scratch.touched.clear();
+  EdgeBall ball;
   distance[source] = 0;
-  queue.emplace(0.0, source);
-  while (!queue.empty()) {
-    const auto [d, v] = queue.top();
-    queue.pop();
+  scratch.touched.push_back(source);
+  heap.emplace_back(0.0f, source);
+  const auto limit = static_cast<float>(radius);
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), later);
+    const auto [d, v] = heap.back();
+    heap.pop_back();
     if (d > distance[v]) continue;
+    ball.vertices.push_back(v);
+    ball.distances.push_back(d);
     for (int e = g.offsets[v]; e < g.offsets[v + 1]; ++e) {
-      const double candidate = d + graph.lengths[e];
+      const float candidate = d + static_cast<float>(graph.lengths[e]);
       const int w = g.neighbours[e];
-      if (candidate <= radius && candidate < distance[w]) {
+      if (candidate <= limit && candidate < distance[w]) {
+        if (distance[w] == unreached) scratch.touched.push_back(w);
         distance[w] = candidate;
-        queue.emplace(candidate, w);
+        heap.emplace_back(candidate, w);
+        std::push_heap(heap.begin(), heap.end(), later);
       }
     }
   }
-  return {distance.begin(), distance.end()};
+  for (const int v : scratch.touched) distance[v] = unreached;
+  return ball;
 }
 
 std::vector<double> edge_distances_to(const WeightedEdgeGraph& graph, int source,

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "geodesics.hpp"
@@ -19,8 +20,21 @@ struct WeightedEdgeGraph {
 };
 WeightedEdgeGraph weighted_edge_graph(const Mesh& mesh);
 
-// Distances from `source` to every vertex within `radius` along edges; +infinity beyond.
-std::vector<float> edge_distances_within(const WeightedEdgeGraph& graph, int source, double radius);
+// The vertices within `radius` of a source along edges, nearest first, with their distances.
+struct EdgeBall {
+  std::vector<int> vertices;
+  std::vector<float> distances;
+};
+
+// Reusable working memory of edge_ball: one per thread.
+struct EdgeBallScratch {
+  std::vector<float> distance;  // +infinity except during a search
+  std::vector<int> touched;
+  std::vector<std::pair<float, int>> heap;
+};
+
+EdgeBall edge_ball(const WeightedEdgeGraph& graph, int source, double radius,
+                   EdgeBallScratch& scratch);
 
 // Distances from `source` to each of `targets` (in their order) along edges, the search
 // ending once every target is reached; +infinity for a target in another component.

@@ -1,11 +1,11 @@
 #include "vertex_map.hpp"
 
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <stdexcept>
 
 #include "edge_distances.hpp"
@@ -15,32 +15,55 @@ namespace isopart {
 namespace {
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
-// Edge paths are longer than geodesics; the fields reach this much farther so that the
+// Edge paths are longer than geodesics; the balls reach this much farther so that the
 // calibrated radius is covered.
 constexpr double edge_path_margin = 1.2;
 constexpr int max_descent_steps = 1000;
 
-// One distance field per matched pair, along edges, within `radius` of its sample.
-std::vector<std::vector<float>> matched_fields(const WeightedEdgeGraph& graph,
-                                               const std::vector<int>& sample_vertices,
-                                               double radius) {
-  std::vector<std::vector<float>> fields(sample_vertices.size());
+using Scratch = tbb::enumerable_thread_specific<EdgeBallScratch>;
+
+// One ball per matched sample, along edges, within `radius` of its vertex.
+std::vector<EdgeBall> matched_balls(const WeightedEdgeGraph& graph,
+                                    const std::vector<int>& sample_vertices, double radius,
+                                    Scratch& scratch) {
+  std::vector<EdgeBall> balls(sample_vertices.size());
   tbb::parallel_for(std::size_t{0}, sample_vertices.size(), [&](std::size_t p) {
-    fields[p] = edge_distances_within(graph, sample_vertices[p], radius);
+    balls[p] = edge_ball(graph, sample_vertices[p], radius, scratch.local());
   });
-  return fields;
+  return balls;
 }
 
+// Distances of every vertex to every matched sample, vertex by vertex: field[u * P + p],
+// +infinity outside sample p's ball.
+struct VertexFields {
+  int pairs = 0;
+  std::vector<float> field;
+
+  VertexFields(int vertex_count, int pair_count)
+      : pairs(pair_count),
+        field(static_cast<std::size_t>(vertex_count) * pair_count,
+              std::numeric_limits<float>::infinity()) {}
+  float& at(int u, int p) { return field[static_cast<std::size_t>(u) * pairs + p]; }
+  float at(int u, int p) const { return field[static_cast<std::size_t>(u) * pairs + p]; }
+  void set(int p, const EdgeBall& ball) {
+    for (std::size_t i = 0; i < ball.vertices.size(); ++i)
+      at(ball.vertices[i], p) = ball.distances[i];
+  }
+  void clear(int p, const EdgeBall& ball) {
+    for (const int u : ball.vertices) at(u, p) = std::numeric_limits<float>::infinity();
+  }
+};
+
 // Edge-path length per unit of the descriptor's geodesics: the median, over the matched
-// samples' pairs the fields reach, of the field's value over the stored geodesic. It
-// brings the fields to the descriptor's units (its heat geodesics, its noise divided out).
-double edge_length_ratio(const std::vector<std::vector<float>>& fields,
-                         const std::vector<int>& sample_vertices, const std::vector<int>& samples,
-                         const Eigen::MatrixXd& geodesics, double fallback) {
+// samples' pairs the balls reach, of the ball's distance over the stored geodesic. It
+// brings edge paths to the descriptor's units (its heat geodesics, its noise divided out).
+double edge_length_ratio(const VertexFields& fields, const std::vector<int>& sample_vertices,
+                         const std::vector<int>& samples, const Eigen::MatrixXd& geodesics,
+                         double fallback) {
   std::vector<double> ratios;
   for (std::size_t p = 0; p < samples.size(); ++p)
     for (std::size_t q = 0; q < samples.size(); ++q) {
-      const double along_edges = fields[p][sample_vertices[q]];
+      const double along_edges = fields.at(sample_vertices[q], static_cast<int>(p));
       const double geodesic = geodesics(samples[p], samples[q]);
       if (p != q && std::isfinite(along_edges) && geodesic > 0)
         ratios.push_back(along_edges / geodesic);
@@ -51,32 +74,31 @@ double edge_length_ratio(const std::vector<std::vector<float>>& fields,
   return *middle;
 }
 
-// A source vertex's nearest matched samples: pair index and distance at the target's scale.
+// A matched sample near a vertex: pair index and distance at the target's scale.
 struct NearSample {
   int pair = -1;
   double distance = infinity;
 };
 
 struct Placement {
-  const std::vector<std::vector<float>>& target_fields;
-  double target_scale;  // field value -> target descriptor units
-  double unreached;     // the value of a target vertex beyond a field's radius
-  double largest_residual = infinity;
+  const VertexFields& target_fields;
+  double target_scale;  // edge-path length -> target descriptor units
+  double unreached;     // the distance of a target vertex outside a ball
 
-  double mismatch(int u, const std::vector<NearSample>& near) const {
+  template <typename Near>
+  double mismatch(int u, const Near& near) const {
     double sum = 0;
     for (const NearSample& n : near) {
-      const float along_edges = target_fields[n.pair][u];
+      const float along_edges = target_fields.at(u, n.pair);
       const double d = std::isfinite(along_edges) ? along_edges * target_scale : unreached;
-      const double residual = std::min(std::abs(d - n.distance), largest_residual);
-      sum += residual * residual;
+      sum += (d - n.distance) * (d - n.distance);
     }
     return sum;
   }
 
   // Steepest descent over the target's edges from `start`.
-  std::pair<int, double> descend(const EdgeGraph& graph, int start,
-                                 const std::vector<NearSample>& near) const {
+  template <typename Near>
+  std::pair<int, double> descend(const EdgeGraph& graph, int start, const Near& near) const {
     int u = start;
     double energy = mismatch(u, near);
     for (int step = 0; step < max_descent_steps; ++step) {
@@ -90,6 +112,32 @@ struct Placement {
       u = best, energy = best_energy;
     }
     return {u, energy};
+  }
+};
+
+// Each source vertex's k nearest matched samples, nearest first: entries [v k, v k + count[v]).
+struct NearestSamples {
+  int k = 0;
+  std::vector<NearSample> entries;
+  std::vector<int> count;
+
+  struct Range {
+    const NearSample* first;
+    const NearSample* last;
+    const NearSample* begin() const { return first; }
+    const NearSample* end() const { return last; }
+  };
+  Range of(int v) const {
+    const NearSample* first = entries.data() + static_cast<std::size_t>(v) * k;
+    return {first, first + count[v]};
+  }
+  void insert(int v, NearSample s) {
+    NearSample* list = entries.data() + static_cast<std::size_t>(v) * k;
+    int& n = count[v];
+    if (n == k && s.distance >= list[k - 1].distance) return;
+    int i = n < k ? n++ : k - 1;
+    for (; i > 0 && list[i - 1].distance > s.distance; --i) list[i] = list[i - 1];
+    list[i] = s;
   }
 };
 
@@ -113,101 +161,115 @@ std::vector<int> vertex_map(const Mesh& source, const ShapeDescriptor& source_sh
     source_vertices.push_back(source_shape.samples.vertices[s]);
     target_vertices.push_back(target_shape.samples.vertices[t]);
   }
+  const int pair_count = static_cast<int>(pairs.size());
 
+  Scratch source_scratch, target_scratch;
   const WeightedEdgeGraph source_graph = weighted_edge_graph(source);
   const WeightedEdgeGraph target_graph = weighted_edge_graph(target);
   const double source_radius =
       params.field_factor * kappa * r * source_shape.noise_lengthening * edge_path_margin;
   const double target_radius = std::max(params.field_factor, params.landmark_factor) * r *
                                target_shape.noise_lengthening * edge_path_margin;
-  const std::vector<std::vector<float>> source_fields =
-      matched_fields(source_graph, source_vertices, source_radius);
-  std::vector<std::vector<float>> target_fields =
-      matched_fields(target_graph, target_vertices, target_radius);
-  const double source_ratio =
-      edge_length_ratio(source_fields, source_vertices, source_samples,
-                        source_shape.samples.geodesics, source_shape.noise_lengthening);
+  std::vector<EdgeBall> target_balls =
+      matched_balls(target_graph, target_vertices, target_radius, target_scratch);
+  VertexFields target_fields(target.vertex_count(), pair_count);
+  for (int p = 0; p < pair_count; ++p) target_fields.set(p, target_balls[p]);
   const double target_ratio =
       edge_length_ratio(target_fields, target_vertices, target_samples,
                         target_shape.samples.geodesics, target_shape.noise_lengthening);
-  const double to_target_scale = 1 / (source_ratio * kappa);
-  const double largest_residual = params.robust_factor > 0 ? params.robust_factor * r : infinity;
-  if (params.method == VertexMapMethod::trilateration)
-    for (int round = 0; round < params.landmark_rounds; ++round) {
-      // Each matched target sample's image moved, all at once, by the same descent as the
-      // vertices, against the source's geodesics between matched samples.
-      const Placement landmarks{target_fields, 1 / target_ratio, target_radius / target_ratio,
-                                largest_residual};
-      std::vector<int> moved(pairs.size());
-      tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t p) {
-        std::vector<NearSample> near;
-        for (std::size_t q = 0; q < pairs.size(); ++q) {
-          const double d =
-              source_shape.samples.geodesics(source_samples[p], source_samples[q]) / kappa;
-          if (q != p && d <= params.landmark_factor * r) near.push_back({static_cast<int>(q), d});
-        }
-        moved[p] = near.empty()
-                       ? target_vertices[p]
-                       : landmarks.descend(target_graph.graph, target_vertices[p], near).first;
-      });
-      std::vector<std::size_t> changed;
-      for (std::size_t p = 0; p < pairs.size(); ++p)
-        if (moved[p] != target_vertices[p]) changed.push_back(p);
-      if (changed.empty()) break;
-      target_vertices = std::move(moved);
-      tbb::parallel_for(std::size_t{0}, changed.size(), [&](std::size_t c) {
-        const std::size_t p = changed[c];
-        target_fields[p] = edge_distances_within(target_graph, target_vertices[p], target_radius);
-      });
-    }
 
-  // Each vertex's nearest matched samples, at the target's scale.
+  // Each source vertex's nearest matched samples, at the target's scale; the source
+  // ratio from the balls' distances between matched samples.
   const int k = std::max(1, params.nearest_samples);
-  const double reach = params.reach_factor * r;
-  std::vector<std::vector<NearSample>> near(source.vertex_count());
-  std::vector<int> order;
-  for (int v = 0; v < source.vertex_count(); ++v) {
-    std::vector<NearSample> all;
-    for (std::size_t p = 0; p < pairs.size(); ++p)
-      if (std::isfinite(source_fields[p][v]))
-        all.push_back({static_cast<int>(p), source_fields[p][v] * to_target_scale});
-    const auto closer = [](const NearSample& a, const NearSample& b) {
-      return a.distance < b.distance;
-    };
-    const std::size_t kept = std::min<std::size_t>(all.size(), k);
-    std::partial_sort(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(kept), all.end(),
-                      closer);
-    all.resize(kept);
-    if (!all.empty() && all.front().distance <= reach) {
-      near[v] = std::move(all);
-      order.push_back(v);
+  NearestSamples near{k,
+                      std::vector<NearSample>(static_cast<std::size_t>(source.vertex_count()) * k),
+                      std::vector<int>(source.vertex_count(), 0)};
+  double source_ratio = source_shape.noise_lengthening;
+  {
+    const std::vector<EdgeBall> source_balls =
+        matched_balls(source_graph, source_vertices, source_radius, source_scratch);
+    std::vector<int> slot_of_vertex(source.vertex_count(), -1);
+    for (int p = 0; p < pair_count; ++p) slot_of_vertex[source_vertices[p]] = p;
+    std::vector<double> ratios;
+    for (int p = 0; p < pair_count; ++p) {
+      const EdgeBall& ball = source_balls[p];
+      for (std::size_t i = 0; i < ball.vertices.size(); ++i) {
+        const int q = slot_of_vertex[ball.vertices[i]];
+        const double geodesic =
+            q < 0 ? 0 : source_shape.samples.geodesics(source_samples[p], source_samples[q]);
+        if (q >= 0 && q != p && geodesic > 0) ratios.push_back(ball.distances[i] / geodesic);
+      }
+    }
+    if (!ratios.empty()) {
+      const auto middle = ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2);
+      std::nth_element(ratios.begin(), middle, ratios.end());
+      source_ratio = *middle;
+    }
+    const double to_target_scale = 1 / (source_ratio * kappa);
+    for (int p = 0; p < pair_count; ++p) {
+      const EdgeBall& ball = source_balls[p];
+      for (std::size_t i = 0; i < ball.vertices.size(); ++i)
+        near.insert(ball.vertices[i], {p, ball.distances[i] * to_target_scale});
     }
   }
-  std::sort(order.begin(), order.end(),
-            [&](int a, int b) { return near[a].front().distance < near[b].front().distance; });
 
+  const double reach = params.reach_factor * r;
+  std::vector<int> order;
+  for (int v = 0; v < source.vertex_count(); ++v)
+    if (near.count[v] > 0 && near.of(v).begin()->distance <= reach) order.push_back(v);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return near.of(a).begin()->distance < near.of(b).begin()->distance;
+  });
   if (params.method == VertexMapMethod::nearest_sample) {
-    for (const int v : order) image[v] = target_vertices[near[v].front().pair];
+    for (const int v : order) image[v] = target_vertices[near.of(v).begin()->pair];
     return image;
+  }
+
+  const Placement placement{target_fields, 1 / target_ratio, target_radius / target_ratio};
+  for (int round = 0; round < params.landmark_rounds; ++round) {
+    // Each matched target sample's image moved, all at once, by the same descent as the
+    // vertices, against the source's geodesics between matched samples.
+    std::vector<int> moved(pair_count);
+    tbb::parallel_for(0, pair_count, [&](int p) {
+      std::vector<NearSample> others;
+      for (int q = 0; q < pair_count; ++q) {
+        const double d =
+            source_shape.samples.geodesics(source_samples[p], source_samples[q]) / kappa;
+        if (q != p && d <= params.landmark_factor * r) others.push_back({q, d});
+      }
+      moved[p] = others.empty()
+                     ? target_vertices[p]
+                     : placement.descend(target_graph.graph, target_vertices[p], others).first;
+    });
+    std::vector<int> changed;
+    for (int p = 0; p < pair_count; ++p)
+      if (moved[p] != target_vertices[p]) changed.push_back(p);
+    if (changed.empty()) break;
+    target_vertices = std::move(moved);
+    for (const int p : changed) target_fields.clear(p, target_balls[p]);
+    tbb::parallel_for(std::size_t{0}, changed.size(), [&](std::size_t c) {
+      const int p = changed[c];
+      target_balls[p] =
+          edge_ball(target_graph, target_vertices[p], target_radius, target_scratch.local());
+    });
+    for (const int p : changed) target_fields.set(p, target_balls[p]);
   }
 
   // Outward from the matched samples: each vertex starts from its nearest sample's image
   // and from its neighbours' images already placed.
-  const Placement placement{target_fields, 1 / target_ratio, target_radius / target_ratio,
-                            largest_residual};
   const EdgeGraph& sg = source_graph.graph;
   std::vector<double> energy(source.vertex_count(), infinity);
   const auto place = [&](int v, int start) {
-    const auto [u, e] = placement.descend(target_graph.graph, start, near[v]);
+    const auto [u, e] = placement.descend(target_graph.graph, start, near.of(v));
     if (e < energy[v]) image[v] = u, energy[v] = e;
   };
   for (const int v : order) {
-    int start = target_vertices[near[v].front().pair];
-    double start_energy = placement.mismatch(start, near[v]);
+    int start = target_vertices[near.of(v).begin()->pair];
+    double start_energy = placement.mismatch(start, near.of(v));
     for (int e = sg.offsets[v]; e < sg.offsets[v + 1]; ++e) {
       const int w = image[sg.neighbours[e]];
       if (w < 0) continue;
-      const double candidate = placement.mismatch(w, near[v]);
+      const double candidate = placement.mismatch(w, near.of(v));
       if (candidate < start_energy) start = w, start_energy = candidate;
     }
     place(v, start);

@@ -39,12 +39,9 @@ struct VertexMapParams {
   // Rounds that first move each matched target sample to the target vertex whose distances
   // to the others' images best match the source sample's geodesics to theirs (over kappa):
   // a matched target sample is only the nearest sample to the true image, up to r off.
-  int landmark_rounds = 6;
+  int landmark_rounds = 3;
   // A matched target sample is moved by the matched samples within landmark_factor x r of it.
   double landmark_factor = 4;
-  // Residuals beyond robust_factor x r count as r (truncated squares): a wrong pair of the
-  // dense map moves no image far. 0: plain squares.
-  double robust_factor = 0;
 };
 
 // image[v] = target vertex of source vertex v (internal ids of both meshes), -1 for none.
