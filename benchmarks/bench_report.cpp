@@ -37,7 +37,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MeasureSummary, pairs, with_truth, flips_know
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PipelineFigures, queries, nearest_neighbour,
                                    mean_average_precision, stage1_recall, pairs, with_truth,
                                    right_candidate, chosen_right, flips_known, dense_flips,
-                                   kappa_error_median)
+                                   kappa_error_median, vertex_error_x100, vertex_within_0_1)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PipelineRow, group, isopart, paper)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(InstanceClassRow, group, instance_queries, instance_first,
                                    instance_top10, instance_survivor, class_queries, class_first,
@@ -213,10 +213,10 @@ nlohmann::json report_json(const BenchResults& r) {
                       {"latency_p95", percentile_of(s.query_seconds, 0.95)},
                       {"stage_means", s.query_stage_means}};
   speed["ranking"] = nlohmann::json(s.ranking);
-  speed["pairs"] = {{"combinatorial_mean", s.combinatorial_mean},
-                    {"dense_mean", s.dense_mean},
-                    {"dense_size_mean", s.dense_size_mean},
-                    {"mean_vertices", s.pair_mean_vertices}};
+  speed["pairs"] = {
+      {"combinatorial_mean", s.combinatorial_mean}, {"dense_mean", s.dense_mean},
+      {"dense_size_mean", s.dense_size_mean},       {"mean_vertices", s.pair_mean_vertices},
+      {"vertex_map_mean", s.vertex_map_mean},       {"vertex_map_total", s.vertex_map_total}};
   speed["probes"] = nlohmann::json(s.probes);
   speed["paper"] = nlohmann::json::array();
   for (const PaperTiming& p : paper_timings)
@@ -240,9 +240,13 @@ std::string pipelines_markdown(const BenchResults& r) {
       "re-ranking) and through the paper's (N = 10, K = 5, least D̂_iso), each cell "
       "*isopart / paper*. Stage-1 recall: the right class among the R survivors of the "
       "ranking scan. A map is right when its D_grd is at most 0.1 and it is not a flip; "
-      "'right candidate' counts pairs with a right sparse map among the K candidates.\n\n";
+      "'right candidate' counts pairs with a right sparse map among the K candidates. "
+      "Per vertex: the chosen dense map extended to every vertex of the source by geodesic "
+      "trilateration, its mean geodesic error × 100 / √area of the target and the fraction "
+      "of vertices within 0.1 (means over the pairs with truth).\n\n";
   MarkdownTable table({"group", "queries", "P@1", "mAP", "stage-1 recall@R", "pairs",
-                       "right candidate", "chosen map right", "dense flips", "κ error median"});
+                       "right candidate", "chosen map right", "dense flips", "κ error median",
+                       "per-vertex error ×100", "per-vertex within 0.1"});
   const auto both = [](double a, double b) { return figure_text(a) + " / " + figure_text(b); };
   const auto counts = [](int a, int b, int of) { return fmt::format("{} / {} of {}", a, b, of); };
   for (const PipelineRow& row : r.pipelines) {
@@ -254,7 +258,9 @@ std::string pipelines_markdown(const BenchResults& r) {
                           counts(a.right_candidate, b.right_candidate, a.with_truth),
                           counts(a.chosen_right, b.chosen_right, a.with_truth),
                           counts(a.dense_flips, b.dense_flips, a.flips_known),
-                          both(a.kappa_error_median, b.kappa_error_median)});
+                          both(a.kappa_error_median, b.kappa_error_median),
+                          both(a.vertex_error_x100, b.vertex_error_x100),
+                          both(a.vertex_within_0_1, b.vertex_within_0_1)});
   }
   return md + table.text();
 }
@@ -439,7 +445,11 @@ std::string stages_markdown(const SpeedReport& s) {
   md += stages.text();
   return md +
          "Combinatorial here is the K-best branch-and-bound of one pair; dense includes one "
-         "dense map per candidate and the orientation step.\n\n";
+         "dense map per candidate and the orientation step.\n\n" +
+         fmt::format(
+             "The per-vertex maps and their scoring (isopart's and the paper's map of "
+             "each pair): {} per pair, {} in all.\n\n",
+             seconds_text(s.vertex_map_mean), seconds_text(s.vertex_map_total));
 }
 
 std::string indexing_markdown(const SpeedReport& s) {

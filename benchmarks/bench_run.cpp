@@ -21,6 +21,7 @@
 #include "stopwatch.hpp"
 #include "store.hpp"
 #include "summary_statistics.hpp"
+#include "vertex_map.hpp"
 
 namespace isopart::bench {
 
@@ -315,9 +316,10 @@ struct InvolvedShape {
   const ManifestEntry* entry = nullptr;
   ShapeDescriptor descriptor;
   int vertex_count = 0;
-  Mesh mesh;  // targets only
-  std::unique_ptr<GeodesicSolver> solver;
-  std::mutex solver_mutex;  // a solver serves one thread at a time (geodesics.hpp)
+  Mesh mesh;
+  int file_vertices = 0;                   // the length of a per-vertex map from it
+  std::unique_ptr<GeodesicSolver> solver;  // targets only
+  std::mutex solver_mutex;                 // a solver serves one thread at a time (geodesics.hpp)
 };
 using InvolvedShapes = std::map<std::string, InvolvedShape>;
 
@@ -336,14 +338,20 @@ void describe_involved(Store& store, const std::map<std::string, ShapeDescriptor
   }
 }
 
-// The targets' meshes and geodesic solvers, loaded in parallel.
-void load_targets(const std::vector<InvolvedShape*>& targets, const synth::Collection& collection,
-                  GeodesicBackend backend, tbb::task_arena& workers) {
+// The meshes of every shape of the pairs (for the per-vertex maps), and the targets'
+// geodesic solvers, loaded in parallel.
+void load_meshes(InvolvedShapes& involved, const std::set<std::string>& targets,
+                 const synth::Collection& collection, GeodesicBackend backend,
+                 tbb::task_arena& workers) {
+  std::vector<std::pair<InvolvedShape*, bool>> shapes;  // (shape, is a target)
+  for (auto& [name, shape] : involved) shapes.emplace_back(&shape, targets.count(name) > 0);
   workers.execute([&] {
-    tbb::parallel_for(std::size_t{0}, targets.size(), [&](std::size_t i) {
-      InvolvedShape& t = *targets[i];
-      t.mesh = load_mesh(collection.path_of(t.entry->file).string()).mesh;
-      t.solver = make_geodesic_solver(t.mesh, backend);
+    tbb::parallel_for(std::size_t{0}, shapes.size(), [&](std::size_t i) {
+      InvolvedShape& t = *shapes[i].first;
+      const LoadedMesh loaded = load_mesh(collection.path_of(t.entry->file).string());
+      t.file_vertices = vertex_map_length(loaded);
+      t.mesh = loaded.mesh;
+      if (shapes[i].second) t.solver = make_geodesic_solver(t.mesh, backend);
     });
   });
 }
@@ -351,12 +359,19 @@ void load_targets(const std::vector<InvolvedShape*>& targets, const synth::Colle
 // One match of the pair with `params` (N capped at the target's samples), evaluated
 // against the truth.
 MatchEvaluation evaluate_pair(const CorrespondencePair& p, const InvolvedShape& source,
-                              InvolvedShape& target, MatchParams params, const PairTruth& truth) {
+                              InvolvedShape& target, MatchParams params, const PairTruth& truth,
+                              bool per_vertex) {
   params.target_extremities = std::min(params.target_extremities, target.descriptor.samples.size());
   const MatchResult result = match_shapes(source.descriptor, target.descriptor, params);
-  const std::lock_guard solver_lock(target.solver_mutex);
-  MatchEvaluation e = evaluate_match(result, source.descriptor, target.descriptor, target.mesh,
-                                     *target.solver, truth);
+  MatchEvaluation e;
+  {
+    const std::lock_guard solver_lock(target.solver_mutex);
+    e = evaluate_match(result, source.descriptor, target.descriptor, target.mesh, *target.solver,
+                       truth);
+  }
+  if (per_vertex)
+    evaluate_vertex_map(result, source.mesh, source.file_vertices, source.descriptor, target.mesh,
+                        target.descriptor, truth, e);
   e.kappa_true = p.source->scale / p.target->scale;
   return e;
 }
@@ -376,13 +391,13 @@ PairRecord match_pair(const CorrespondencePair& p, const InvolvedShape& source,
        {DistortionMeasure::scale_invariant, DistortionMeasure::normalized_geodesic}) {
     MatchParams params = options.match;
     params.measure = measure;
-    (measure == DistortionMeasure::scale_invariant ? record.d1 : record.d2) =
-        evaluate_pair(p, source, target, params, truth);
+    const bool d1 = measure == DistortionMeasure::scale_invariant;
+    (d1 ? record.d1 : record.d2) = evaluate_pair(p, source, target, params, truth, d1);
   }
   if (options.compare_paper) {
     MatchParams params = paper_match_params();
     params.source_samples = options.match.source_samples;
-    record.paper = evaluate_pair(p, source, target, params, truth);
+    record.paper = evaluate_pair(p, source, target, params, truth, true);
   }
   return record;
 }
@@ -390,8 +405,9 @@ PairRecord match_pair(const CorrespondencePair& p, const InvolvedShape& source,
 // Mean stage times, dense sizes and target sizes over the pairs (the D_iso^(1) search).
 void add_pair_speed(const std::vector<PairRecord>& records, const InvolvedShapes& involved,
                     SpeedReport& speed) {
-  std::vector<double> combinatorial, dense, dense_size, vertices;
+  std::vector<double> combinatorial, dense, dense_size, vertices, vertex_map;
   for (const PairRecord& r : records) {
+    vertex_map.push_back(r.d1.seconds_vertex_map + r.paper.seconds_vertex_map);
     combinatorial.push_back(r.d1.seconds_combinatorial);
     dense.push_back(r.d1.seconds_dense);
     dense_size.push_back(r.d1.dense_size);
@@ -401,6 +417,8 @@ void add_pair_speed(const std::vector<PairRecord>& records, const InvolvedShapes
   speed.dense_mean = mean_of(dense);
   speed.dense_size_mean = mean_of(dense_size);
   speed.pair_mean_vertices = mean_of(vertices);
+  speed.vertex_map_mean = mean_of(vertex_map);
+  speed.vertex_map_total = std::accumulate(vertex_map.begin(), vertex_map.end(), 0.0);
 }
 
 // The correspondence pairs, each matched with both search measures; descriptors from
@@ -420,10 +438,8 @@ std::vector<PairRecord> run_correspondences(Store& store, const synth::Collectio
     targets.insert(p.target->name);
   }
   describe_involved(store, queries, involved);
-  std::vector<InvolvedShape*> target_list;
-  for (const std::string& t : targets) target_list.push_back(&involved[t]);
   tbb::task_arena workers(std::max(1, options.threads));  // -j: at most this many threads
-  load_targets(target_list, collection, indexing.backend, workers);
+  load_meshes(involved, targets, collection, indexing.backend, workers);
 
   std::vector<PairRecord> records(pairs.size());
   std::mutex progress_mutex;
@@ -634,7 +650,7 @@ std::vector<PipelineRow> compare_pipelines(const BenchResults& results) {
     f.stage1_recall = static_cast<double>(recalled) / f.queries;
   };
   const auto pair_figures = [&](const Group& g, bool paper, PipelineFigures& f) {
-    std::vector<double> kappa_errors;
+    std::vector<double> kappa_errors, vertex_errors, vertex_within;
     for (const PairRecord& p : results.correspondence.pairs) {
       if (!g.pair(p)) continue;
       const MatchEvaluation& e = paper ? p.paper : p.d1;
@@ -646,8 +662,14 @@ std::vector<PipelineRow> compare_pipelines(const BenchResults& results) {
       f.flips_known += e.flip_known();
       f.dense_flips += e.flip_known() && e.dense_flip();
       kappa_errors.push_back(std::abs(e.kappa / e.kappa_true - 1));
+      if (!std::isnan(e.vertex_error_x100)) {
+        vertex_errors.push_back(e.vertex_error_x100);
+        vertex_within.push_back(e.vertex_within_0_1);
+      }
     }
     f.kappa_error_median = median_of(kappa_errors);
+    f.vertex_error_x100 = mean_of(vertex_errors);
+    f.vertex_within_0_1 = mean_of(vertex_within);
   };
   std::vector<PipelineRow> rows;
   for (const Group& g : groups) {

@@ -92,6 +92,9 @@ struct PipelineFigures {
   int chosen_right = 0;     // the chosen dense map is right
   int flips_known = 0, dense_flips = 0;
   double kappa_error_median = NAN;
+  // Means over the pairs with truth of the chosen map extended to every vertex: error
+  // x 100 / sqrt(area) and fraction within 0.1 (evaluation.hpp's vertex_map_score).
+  double vertex_error_x100 = NAN, vertex_within_0_1 = NAN;
 };
 
 struct PipelineRow {
@@ -163,6 +166,8 @@ struct SpeedReport {
   std::vector<RankingComparison> ranking;
   // Match stages over the correspondence pairs (D_iso^(1) search).
   double combinatorial_mean = 0, dense_mean = 0, dense_size_mean = 0, pair_mean_vertices = 0;
+  // The per-vertex map and its scoring, per pair (isopart's and the paper's maps), and in all.
+  double vertex_map_mean = 0, vertex_map_total = 0;
   std::vector<SpeedProbe> probes;
 };
 

@@ -6,6 +6,8 @@
 #include <numeric>
 
 #include "evaluation.hpp"
+#include "stopwatch.hpp"
+#include "vertex_map.hpp"
 
 namespace isopart::bench {
 
@@ -150,6 +152,22 @@ MatchEvaluation evaluate_match(const MatchResult& result, const ShapeDescriptor&
     e.d_grd_dense_mirrored = d_grd(result.dense().pairs, truth.mirrored);
   }
   return e;
+}
+
+void evaluate_vertex_map(const MatchResult& result, const Mesh& source_mesh,
+                         int source_file_vertices, const ShapeDescriptor& source,
+                         const Mesh& target_mesh, const ShapeDescriptor& target,
+                         const PairTruth& truth, MatchEvaluation& e) {
+  if (truth.truth.empty() || source_mesh.vertex_count() == 0) return;
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<int> image =
+      vertex_map(source_mesh, source, target_mesh, target, result.dense().pairs, result.kappa());
+  const VertexMapScore score = vertex_map_score(
+      vertex_map_errors(file_vertex_map(image, source_mesh, source_file_vertices, target_mesh),
+                        truth.truth, target_mesh));
+  e.vertex_error_x100 = score.mean_error_x100;
+  e.vertex_within_0_1 = score.within_01;
+  e.seconds_vertex_map = seconds_since(start);
 }
 
 }  // namespace isopart::bench

@@ -64,6 +64,11 @@ struct MatchEvaluation {
   bool right_candidate_exists = false;       // a sparse candidate is right (not a flip)
   double verification = 0;                   // score of the chosen map
   std::vector<double> dense_errors;          // eq. 8 terms of the dense map
+  // The dense map extended to every source vertex (vertex_map.hpp), scored per vertex
+  // (evaluation.hpp): mean error x 100 / sqrt(area) and the fraction within 0.1; NaN
+  // without a truth or a source mesh.
+  double vertex_error_x100 = NAN, vertex_within_0_1 = NAN;
+  double seconds_vertex_map = 0;  // the extension and its scoring
 
   bool has_truth() const { return !std::isnan(d_grd_dense); }
   bool flip_known() const { return !std::isnan(d_grd_dense_mirrored); }
@@ -75,5 +80,12 @@ struct MatchEvaluation {
 MatchEvaluation evaluate_match(const MatchResult& result, const ShapeDescriptor& source,
                                const ShapeDescriptor& target, const Mesh& target_mesh,
                                const GeodesicSolver& target_solver, const PairTruth& truth);
+
+// Fills e's per-vertex figures: the chosen dense map extended to every vertex of
+// `source_mesh` (of `source_file_vertices` file vertices), scored against truth.truth.
+void evaluate_vertex_map(const MatchResult& result, const Mesh& source_mesh,
+                         int source_file_vertices, const ShapeDescriptor& source,
+                         const Mesh& target_mesh, const ShapeDescriptor& target,
+                         const PairTruth& truth, MatchEvaluation& e);
 
 }  // namespace isopart::bench

@@ -18,6 +18,12 @@
 //   features    describe_shape (default DescriptorParams) time against vertex count, on
 //               icospheres and on a subdivided creature, next to the paper's 3.6 s for
 //               12.5K and 30 s for 50K vertices (2.53 GHz PC, 2012).
+//   vertexmap   vertex_map (trilateration, and the nearest matched sample) of a synthetic
+//               human of 50K vertices (12K with --quick) matched into a copy of itself
+//               scaled by 0.37: seconds (median), matched pairs, and the working memory its
+//               buffers take, from their sizes (one float per vertex and matched sample on
+//               each mesh, each source vertex's nearest samples, the edge graphs), against
+//               the 0.3 s and 100 MB.
 //
 // Every timing is the median of several repeats (steady_clock); calls shorter than 5 ms
 // are run in batches and the batch time divided. Single-threaded, except the heat solves of
@@ -26,7 +32,8 @@
 // Usage: scripts/microbench [--quick] [--json FILE] [--only SECTION[,SECTION...]]...
 //   --quick  3 repeats instead of 7, fewer shapes, no 40K-vertex meshes (well under 30 s)
 //   --json   also write every figure to FILE
-//   --only   search | assignment | geodesics | features (repeatable or a comma list)
+//   --only   search | assignment | geodesics | features | vertexmap (repeatable or a comma
+//            list)
 #include <fmt/core.h>
 #include <fmt/format.h>
 
@@ -53,10 +60,12 @@
 #include "combinatorial_search.hpp"
 #include "creature_catalog.hpp"
 #include "geodesics.hpp"
+#include "match.hpp"
 #include "primitive_meshes.hpp"
 #include "shape_descriptor.hpp"
 #include "stopwatch.hpp"
 #include "summary_statistics.hpp"
+#include "vertex_map.hpp"
 
 namespace {
 
@@ -897,6 +906,52 @@ Json run_features_section(const RunSettings& settings) {
             {"seconds", {paper_small_seconds, paper_large_seconds}}}}};
 }
 
+Json run_vertex_map_section(const RunSettings& settings) {
+  print_section_header("vertex map",
+                       "the chosen dense map extended to every vertex, a scan into a shape of "
+                       "as many vertices; budget 0.3 s and 100 MB at 50K on 2 cores");
+  const auto start = Clock::now();
+  synth::SymmetricMeshingParams meshing;
+  meshing.target_vertices = settings.quick ? 12000 : 50000;
+  const Mesh target = synth::build_class_model(synth::creature_class("human"), meshing).rest;
+  const Mesh source = scaled(target, 0.37);
+  DescriptorParams params;
+  params.dense_radius_factor = pair_match_radius_factor;  // as `isopart match` describes a pair
+  const ShapeDescriptor target_shape = describe_shape(target, params);
+  const ShapeDescriptor source_shape = describe_shape(source, params);
+  const MatchResult result = match_shapes(source_shape, target_shape, MatchParams{});
+  const auto& pairs = result.dense().pairs;
+  fmt::print("{:<15} {:>8} {:>8} {:>6} {:>9} {:>11}\n", "method", "source V", "target V", "pairs",
+             "seconds", "working MB");
+  Json rows = Json::array();
+  for (const VertexMapMethod method :
+       {VertexMapMethod::trilateration, VertexMapMethod::nearest_sample}) {
+    VertexMapParams vm;
+    vm.method = method;
+    std::vector<int> image;
+    const double seconds = median_seconds(settings.large_mesh_repeats, [&] {
+      image = vertex_map(source, source_shape, target, target_shape, pairs, result.kappa(), vm);
+    });
+    // Fields (a float per vertex and pair), nearest-sample lists (16 bytes an entry and a
+    // vector each) and the two edge graphs (about 6 neighbours of 12 bytes and an offset).
+    const double vertices = source.vertex_count() + target.vertex_count();
+    const double bytes = 4.0 * static_cast<double>(pairs.size()) * vertices +
+                         (16.0 * vm.nearest_samples + 24) * source.vertex_count() + 80 * vertices;
+    const std::string name =
+        method == VertexMapMethod::trilateration ? "trilateration" : "nearest sample";
+    fmt::print("{:<15} {:>8} {:>8} {:>6} {:>9.3f} {:>11.1f}\n", name, source.vertex_count(),
+               target.vertex_count(), pairs.size(), seconds, bytes / 1e6);
+    rows.push_back({{"method", name},
+                    {"source_vertices", source.vertex_count()},
+                    {"target_vertices", target.vertex_count()},
+                    {"pairs", pairs.size()},
+                    {"seconds", seconds},
+                    {"working_bytes", bytes}});
+  }
+  fmt::print("section time {:.1f} s\n", seconds_since(start));
+  return {{"measurements", rows}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -907,9 +962,10 @@ int main(int argc, char** argv) {
   std::vector<std::string> only;
   app.add_flag("--quick", quick, "3 repeats, fewer shapes, no 40K-vertex meshes (< 30 s)");
   app.add_option("--json", json_file, "also write every figure to this JSON file");
-  app.add_option("--only", only, "sections to run: search, assignment, geodesics, features")
+  app.add_option("--only", only,
+                 "sections to run: search, assignment, geodesics, features, vertexmap")
       ->delimiter(',')
-      ->check(CLI::IsMember({"search", "assignment", "geodesics", "features"}));
+      ->check(CLI::IsMember({"search", "assignment", "geodesics", "features", "vertexmap"}));
   CLI11_PARSE(app, argc, argv);
 
   RunSettings settings;
@@ -930,6 +986,7 @@ int main(int argc, char** argv) {
   if (wanted("assignment")) report["assignment"] = run_assignment_section(settings);
   if (wanted("geodesics")) report["geodesics"] = run_geodesics_section(settings);
   if (wanted("features")) report["features"] = run_features_section(settings);
+  if (wanted("vertexmap")) report["vertex_map"] = run_vertex_map_section(settings);
   report["total_seconds"] = seconds_since(start);
   fmt::print("\ntotal {:.1f} s\n", seconds_since(start));
 

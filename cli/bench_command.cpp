@@ -56,13 +56,18 @@ void print_summary(const isopart::bench::BenchResults& r,
     const auto& b = row.paper;
     fmt::print(
         "{:<15} isopart / paper: P@1 {} / {}, mAP {} / {}, stage-1 recall {} / {}; chosen map "
-        "right {} / {} of {}, right candidate {} / {}\n",
+        "right {} / {} of {}, right candidate {} / {}; per-vertex error x100 {} / {}, within "
+        "0.1 {} / {}\n",
         row.group, isopart::bench::figure_text(a.nearest_neighbour),
         isopart::bench::figure_text(b.nearest_neighbour),
         isopart::bench::figure_text(a.mean_average_precision),
         isopart::bench::figure_text(b.mean_average_precision),
         isopart::bench::figure_text(a.stage1_recall), isopart::bench::figure_text(b.stage1_recall),
-        a.chosen_right, b.chosen_right, a.with_truth, a.right_candidate, b.right_candidate);
+        a.chosen_right, b.chosen_right, a.with_truth, a.right_candidate, b.right_candidate,
+        isopart::bench::figure_text(a.vertex_error_x100, 2),
+        isopart::bench::figure_text(b.vertex_error_x100, 2),
+        isopart::bench::figure_text(a.vertex_within_0_1),
+        isopart::bench::figure_text(b.vertex_within_0_1));
   }
   fmt::print("{:.1f} s in all; report: {}\n", r.total_seconds, files.front().string());
 }

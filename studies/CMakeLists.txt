@@ -3,7 +3,7 @@
 # (scripts/build-studies); they share the measures of benchmarks/ (isopart_bench_measures).
 set(isopart_study_targets
   synth_accuracy verification_study stage1_study stage1_sampling_study search_benchmark
-  ordering_comparison half_turn_study synth_pose_isometry)
+  ordering_comparison half_turn_study synth_pose_isometry vertex_map_study)
 
 # D_grd of the matcher (sparse, dense, flips) on a synthetic or TOSCA-style collection.
 add_executable(synth_accuracy synth_accuracy.cpp)
@@ -45,6 +45,11 @@ target_link_libraries(half_turn_study PRIVATE isopart_engine isopart_collection 
 # Geodesic preservation between the generated poses of the synthetic classes.
 add_executable(synth_pose_isometry pose_isometry.cpp)
 target_link_libraries(synth_pose_isometry PRIVATE isopart_synth isopart_warnings fmt::fmt
+  CLI11::CLI11)
+
+# The chosen dense map extended to every vertex by each method, against ground truth.
+add_executable(vertex_map_study vertex_map_study.cpp)
+target_link_libraries(vertex_map_study PRIVATE isopart_bench_measures isopart_warnings fmt::fmt
   CLI11::CLI11)
 
 # `cmake --build build-studies --target isopart_studies` builds them all and nothing else.
