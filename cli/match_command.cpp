@@ -282,8 +282,10 @@ void add_match_command(CLI::App& app) {
                               isopart::pair_match_radius_factor,
                               isopart::DescriptorParams{}.dense_radius_factor))
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--gt", options->ground_truth_path,
-                  "ground truth: line i = target vertex of source vertex i");
+  cmd->add_option(
+      "--gt", options->ground_truth_path,
+      "ground truth: line i = target vertex of source vertex i (D_grd and the per-vertex "
+      "error)");
   cmd->add_option("--html", options->html,
                   "write a self-contained HTML page: the source beside the target in 3D");
   cmd->add_flag("--json", options->json, "print one JSON object");

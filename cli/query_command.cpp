@@ -266,7 +266,8 @@ void add_query_command(CLI::App& app) {
                                   "threads for the ranking scan and stage 2 (default: all cores)");
   cmd->add_flag("--exhaustive", options->exhaustive, "brute-force every map (for checking)");
   add_scoring_options(*cmd, options->scoring);
-  cmd->add_option("--export", options->export_dir, "write colored PLY pairs of refined hits here");
+  cmd->add_option("--export", options->export_dir,
+                  "write colored PLY pairs and per-vertex maps (text) of refined hits here");
   cmd->add_option("--html", options->html,
                   "write a self-contained HTML page: the scan beside each refined hit in 3D");
   cmd->add_flag("--json", options->json, "print one JSON object");

@@ -50,7 +50,6 @@ std::vector<Variant> variants() {
   add(10, 0, 3, 4);
   add(10, 3, 3, 4);
   add(10, 6, 3, 4);
-  add(10, 6, 2.5, 4);
   return list;
 }
 
