@@ -17,6 +17,7 @@
 #include "report_format.hpp"
 #include "result_pages.hpp"
 #include "sharded_query.hpp"
+#include "vertex_map.hpp"
 
 namespace {
 
@@ -31,6 +32,17 @@ struct QueryOptions {
   std::string survivors_by = "both";  // "both" | "signature" | "distortion" (with --paper)
   isopart::Stage2Scoring scoring;
 };
+
+// The scan's map for every vertex into a refined hit's stored mesh, in file vertex ids, of
+// the scan file's length (-1: none).
+std::vector<int> hit_vertex_map(const isopart::QueryHit& hit, const isopart::QueryResult& result,
+                                const isopart::Mesh& stored) {
+  using namespace isopart;
+  const std::vector<int> image =
+      vertex_map(result.scan.mesh, result.scan_shape, stored, hit.shape.descriptor,
+                 hit.match.dense().pairs, hit.match.kappa());
+  return file_vertex_map(image, result.scan.mesh, vertex_map_length(result.scan), stored);
+}
 
 nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult& result,
                         int rank) {
@@ -56,6 +68,12 @@ nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult
     j["dense"] = to_file_vertices(match.dense().pairs, result.scan_shape, stored);
     j["chosen_candidate"] = match.chosen;
     j["seconds"] = hit.refine_seconds;
+    try {  // the stored file may have moved since indexing
+      j["vertex_map"] = hit_vertex_map(hit, result, load_mesh(hit.source_path).mesh);
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "isopart query: hit {} '{}' has no vertex map: {}\n", rank,
+                 isopart_cli::printable(hit.name), isopart_cli::printable(e.what()));
+    }
   }
   return j;
 }
@@ -72,6 +90,8 @@ int export_hits(const QueryOptions& options, const isopart::QueryResult& result)
       export_correspondence(options.export_dir, fmt::format("{}_{}", r + 1, hit.name),
                             result.scan.mesh, result.scan_shape, stored, hit.shape.descriptor,
                             hit.match.dense().pairs, hit.kappa);
+      export_vertex_map(options.export_dir, fmt::format("{}_{}", r + 1, hit.name),
+                        hit_vertex_map(hit, result, stored));
     } catch (const std::exception& e) {  // the stored file may have moved since indexing
       fmt::print(stderr, "isopart query: hit {} '{}' not exported: {}\n", r + 1,
                  isopart_cli::printable(hit.name), isopart_cli::printable(e.what()));
@@ -275,7 +295,8 @@ void add_query_command(CLI::App& app) {
       ->check(CLI::IsMember({"both", "signature", "distortion"}))
       ->capture_default_str();
   add_scoring_options(*cmd, options->scoring);
-  cmd->add_option("--export", options->export_dir, "write colored PLY pairs of refined hits here");
+  cmd->add_option("--export", options->export_dir,
+                  "write colored PLY pairs and per-vertex maps (text) of refined hits here");
   cmd->add_option("--html", options->html,
                   "write a self-contained HTML page: the scan beside each refined hit in 3D");
   cmd->add_flag("--json", options->json, "print one JSON object");

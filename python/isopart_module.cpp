@@ -119,6 +119,8 @@ py::dict match(const py::handle& source_argument, const py::handle& target_argum
       pairs_array(to_file_vertices(result.dense().pairs, pair.source_shape, pair.target_shape));
   out["candidates"] = result.candidates.size();
   out["chosen"] = result.chosen;
+  out["vertex_map"] = int_array(file_vertex_map(
+      pair.vertex_image, source.loaded.mesh, vertex_map_length(source.loaded), target.loaded.mesh));
   return out;
 }
 
@@ -467,7 +469,8 @@ PYBIND11_MODULE(isopart, m) {
         "(eq. 7 of the chosen dense map), verification (0..1), orientation (-1..1, negative: "
         "a mirror), mirror_composed (repaired through the target's mirror), sparse and dense "
         "((k, 2) int32 arrays of source and target file vertex ids), candidates (how many "
-        "sparse maps were weighed), chosen (the index of the chosen one)");
+        "sparse maps were weighed), chosen (the index of the chosen one), vertex_map (the "
+        "target file vertex of every source file vertex, -1: none; int32, the source's length)");
   m.def("max_worker_threads", &max_worker_threads,
         "The most workers index and query start (four per core, at most 256): larger "
         "`threads` are clamped to it");

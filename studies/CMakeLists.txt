@@ -4,7 +4,7 @@
 set(isopart_study_targets
   synth_accuracy verification_study stage1_study stage1_sampling_study search_benchmark
   ordering_comparison half_turn_study synth_pose_isometry scan_geodesic_study
-  pair_signature_study)
+  pair_signature_study vertex_map_study)
 
 # D_grd of the matcher (sparse, dense, flips) on a synthetic or TOSCA-style collection.
 add_executable(synth_accuracy synth_accuracy.cpp)
@@ -58,6 +58,11 @@ target_link_libraries(scan_geodesic_study PRIVATE isopart_engine isopart_bench_m
 add_executable(pair_signature_study pair_signature_study.cpp)
 target_link_libraries(pair_signature_study PRIVATE isopart_bench_measures isopart_query
   isopart_warnings fmt::fmt CLI11::CLI11)
+
+# The chosen dense map extended to every vertex by each method, against ground truth.
+add_executable(vertex_map_study vertex_map_study.cpp)
+target_link_libraries(vertex_map_study PRIVATE isopart_bench_measures isopart_warnings fmt::fmt
+  CLI11::CLI11)
 
 # `cmake --build build-studies --target isopart_studies` builds them all and nothing else.
 add_custom_target(isopart_studies DEPENDS ${isopart_study_targets})
