@@ -108,20 +108,14 @@ RetrievalScores scores_of(const std::vector<QueryOutcome>& queries, const std::s
   return mean_retrieval_scores(rankings);
 }
 
-// 0-based rank of the first hit that `wanted` accepts when the hits are ordered by the
-// stage-1 score (ties by name, as the ranking orders them); -1 when none is among them.
+// 0-based place in stage 1's order (QueryHit::ordering.stage1_rank: the survivors are its
+// first R) of the first hit that `wanted` accepts; -1 when none is among the hits.
 template <typename Wanted>
 int stage1_rank_of(const std::vector<QueryHit>& hits, Wanted wanted) {
-  std::vector<const QueryHit*> order;
-  for (const QueryHit& h : hits) order.push_back(&h);
-  std::stable_sort(order.begin(), order.end(), [](const QueryHit* a, const QueryHit* b) {
-    if (a->search_distortion != b->search_distortion)
-      return a->search_distortion < b->search_distortion;
-    return a->name < b->name;
-  });
-  for (std::size_t i = 0; i < order.size(); ++i)
-    if (wanted(*order[i])) return static_cast<int>(i);
-  return -1;
+  int best = -1;
+  for (const QueryHit& h : hits)
+    if (wanted(h) && (best < 0 || h.ordering.stage1_rank < best)) best = h.ordering.stage1_rank;
+  return best;
 }
 
 // The query parameters of a bench query: the full ranking of the store, the top R

@@ -5,10 +5,10 @@
 // s (their refined maps weighed in), the other survivors by stage 2's s2 (the paper's
 // dense map; D̂_iso of the match's map under the paper's rule and --no-verify), and the
 // shapes not refined by stage 1's order (its rank when the pair signature and D_iso were
-// taken in turn; D_iso under the paper's stage 1; the signature distance alone). The scores of two tiers are not on one scale, so
-// the order score is the tier (0, 1 or 2) plus the tier's score x squashed into [0, 1) as
-// x / (1 + x): non-decreasing down every list, and the same for the same tier and score
-// in any query.
+// taken in turn; D_iso under the paper's stage 1; the signature distance alone). The scores of two
+// tiers are not on one scale, so the order score is the tier (0, 1 or 2) plus the tier's score x
+// squashed into [0, 1) as x / (1 + x): non-decreasing down every list, and the same for the same
+// tier and score in any query.
 #pragma once
 
 #include <limits>

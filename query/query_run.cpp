@@ -273,11 +273,10 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
     hit.ordering.stage1_distortion = hit.search_distortion;
     hit.ordering.signature_distance = hit.signature_distance;
     hit.ordering.stage1_rank = static_cast<int>(r);
-    hit.ordering.tier_score = params.survivors_by == SurvivorSelection::distortion
-                                  ? hit.search_distortion
-                              : params.survivors_by == SurvivorSelection::pair_signature
-                                  ? hit.signature_distance
-                                  : static_cast<double>(r);
+    hit.ordering.tier_score =
+        params.survivors_by == SurvivorSelection::distortion       ? hit.search_distortion
+        : params.survivors_by == SurvivorSelection::pair_signature ? hit.signature_distance
+                                                                   : static_cast<double>(r);
   }
   const auto for_each_refined = [&](auto&& work) {
     const auto end =

@@ -196,7 +196,11 @@ TEST_CASE("isopart query lists its hits by one order score, shown with its parts
     CHECK(hit["order_score"].get<double>() == Approx(tier + x / (1 + x)));
     if (r > 0) CHECK(hit["order_score"].get<double>() >= hits[r - 1]["order_score"].get<double>());
     if (tiers.back() == "stage 1") {
-      CHECK(x == hit["search_distortion"].get<double>());
+      // Its place in stage 1's order (the signature and D_iso taken in turn), with both.
+      CHECK(x == hit["order"]["stage1_rank"].get<double>());
+      CHECK(hit["order"]["stage1_distortion"].get<double>() ==
+            hit["search_distortion"].get<double>());
+      CHECK(hit["order"]["signature_distance"].is_number());
     } else {
       CHECK(hit["order"]["dhat_iso"].is_number());
       CHECK(hit["order"]["chord_imbalance"].is_number());
