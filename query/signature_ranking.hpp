@@ -1,8 +1,8 @@
 // Stage 1 by pair signature: the stored shapes whose pair signature (engine/pair_signature.hpp)
 // lies nearest the scan's survive to stage 2. A crop shares its shape's signature wherever
-// it is cut, where the least distortion of five samples into sixteen extremities (the
-// paper's stage 1, ranking.hpp) finds a crop's own model among 20 survivors for fewer than
-// half of real crops (docs/experiments/2026-12-24-pair-signature-survivors.md).
+// it is cut, where a crop's five first samples often have no counterpart among its shape's
+// extremities, which the paper's stage 1 (ranking.hpp) maps them into
+// (docs/experiments/2026-12-24-pair-signature-survivors.md).
 #pragma once
 
 #include <span>
