@@ -187,10 +187,13 @@ std::vector<QueryHit> stage_one_order(std::vector<QueryHit> candidates, const Qu
     return candidates;
   }
   // Each ranking over the candidates holds its own top `count` (a candidate of neither is
-  // worse than those in both): taken in turn, each shape once.
-  std::vector<std::size_t> signature_order(candidates.size()), distortion_order;
-  for (std::size_t i = 0; i < candidates.size(); ++i) signature_order[i] = i;
-  distortion_order = signature_order;
+  // worse than those in both): taken in turn, each shape once. Shapes without a signature
+  // (a store older than version 5) are in the D_iso ranking alone.
+  std::vector<std::size_t> signature_order, distortion_order;
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    distortion_order.push_back(i);
+    if (!std::isnan(candidates[i].signature_distance)) signature_order.push_back(i);
+  }
   std::sort(signature_order.begin(), signature_order.end(), [&](std::size_t a, std::size_t b) {
     return by_signature(candidates[a], candidates[b]);
   });
@@ -201,8 +204,9 @@ std::vector<QueryHit> stage_one_order(std::vector<QueryHit> candidates, const Qu
   std::vector<bool> taken(candidates.size(), false);
   for (std::size_t at = 0; at < candidates.size() && hits.size() < count; ++at)
     for (const std::vector<std::size_t>* order : {&signature_order, &distortion_order}) {
+      if (at >= order->size() || hits.size() >= count) continue;
       const std::size_t c = (*order)[at];
-      if (taken[c] || hits.size() >= count) continue;
+      if (taken[c]) continue;
       taken[c] = true;
       hits.push_back(std::move(candidates[c]));
     }

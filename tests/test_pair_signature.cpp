@@ -164,3 +164,26 @@ TEST_CASE("stage 1's order from any split of the blocks equals the order over al
     }
   }
 }
+
+TEST_CASE("stage 1 over a store without signatures is the paper's order",
+          "[pair_signature][query]") {
+  std::mt19937 rng(29);
+  std::vector<ExtremityBlock> blocks(30);
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    blocks[b].name = fmt::format("old{}", b);
+    blocks[b].geodesics = random_metric(9, rng);  // no pair_signature: a version-4 store
+  }
+  const std::vector<float> scan(30, 1.0f / 30);
+  const Eigen::MatrixXd query = blocks[12].geodesics.topLeftCorner(5, 5);
+  QueryParams both;
+  both.top = 25;
+  both.refine = 5;
+  QueryParams paper = both;
+  paper.survivors_by = SurvivorSelection::distortion;
+  const auto a = stage_one_order(stage_one_candidates(query, scan, blocks, both, nullptr), both);
+  const auto b = stage_one_order(stage_one_candidates(query, scan, blocks, paper, nullptr), paper);
+  REQUIRE(a.size() == 25);
+  REQUIRE(a.size() == b.size());
+  for (std::size_t r = 0; r < a.size(); ++r) CHECK(a[r].name == b[r].name);
+  CHECK(a[0].name == "old12");
+}
