@@ -38,6 +38,18 @@ std::string escaped(const std::string& text) {
   return out;
 }
 
+// The opening of every plot: the svg element, a white background and the title centred
+// over the frame.
+std::string svg_opening(const std::string& title) {
+  const double frame_width = width - left - right;
+  return fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} "
+      "{1}\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      "<rect width=\"{0}\" height=\"{1}\" fill=\"white\"/>\n"
+      "<text x=\"{2}\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">{3}</text>\n",
+      width, height, left + frame_width / 2, escaped(title));
+}
+
 }  // namespace
 
 std::string render_svg(const LinePlot& plot) {
@@ -52,12 +64,7 @@ std::string render_svg(const LinePlot& plot) {
         (std::clamp(y, plot.y_min, plot.y_max) - plot.y_min) / (plot.y_max - plot.y_min);
     return top + (1 - t) * frame_height;
   };
-  std::string svg = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} "
-      "{1}\" font-family=\"sans-serif\" font-size=\"12\">\n"
-      "<rect width=\"{0}\" height=\"{1}\" fill=\"white\"/>\n"
-      "<text x=\"{2}\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">{3}</text>\n",
-      width, height, left + frame_width / 2, escaped(plot.title));
+  std::string svg = svg_opening(plot.title);
   for (int i = 0; i <= plot.x_ticks; ++i) {
     const double x = plot.x_min + (plot.x_max - plot.x_min) * i / plot.x_ticks;
     svg += fmt::format(
@@ -103,12 +110,7 @@ std::string render_bar_svg(const BarPlot& plot) {
   auto py = [&](double y) {
     return top + (1 - std::clamp(y, 0.0, plot.y_max) / plot.y_max) * frame_height;
   };
-  std::string svg = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} "
-      "{1}\" font-family=\"sans-serif\" font-size=\"12\">\n"
-      "<rect width=\"{0}\" height=\"{1}\" fill=\"white\"/>\n"
-      "<text x=\"{2}\" y=\"22\" font-size=\"15\" text-anchor=\"middle\">{3}</text>\n",
-      width, height, left + frame_width / 2, escaped(plot.title));
+  std::string svg = svg_opening(plot.title);
   for (int i = 0; i <= plot.y_ticks; ++i) {
     const double y = plot.y_max * i / plot.y_ticks;
     svg += fmt::format(

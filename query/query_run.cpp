@@ -115,10 +115,10 @@ QueryResult run_query(Store& store, PreparedScan scan, const QueryParams& params
   start = std::chrono::steady_clock::now();
   const int m = params.match.source_samples;
   const Eigen::MatrixXd query_geodesics = result.scan_shape.samples.geodesics.topLeftCorner(m, m);
-  result.hits =
-      stage_one_order(stage_one_candidates(query_geodesics, pair_signature(result.scan_shape),
-                                           blocks, params, &result.ranking_stats),
-                      params);
+  result.hits = stage_one_order(
+      stage_one_candidates(query_geodesics, scan_pair_signature(result.scan_shape, params), blocks,
+                           params, &result.ranking_stats),
+      params);
   result.timings.ranking_search = seconds_since(start);
 
   start = std::chrono::steady_clock::now();
@@ -129,6 +129,11 @@ QueryResult run_query(Store& store, PreparedScan scan, const QueryParams& params
   result.survivors_verified = refine_hits(result.hits, result.scan_shape, params);
   result.timings.refinement = seconds_since(start);
   return result;
+}
+
+std::vector<float> scan_pair_signature(const ShapeDescriptor& scan, const QueryParams& params) {
+  if (params.survivors_by == SurvivorSelection::distortion) return {};
+  return pair_signature(scan);
 }
 
 std::vector<QueryHit> stage_one_candidates(const Eigen::MatrixXd& query_geodesics,

@@ -101,6 +101,10 @@ int stage_one_survivors(const QueryParams& params);
 QueryHit stage_one_hit(const RankedShape& ranked, const ExtremityBlock& block,
                        const Eigen::MatrixXd& query_geodesics);
 
+// The scan's pair signature when params.survivors_by ranks by it; empty under the paper's
+// stage 1, which does not use it.
+std::vector<float> scan_pair_signature(const ShapeDescriptor& scan, const QueryParams& params);
+
 // Stage 1's candidates among `blocks` (the scan's signature given): the
 // stage_one_survivors(params) best by signature distance and (or) by least distortion, as
 // params.survivors_by asks, each shape once with both scores where it has them (unordered).

@@ -9,7 +9,6 @@
 #include <map>
 #include <thread>
 
-#include "pair_signature.hpp"
 #include "shard_checks.hpp"
 #include "shard_manifest.hpp"
 #include "sharded_index.hpp"
@@ -170,7 +169,7 @@ SharedScan share_scan(const std::string& scan_path, const ShardManifest& manifes
       result.scan_shape = std::move(scan.shape);
       WireWriter writer;
       writer.put_matrix(result.scan_shape.samples.geodesics.topLeftCorner(m, m));
-      const std::vector<float> signature = pair_signature(result.scan_shape);
+      const std::vector<float> signature = scan_pair_signature(result.scan_shape, params);
       writer.put_doubles(std::vector<double>(signature.begin(), signature.end()));
       scan_message = std::move(writer.message());
     } catch (const std::exception& e) {
