@@ -30,6 +30,7 @@ struct BenchCommandOptions {
   int partials = 0, range_scans = 0, hold_out = 0;
   unsigned query_seed = 1;
   std::string classes_from;
+  std::string symmetry_from;
   isopart::bench::BenchOptions bench;
 };
 
@@ -108,6 +109,8 @@ isopart::synth::FolderQueryOptions folder_queries(const BenchCommandOptions& opt
   q.seed = options.query_seed;
   if (!options.classes_from.empty())
     q.classes = isopart::synth::read_classes_file(options.classes_from);
+  if (!options.symmetry_from.empty())
+    q.symmetry = isopart::synth::read_symmetry_file(options.symmetry_from);
   q.partial.min_fraction = 0.45;
   q.partial.max_fraction = 0.75;
   q.partial.hole_probability = 0;
@@ -194,6 +197,13 @@ void add_bench_command(CLI::App& app) {
       ->add_option("--classes-from", options->classes_from,
                    "With a folder of meshes: a file of \"NAME CLASS\" lines (default: the "
                    "name without trailing digits)")
+      ->check(CLI::ExistingFile)
+      ->needs(collection);
+  command
+      ->add_option("--symmetry-from", options->symmetry_from,
+                   "With a folder of meshes: a file of \"NAME A B\" lines, symmetric pairs of "
+                   "landmark vertices (NAME a shape or a prefix ending in '*'): those shapes "
+                   "get mirror maps, and flipped maps are told from wrong ones")
       ->check(CLI::ExistingFile)
       ->needs(collection);
   command->add_option("--query-seed", options->query_seed, "Seed of the cut queries")

@@ -23,6 +23,7 @@ struct SynthCommandOptions {
   std::string from_folder;
   std::string partial_source = "stored";
   std::string classes_from;
+  std::string symmetry_from;
   int hold_out = 0;
   bool folder_queries = false;  // --from-folder with --partials, --range-scans or --hold-out
   bool json = false;
@@ -62,6 +63,7 @@ void run_synth(SynthCommandOptions& options) {
     folder.hold_out = options.hold_out;
     folder.seed = options.synth.seed;
     if (!options.classes_from.empty()) folder.classes = read_classes_file(options.classes_from);
+    if (!options.symmetry_from.empty()) folder.symmetry = read_symmetry_file(options.symmetry_from);
     folder.partial = options.synth.partial;
     folder.range_scan = options.synth.range_scan;
     manifest =
@@ -209,13 +211,22 @@ void add_synth_command(CLI::App& app) {
                    "With --from-folder: a file of \"NAME CLASS\" lines giving each mesh's class")
       ->check(CLI::ExistingFile)
       ->needs(from_folder);
+  auto* symmetry =
+      command
+          ->add_option("--symmetry-from", options->symmetry_from,
+                       "With --from-folder: a file of \"NAME A B\" lines, symmetric pairs of "
+                       "landmark vertices (file vertex numbers; NAME a shape or a prefix "
+                       "ending in '*'); those shapes get a mirror map (OUTDIR/mirror), so "
+                       "that bench tells flipped maps from wrong ones")
+          ->check(CLI::ExistingFile)
+          ->needs(from_folder);
   for (CLI::Option* generation : {classes, poses, amplitude, features, vertices, source})
     from_folder->excludes(generation);
   command->add_flag("--json", options->json, "Print the manifest as JSON instead of a table");
-  command->callback([options, from_folder, partials, range_scans, hold_out] {
+  command->callback([options, from_folder, partials, range_scans, hold_out, symmetry] {
     options->folder_queries =
-        from_folder->count() > 0 &&
-        (partials->count() > 0 || range_scans->count() > 0 || hold_out->count() > 0);
+        from_folder->count() > 0 && (partials->count() > 0 || range_scans->count() > 0 ||
+                                     hold_out->count() > 0 || symmetry->count() > 0);
     if (from_folder->count() > 0 && partials->count() == 0) options->synth.partials = 0;
     run_synth(*options);
   });

@@ -26,6 +26,7 @@ add_library(isopart_engine STATIC
   primitive_meshes.cpp
   orientation.cpp
   mirror_symmetry.cpp
+  landmark_mirror.cpp
   area_balance.cpp
   chord_balance.cpp
   pair_signature.cpp

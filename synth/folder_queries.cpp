@@ -11,7 +11,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "geodesics.hpp"
 #include "integer_map_file.hpp"
+#include "landmark_mirror.hpp"
 #include "mesh_io.hpp"
 #include "plane_crop.hpp"
 
@@ -26,6 +28,7 @@ struct Model {
   int file_points = 0;
   std::vector<std::uint64_t> file_edges;  // sorted, (lower id << 32) | higher id
   int vertex_ids = -1;                    // models of a class with the same number share vertex ids
+  std::vector<int> mirror;                // file vertex -> mirroring file vertex; empty: unknown
 };
 
 // The edges of the file's faces as listed, in file vertex ids.
@@ -189,6 +192,53 @@ std::vector<std::string> sharing_vertex_ids(const std::vector<Model>& models, in
   return names;
 }
 
+// The landmark pairs given for a shape: by its name, else by the longest matching prefix.
+const std::vector<std::pair<int, int>>* symmetry_of(const FolderQueryOptions& options,
+                                                    const std::string& name) {
+  if (const auto it = options.symmetry.find(name); it != options.symmetry.end()) return &it->second;
+  const std::vector<std::pair<int, int>>* found = nullptr;
+  std::size_t longest = 0;
+  for (const auto& [pattern, pairs] : options.symmetry)
+    if (pattern.size() > longest && pattern.back() == '*' &&
+        name.compare(0, pattern.size() - 1, pattern, 0, pattern.size() - 1) == 0)
+      found = &pairs, longest = pattern.size();
+  return found;
+}
+
+// Each shape given landmark pairs gets its mirror map in file vertex ids, in parallel.
+void compute_mirror_maps(std::vector<Model>& models, const Collection& folder,
+                         const FolderQueryOptions& options) {
+  std::vector<std::string> errors(models.size());
+  tbb::parallel_for(std::size_t{0}, models.size(), [&](std::size_t i) {
+    Model& model = models[i];
+    const auto* file_pairs = symmetry_of(options, model.entry.name);
+    if (!file_pairs) return;
+    const std::vector<int> internal = internal_vertex_of_file_vertex(model.mesh);
+    auto to_internal = [&](int f) {
+      return f >= 0 && f < static_cast<int>(internal.size()) ? internal[f] : -1;
+    };
+    try {
+      // A pair with a landmark the loaded mesh dropped (an unreferenced or merged file
+      // vertex) is left out.
+      std::vector<std::pair<int, int>> pairs;
+      for (const auto& [a, b] : *file_pairs)
+        if (to_internal(a) >= 0 && to_internal(b) >= 0)
+          pairs.emplace_back(to_internal(a), to_internal(b));
+      if (pairs.empty()) throw std::runtime_error("no landmark pair is a pair of its vertices");
+      const auto solver = make_geodesic_solver(model.mesh, GeodesicBackend::heat);
+      const std::vector<int> mirror = mirror_from_landmarks(model.mesh, *solver, pairs);
+      model.mirror.assign(internal.size(), -1);
+      for (int f = 0; f < static_cast<int>(internal.size()); ++f)
+        if (internal[f] >= 0) model.mirror[f] = model.mesh.file_vertex_id(mirror[internal[f]]);
+    } catch (const std::exception& error) {
+      errors[i] = fmt::format("{}: no mirror map: {}", folder.path_of(model.entry.file).string(),
+                              error.what());
+    }
+  });
+  for (const std::string& error : errors)
+    if (!error.empty()) throw std::runtime_error(error);
+}
+
 void cut_queries(std::vector<QueryJob>& jobs, const std::vector<Model>& models,
                  const Collection& folder, const FolderQueryOptions& options) {
   std::vector<std::string> errors(jobs.size());
@@ -240,6 +290,7 @@ nlohmann::json parameters_json(const Collection& folder, const FolderQueryOption
           {"range_scans", options.range_scans},
           {"hold_out", options.hold_out},
           {"classes_given", !options.classes.empty()},
+          {"symmetry_given", !options.symmetry.empty()},
           {"area_fraction", {p.min_fraction, p.max_fraction}},
           {"hole_probability", p.hole_probability},
           {"remesh_probability", p.remesh_probability},
@@ -255,11 +306,17 @@ nlohmann::json parameters_json(const Collection& folder, const FolderQueryOption
 }
 
 // Writes the queries, then the manifest; on failure removes what it wrote.
-void write_queries(const std::vector<QueryJob>& jobs, const Manifest& manifest,
-                   const std::filesystem::path& outdir) {
+void write_queries(const std::vector<QueryJob>& jobs, const std::vector<Model>& models,
+                   const Manifest& manifest, const std::filesystem::path& outdir) {
   std::vector<std::filesystem::path> written;
   try {
     std::filesystem::create_directories(outdir / "partial");
+    for (const Model& model : models) {
+      if (model.mirror.empty()) continue;
+      std::filesystem::create_directories(outdir / "mirror");
+      written.push_back(outdir / "mirror" / (model.entry.name + ".mirror.txt"));
+      write_integer_lines(model.mirror, written.back().string());
+    }
     for (const QueryJob& job : jobs) {
       const std::filesystem::path mesh = outdir / "partial" / (job.name + ".off");
       const std::filesystem::path truth = outdir / "partial" / (job.name + ".gt.txt");
@@ -300,11 +357,34 @@ std::map<std::string, std::string> read_classes_file(const std::filesystem::path
   return classes;
 }
 
+std::map<std::string, std::vector<std::pair<int, int>>> read_symmetry_file(
+    const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": cannot read the symmetry file");
+  std::map<std::string, std::vector<std::pair<int, int>>> symmetry;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    std::istringstream fields(line);
+    std::string name, extra;
+    long long a = -1, b = -1;
+    if (!(fields >> name)) continue;
+    if (!(fields >> a >> b) || (fields >> extra) || a < 0 || b < 0 || a > INT32_MAX ||
+        b > INT32_MAX)
+      throw std::runtime_error(fmt::format(
+          "{}:{}: expected \"NAME A B\", A and B file vertex numbers", file.string(), number));
+    symmetry[name].emplace_back(static_cast<int>(a), static_cast<int>(b));
+  }
+  if (symmetry.empty()) throw std::runtime_error(file.string() + ": no \"NAME A B\" lines");
+  return symmetry;
+}
+
 Manifest generate_folder_queries(const Collection& folder, const FolderQueryOptions& options,
                                  const std::filesystem::path& outdir, const Progress& progress) {
   if (options.partials < 0 || options.range_scans < 0 || options.hold_out < 0)
     throw std::invalid_argument("partials, range scans and the hold-out must be >= 0");
   std::vector<Model> models = load_models(folder, options, progress);
+  compute_mirror_maps(models, folder, options);
   std::vector<QueryJob> jobs = plan_queries(models, options);
   cut_queries(jobs, models, folder, options);
   if (progress) progress(fmt::format("{} queries cut", jobs.size()));
@@ -319,8 +399,11 @@ Manifest generate_folder_queries(const Collection& folder, const FolderQueryOpti
     manifest.shapes.push_back(std::move(entry));
   }
   manifest = rebased(manifest, folder.root, outdir);  // the completes stay in the folder
+  for (std::size_t i = 0; i < models.size(); ++i)
+    if (!models[i].mirror.empty())
+      manifest.shapes[i].mirror = "mirror/" + models[i].entry.name + ".mirror.txt";
   for (const QueryJob& job : jobs) manifest.shapes.push_back(query_entry(job, models));
-  write_queries(jobs, manifest, outdir);
+  write_queries(jobs, models, manifest, outdir);
   return manifest;
 }
 

@@ -7,13 +7,16 @@
 // same vertices alike (as many points, at least half of the edges in common: TOSCA's and
 // SCAPE's poses of one class), and the manifest lists those models (truth_targets). Layout of
 // OUTDIR: manifest.json (completes point into DIR), partial/<class>_part<q>.off and .gt.txt,
-// partial/<class>_scan<q>.off and .gt.txt.
+// partial/<class>_scan<q>.off and .gt.txt, and with symmetric landmarks
+// mirror/<name>.mirror.txt (line v = the file vertex mirroring file vertex v, -1 unknown).
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "collection_reader.hpp"
 #include "partial_recipe.hpp"
@@ -31,11 +34,22 @@ struct FolderQueryOptions {
   std::map<std::string, std::string> classes;
   PartialOptions partial;
   RangeScanOptions range_scan;
+  // Symmetric landmark pairs (file vertex ids) by shape name, or by a name prefix ending in
+  // '*' (an exact name wins): each complete shape given pairs gets a mirror map
+  // (landmark_mirror.hpp), so that benchmarks tell a flipped map from a wrong one. Pairs
+  // with a file vertex the loaded mesh does not keep are left out.
+  std::map<std::string, std::vector<std::pair<int, int>>> symmetry;
 };
 
 // A classes file: one "NAME CLASS" pair a line, blank lines and '#' comments ignored.
 // Throws std::runtime_error "FILE:LINE: reason".
 std::map<std::string, std::string> read_classes_file(const std::filesystem::path& file);
+
+// A symmetry file: one "NAME A B" line per symmetric pair of landmark file vertices (A = B
+// for a landmark on the symmetry plane); NAME a shape name or a prefix ending in '*'.
+// Blank lines and '#' comments ignored. Throws std::runtime_error "FILE:LINE: reason".
+std::map<std::string, std::vector<std::pair<int, int>>> read_symmetry_file(
+    const std::filesystem::path& file);
 
 // Loads every mesh of `folder` (in parallel), cuts the queries, and only then writes
 // them and the manifest into `outdir`: a bad folder (no meshes, an unreadable mesh, a

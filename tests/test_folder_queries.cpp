@@ -262,3 +262,80 @@ TEST_CASE("bench: instance and class retrieval rows", "[folder_queries][bench]")
   CHECK(rows[4].group == "hand");
   CHECK(rows[4].class_first == 0);
 }
+
+namespace {
+
+// The vertex at each vertex's reflection x -> -x (an ellipsoid from an icosphere has one).
+std::vector<int> reflection_map(const Mesh& mesh) {
+  std::vector<int> image(mesh.vertex_count(), -1);
+  for (int v = 0; v < mesh.vertex_count(); ++v) {
+    const Eigen::Vector3d reflected(-mesh.positions[v].x(), mesh.positions[v].y(),
+                                    mesh.positions[v].z());
+    for (int u = 0; u < mesh.vertex_count(); ++u)
+      if ((mesh.positions[u] - reflected).norm() < 1e-6) image[v] = u;
+  }
+  return image;
+}
+
+}  // namespace
+
+TEST_CASE("folder queries: symmetric landmarks give each named shape its mirror map",
+          "[folder_queries][landmark_mirror]") {
+  TempFolder data("isopart-symmetry-data"), out("isopart-symmetry-out");
+  write_folder(data.path);
+  // "blob*" for the blobs numbered alike, an exact name for the renumbered one (it wins).
+  std::ofstream symmetry(data.path / "symmetry.txt");
+  for (const char* name : {"blob0", "blob2"}) {
+    const Mesh mesh = load_mesh((data.path / (std::string(name) + ".off")).string()).mesh;
+    const std::vector<int> image = reflection_map(mesh);
+    for (int v = 0; v < mesh.vertex_count(); v += 80) {
+      REQUIRE(image[v] >= 0);
+      symmetry << (name == std::string("blob0") ? "blob*" : name) << ' ' << mesh.file_vertex_id(v)
+               << ' ' << mesh.file_vertex_id(image[v]) << '\n';
+    }
+  }
+  symmetry.close();
+  FolderQueryOptions options;
+  options.partials = 1;
+  options.symmetry = read_symmetry_file(data.path / "symmetry.txt");
+  const Manifest manifest = generate_folder_queries(read_collection(data.path), options, out.path);
+
+  CHECK(entry_named(manifest, "egg0").mirror.empty());
+  for (const char* name : {"blob0", "blob1", "blob2", "blob3"}) {
+    INFO(name);
+    const ManifestEntry& e = entry_named(manifest, name);
+    REQUIRE(e.mirror == "mirror/" + std::string(name) + ".mirror.txt");
+    const std::vector<int> mirror = read_ground_truth((out.path / e.mirror).string());
+    const Mesh mesh = load_mesh((out.path / e.file).string()).mesh;
+    REQUIRE(static_cast<int>(mirror.size()) == e.vertex_count);
+    const std::vector<int> exact = reflection_map(mesh);
+    const std::vector<int> internal = internal_vertex_of_file_vertex(mesh);
+    int close = 0;
+    for (int f = 0; f < static_cast<int>(mirror.size()); ++f) {
+      const int v = internal[f];
+      if (v < 0 || exact[v] < 0) continue;
+      const int found = internal.at(mirror[f]);
+      close += (mesh.positions[found] - mesh.positions[exact[v]]).norm() < 0.15;
+    }
+    // blob3's missing faces lengthen the geodesics that pass near them.
+    CHECK(close > (e.name == "blob3" ? 0.75 : 0.9) * mesh.vertex_count());
+  }
+  // The manifest carries the maps through a round trip, and the bench finds them.
+  const Manifest read = read_manifest(out.path / "manifest.json");
+  CHECK(entry_named(read, "blob1").mirror == "mirror/blob1.mirror.txt");
+}
+
+TEST_CASE("folder queries: symmetry files", "[folder_queries]") {
+  TempFolder data("isopart-symmetry-file");
+  const auto file = data.path / "symmetry.txt";
+  { std::ofstream(file) << "# pairs\nmichael* 10 20\nmichael* 5 5  # on the plane\ncat3 1 2\n"; }
+  const auto symmetry = read_symmetry_file(file);
+  CHECK(symmetry.at("michael*") == std::vector<std::pair<int, int>>{{10, 20}, {5, 5}});
+  CHECK(symmetry.at("cat3").size() == 1);
+  { std::ofstream(file) << "cat3 1 2\ncat3 1\n"; }
+  CHECK_THROWS_WITH(read_symmetry_file(file), Catch::Contains("symmetry.txt:2"));
+  { std::ofstream(file) << "cat3 1 -2\n"; }
+  CHECK_THROWS_WITH(read_symmetry_file(file), Catch::Contains("symmetry.txt:1"));
+  { std::ofstream(file) << "# nothing\n"; }
+  CHECK_THROWS_WITH(read_symmetry_file(file), Catch::Contains("no \"NAME A B\" lines"));
+}
