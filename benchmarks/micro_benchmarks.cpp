@@ -42,6 +42,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <ctime>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -921,32 +922,50 @@ Json run_vertex_map_section(const RunSettings& settings) {
   const ShapeDescriptor source_shape = describe_shape(source, params);
   const MatchResult result = match_shapes(source_shape, target_shape, MatchParams{});
   const auto& pairs = result.dense().pairs;
-  fmt::print("{:<15} {:>8} {:>8} {:>6} {:>9} {:>11}\n", "method", "source V", "target V", "pairs",
-             "seconds", "working MB");
+  fmt::print("{:<25} {:>8} {:>8} {:>6} {:>9} {:>9} {:>11} {:>10}\n", "method", "source V",
+             "target V", "pairs", "seconds", "CPU s", "working MB", "same image");
   Json rows = Json::array();
-  for (const VertexMapMethod method :
-       {VertexMapMethod::trilateration, VertexMapMethod::nearest_sample}) {
+  struct Variant {
+    std::string name;
+    VertexMapMethod method;
+    bool exhaustive;
+  };
+  std::vector<int> reference;  // the exhaustive trilateration's map, measured first
+  for (const Variant& variant :
+       {Variant{"trilateration, exhaustive", VertexMapMethod::trilateration, true},
+        Variant{"trilateration", VertexMapMethod::trilateration, false},
+        Variant{"nearest sample", VertexMapMethod::nearest_sample, false}}) {
     VertexMapParams vm;
-    vm.method = method;
+    vm.method = variant.method;
+    vm.exhaustive = variant.exhaustive;
     std::vector<int> image;
+    const std::clock_t cpu_start = std::clock();
     const double seconds = median_seconds(settings.large_mesh_repeats, [&] {
       image = vertex_map(source, source_shape, target, target_shape, pairs, result.kappa(), vm);
     });
-    // Fields (a float per vertex and pair), nearest-sample lists (16 bytes an entry and a
-    // vector each) and the two edge graphs (about 6 neighbours of 12 bytes and an offset).
+    const double cpu_seconds = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC /
+                               std::max(1, settings.large_mesh_repeats);
+    if (reference.empty()) reference = image;
+    int same = 0;
+    for (std::size_t v = 0; v < image.size(); ++v) same += image[v] == reference[v];
+    const double same_fraction = image.empty() ? 0.0 : double(same) / image.size();
+    // Target fields (a float per vertex and pair), nearest-sample lists (16 bytes an entry
+    // and a count; the exhaustive source balls as much again), the search labels (8 bytes
+    // an entry) and the two edge graphs (about 6 neighbours of 12 bytes and an offset).
     const double vertices = source.vertex_count() + target.vertex_count();
-    const double bytes = 4.0 * static_cast<double>(pairs.size()) * vertices +
-                         (16.0 * vm.nearest_samples + 24) * source.vertex_count() + 80 * vertices;
-    const std::string name =
-        method == VertexMapMethod::trilateration ? "trilateration" : "nearest sample";
-    fmt::print("{:<15} {:>8} {:>8} {:>6} {:>9.3f} {:>11.1f}\n", name, source.vertex_count(),
-               target.vertex_count(), pairs.size(), seconds, bytes / 1e6);
-    rows.push_back({{"method", name},
+    const double bytes = 4.0 * static_cast<double>(pairs.size()) * target.vertex_count() +
+                         (24.0 * vm.nearest_samples + 4) * source.vertex_count() + 80 * vertices;
+    fmt::print("{:<25} {:>8} {:>8} {:>6} {:>9.3f} {:>9.3f} {:>11.1f} {:>10.4f}\n", variant.name,
+               source.vertex_count(), target.vertex_count(), pairs.size(), seconds, cpu_seconds,
+               bytes / 1e6, same_fraction);
+    rows.push_back({{"method", variant.name},
                     {"source_vertices", source.vertex_count()},
                     {"target_vertices", target.vertex_count()},
                     {"pairs", pairs.size()},
                     {"seconds", seconds},
-                    {"working_bytes", bytes}});
+                    {"cpu_seconds", cpu_seconds},
+                    {"working_bytes", bytes},
+                    {"same_image_as_exhaustive", same_fraction}});
   }
   fmt::print("section time {:.1f} s\n", seconds_since(start));
   return {{"measurements", rows}};

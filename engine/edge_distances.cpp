@@ -1,6 +1,7 @@
 #include "edge_distances.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <functional>
 #include <queue>
 #include <utility>
@@ -11,6 +12,23 @@ namespace {
 
 using Entry = std::pair<double, int>;
 using MinQueue = std::priority_queue<Entry, std::vector<Entry>, std::greater<>>;
+
+// A non-negative float and a vertex in one word ordered as the float: the bits of a
+// non-negative float order as its value.
+std::uint64_t heap_entry(float distance, int vertex) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &distance, sizeof bits);
+  return std::uint64_t{bits} << 32 | static_cast<std::uint32_t>(vertex);
+}
+float entry_distance(std::uint64_t entry) {
+  const auto bits = static_cast<std::uint32_t>(entry >> 32);
+  float distance;
+  std::memcpy(&distance, &bits, sizeof distance);
+  return distance;
+}
+int entry_vertex(std::uint64_t entry) {
+  return static_cast<int>(entry & 0xffffffffu);
+}
 
 }  // namespace
 
@@ -32,20 +50,20 @@ EdgeBall edge_ball(const WeightedEdgeGraph& graph, int source, double radius,
   if (static_cast<int>(distance.size()) != graph.vertex_count())
     distance.assign(graph.vertex_count(), unreached);
   auto& heap = scratch.heap;  // a min-heap by distance
-  const auto later = [](const std::pair<float, int>& a, const std::pair<float, int>& b) {
-    return a.first > b.first;
-  };
+  const std::greater<std::uint64_t> later;
   heap.clear();
   scratch.touched.clear();
   EdgeBall ball;
   distance[source] = 0;
   scratch.touched.push_back(source);
-  heap.emplace_back(0.0f, source);
+  heap.push_back(heap_entry(0.0f, source));
   const auto limit = static_cast<float>(radius);
   while (!heap.empty()) {
     std::pop_heap(heap.begin(), heap.end(), later);
-    const auto [d, v] = heap.back();
+    const std::uint64_t top = heap.back();
     heap.pop_back();
+    const float d = entry_distance(top);
+    const int v = entry_vertex(top);
     if (d > distance[v]) continue;
     ball.vertices.push_back(v);
     ball.distances.push_back(d);
@@ -55,7 +73,7 @@ EdgeBall edge_ball(const WeightedEdgeGraph& graph, int source, double radius,
       if (candidate <= limit && candidate < distance[w]) {
         if (distance[w] == unreached) scratch.touched.push_back(w);
         distance[w] = candidate;
-        heap.emplace_back(candidate, w);
+        heap.push_back(heap_entry(candidate, w));
         std::push_heap(heap.begin(), heap.end(), later);
       }
     }

@@ -3,6 +3,7 @@
 // geodesics.hpp), for fields needed only near their source.
 #pragma once
 
+#include <cstdint>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -30,7 +31,7 @@ struct EdgeBall {
 struct EdgeBallScratch {
   std::vector<float> distance;  // +infinity except during a search
   std::vector<int> touched;
-  std::vector<std::pair<float, int>> heap;
+  std::vector<std::uint64_t> heap;  // (distance bits, vertex) in one word
 };
 
 EdgeBall edge_ball(const WeightedEdgeGraph& graph, int source, double radius,

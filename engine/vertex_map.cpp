@@ -33,24 +33,41 @@ std::vector<EdgeBall> matched_balls(const WeightedEdgeGraph& graph,
   return balls;
 }
 
-// Distances of every vertex to every matched sample, vertex by vertex: field[u * P + p],
-// +infinity outside sample p's ball.
+// Distances of every vertex to every matched sample, vertex by vertex: field[u P + p],
+// +infinity outside sample p's ball (a descent reads one vertex's distances to many
+// samples), with the vertices of each ball.
 struct VertexFields {
   int pairs = 0;
   std::vector<float> field;
+  std::vector<std::vector<int>> ball;
 
   VertexFields(int vertex_count, int pair_count)
       : pairs(pair_count),
         field(static_cast<std::size_t>(vertex_count) * pair_count,
-              std::numeric_limits<float>::infinity()) {}
-  float& at(int u, int p) { return field[static_cast<std::size_t>(u) * pairs + p]; }
+              std::numeric_limits<float>::infinity()),
+        ball(pair_count) {}
   float at(int u, int p) const { return field[static_cast<std::size_t>(u) * pairs + p]; }
-  void set(int p, const EdgeBall& ball) {
-    for (std::size_t i = 0; i < ball.vertices.size(); ++i)
-      at(ball.vertices[i], p) = ball.distances[i];
+  // Sample p's field: the ball within `radius` of `vertex` along edges.
+  void compute(int p, const WeightedEdgeGraph& graph, int vertex, double radius,
+               EdgeBallScratch& scratch) {
+    for (const int u : ball[p])
+      field[static_cast<std::size_t>(u) * pairs + p] = std::numeric_limits<float>::infinity();
+    EdgeBall found = edge_ball(graph, vertex, radius, scratch);
+    for (std::size_t i = 0; i < found.vertices.size(); ++i)
+      field[static_cast<std::size_t>(found.vertices[i]) * pairs + p] = found.distances[i];
+    ball[p] = std::move(found.vertices);
   }
-  void clear(int p, const EdgeBall& ball) {
-    for (const int u : ball.vertices) at(u, p) = std::numeric_limits<float>::infinity();
+  // The fields of the samples p whose vertex[p] differs from field_vertex[p], in parallel;
+  // then field_vertex = vertex.
+  void compute_moved(std::vector<int>& field_vertex, const std::vector<int>& vertex,
+                     const WeightedEdgeGraph& graph, double radius, Scratch& scratch) {
+    std::vector<int> moved;
+    for (std::size_t p = 0; p < vertex.size(); ++p)
+      if (vertex[p] != field_vertex[p]) moved.push_back(static_cast<int>(p));
+    tbb::parallel_for(std::size_t{0}, moved.size(), [&](std::size_t i) {
+      compute(moved[i], graph, vertex[moved[i]], radius, scratch.local());
+    });
+    field_vertex = vertex;
   }
 };
 
@@ -168,18 +185,13 @@ std::vector<int> vertex_map(const Mesh& source, const ShapeDescriptor& source_sh
   const WeightedEdgeGraph target_graph = weighted_edge_graph(target);
   const double source_radius =
       params.field_factor * kappa * r * source_shape.noise_lengthening * edge_path_margin;
+  const double placement_radius =
+      params.field_factor * r * target_shape.noise_lengthening * edge_path_margin;
   const double target_radius = std::max(params.field_factor, params.landmark_factor) * r *
                                target_shape.noise_lengthening * edge_path_margin;
-  std::vector<EdgeBall> target_balls =
-      matched_balls(target_graph, target_vertices, target_radius, target_scratch);
-  VertexFields target_fields(target.vertex_count(), pair_count);
-  for (int p = 0; p < pair_count; ++p) target_fields.set(p, target_balls[p]);
-  const double target_ratio =
-      edge_length_ratio(target_fields, target_vertices, target_samples,
-                        target_shape.samples.geodesics, target_shape.noise_lengthening);
 
-  // Each source vertex's nearest matched samples, at the target's scale; the source
-  // ratio from the balls' distances between matched samples.
+  // Each source vertex's nearest matched samples, at the target's scale; the source ratio
+  // from the edge distances between matched samples.
   const int k = std::max(1, params.nearest_samples);
   NearestSamples near{k,
                       std::vector<NearSample>(static_cast<std::size_t>(source.vertex_count()) * k),
@@ -225,7 +237,15 @@ std::vector<int> vertex_map(const Mesh& source, const ShapeDescriptor& source_sh
     return image;
   }
 
-  const Placement placement{target_fields, 1 / target_ratio, target_radius / target_ratio};
+  VertexFields target_fields(target.vertex_count(), pair_count);
+  std::vector<int> field_vertices(pair_count, -1);  // where each field was computed
+  target_fields.compute_moved(field_vertices, target_vertices, target_graph, target_radius,
+                              target_scratch);
+  const double target_ratio =
+      edge_length_ratio(target_fields, target_vertices, target_samples,
+                        target_shape.samples.geodesics, target_shape.noise_lengthening);
+  const double unreached = target_radius / target_ratio;
+  const Placement placement{target_fields, 1 / target_ratio, unreached};
   for (int round = 0; round < params.landmark_rounds; ++round) {
     // Each matched target sample's image moved, all at once, by the same descent as the
     // vertices, against the source's geodesics between matched samples.
@@ -241,20 +261,14 @@ std::vector<int> vertex_map(const Mesh& source, const ShapeDescriptor& source_sh
                      ? target_vertices[p]
                      : placement.descend(target_graph.graph, target_vertices[p], others).first;
     });
-    std::vector<int> changed;
-    for (int p = 0; p < pair_count; ++p)
-      if (moved[p] != target_vertices[p]) changed.push_back(p);
-    if (changed.empty()) break;
+    if (moved == target_vertices) break;
     target_vertices = std::move(moved);
-    for (const int p : changed) target_fields.clear(p, target_balls[p]);
-    tbb::parallel_for(std::size_t{0}, changed.size(), [&](std::size_t c) {
-      const int p = changed[c];
-      target_balls[p] =
-          edge_ball(target_graph, target_vertices[p], target_radius, target_scratch.local());
-    });
-    for (const int p : changed) target_fields.set(p, target_balls[p]);
+    // The moved samples' fields again; after the last round only the vertices are placed
+    // by them, within the placement radius.
+    const bool last = round + 1 == params.landmark_rounds && !params.exhaustive;
+    target_fields.compute_moved(field_vertices, target_vertices, target_graph,
+                                last ? placement_radius : target_radius, target_scratch);
   }
-
   // Outward from the matched samples: each vertex starts from its nearest sample's image
   // and from its neighbours' images already placed.
   const EdgeGraph& sg = source_graph.graph;

@@ -7,6 +7,9 @@
 // matched sample and of v's neighbours already placed. A vertex farther than
 // reach_factor times the source's dense sampling radius (kappa r) from every matched
 // sample has no image (-1).
+//
+// Distances are along edges: one ball per matched sample on either mesh, the target's
+// computed again for the samples each landmark round moves (below).
 #pragma once
 
 #include <utility>
@@ -42,6 +45,10 @@ struct VertexMapParams {
   int landmark_rounds = 3;
   // A matched target sample is moved by the matched samples within landmark_factor x r of it.
   double landmark_factor = 4;
+  // After the last landmark round the moved samples' balls reach only as far as the
+  // vertices are placed by them (field_factor x r); `exhaustive` keeps them at the
+  // landmark radius as in every round before (the slower reference).
+  bool exhaustive = false;
 };
 
 // image[v] = target vertex of source vertex v (internal ids of both meshes), -1 for none.

@@ -48,8 +48,10 @@ std::vector<Variant> variants() {
     list.push_back({fmt::format("K{} L{} f{} l{}", k, rounds, field, landmark), p});
   };
   add(10, 0, 3, 4);
-  add(10, 3, 3, 4);
-  add(10, 6, 3, 4);
+  VertexMapParams exhaustive;
+  exhaustive.exhaustive = true;
+  list.push_back({"exhaustive", exhaustive});
+  list.push_back({"kept", VertexMapParams{}});
   return list;
 }
 

@@ -103,6 +103,37 @@ TEST_CASE("vertex map: on remeshed crops trilateration beats the nearest matched
   }
 }
 
+TEST_CASE("vertex map: the kept computation gives the exhaustive reference's map", "[vertex_map]") {
+  const Mesh bunny = load_mesh(bunny_path).mesh;
+  for (const std::uint64_t seed : {1, 2}) {
+    const synth::PartialScan crop = bunny_crop(bunny, seed);
+    const PairMatch pair = match_meshes(crop.mesh, "crop", bunny, "bunny", PairMatchOptions{});
+    VertexMapParams reference;
+    reference.exhaustive = true;
+    const auto image = [&](const VertexMapParams& params) {
+      return vertex_map(crop.mesh, pair.source_shape, bunny, pair.target_shape,
+                        pair.result.dense().pairs, pair.result.kappa(), params);
+    };
+    const std::vector<int> kept = image({}), exhaustive = image(reference);
+    REQUIRE(kept.size() == exhaustive.size());
+    int same = 0, mapped = 0;
+    for (std::size_t v = 0; v < kept.size(); ++v) {
+      same += kept[v] == exhaustive[v];
+      mapped += exhaustive[v] >= 0;
+      CHECK((kept[v] >= 0) == (exhaustive[v] >= 0));  // the same vertices have an image
+    }
+    const int length = static_cast<int>(crop.ground_truth.size());
+    const auto score = [&](const std::vector<int>& map) {
+      return vertex_map_score(vertex_map_errors(file_vertex_map(map, crop.mesh, length, bunny),
+                                                crop.ground_truth, bunny));
+    };
+    INFO("seed " << seed << ": " << same << " of " << kept.size() << " images the same");
+    CHECK(mapped > 0.9 * kept.size());
+    CHECK(same >= 0.99 * kept.size());
+    CHECK(score(kept).mean_error_x100 == Approx(score(exhaustive).mean_error_x100).margin(0.05));
+  }
+}
+
 TEST_CASE("vertex map: match JSON, its --gt figures, query JSON and the --export text agree",
           "[vertex_map][cli]") {
   TempDir dir;
