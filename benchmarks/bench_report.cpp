@@ -550,6 +550,35 @@ std::string report_markdown(const BenchResults& r) {
          left_out_markdown(r.failures);
 }
 
+std::string vertex_error_curve_svg(const BenchResults& r) {
+  LinePlot plot;
+  plot.title = "Vertices within per-vertex error e, per kind of pair";
+  plot.x_label = "e (geodesic error / sqrt(area of the target))";
+  plot.y_label = "fraction of the source's vertices";
+  plot.x_max = 0.25;
+  const std::vector<double> thresholds = vertex_curve_thresholds();
+  const auto series = [&](const std::string& name, const std::vector<double>& curve, bool dashed,
+                          int colour) {
+    PlotSeries out{name, {}, dashed, colour};
+    for (std::size_t i = 0; i < curve.size() && i < thresholds.size(); ++i)
+      out.points.emplace_back(thresholds[i], curve[i]);
+    return out;
+  };
+  // One colour per kind of pair, isopart solid and the paper's pipeline dashed; "all
+  // partials" is the union of the partial kinds drawn already.
+  int colour = 0;
+  for (const PipelineRow& row : r.pipelines) {
+    if (row.group == "all partials") continue;
+    if (!row.isopart.vertex_curve.empty())
+      plot.series.push_back(
+          series(row.group + ", isopart", row.isopart.vertex_curve, false, colour));
+    if (!row.paper.vertex_curve.empty())
+      plot.series.push_back(series(row.group + ", paper's", row.paper.vertex_curve, true, colour));
+    ++colour;
+  }
+  return render_svg(plot);
+}
+
 std::vector<std::pair<std::string, std::string>> pipeline_svgs(const BenchResults& r) {
   if (r.pipelines.empty()) return {};
   const auto plot_of = [&](const std::string& title, const std::string& y_label,
@@ -583,7 +612,8 @@ std::vector<std::pair<std::string, std::string>> pipeline_svgs(const BenchResult
   kappa.y_max = largest > 0 ? 1.25 * largest : 0.1;
   return {{"pipelines_p_at_1.svg", render_bar_svg(nearest)},
           {"pipelines_chosen_right.svg", render_bar_svg(chosen)},
-          {"pipelines_kappa_error.svg", render_bar_svg(kappa)}};
+          {"pipelines_kappa_error.svg", render_bar_svg(kappa)},
+          {"pipelines_vertex_error_curve.svg", vertex_error_curve_svg(r)}};
 }
 
 std::string precision_recall_svg(const BenchResults& r) {

@@ -21,8 +21,13 @@ nlohmann::json report_json(const BenchResults& results);
 std::string report_markdown(const BenchResults& results);
 std::string precision_recall_svg(const BenchResults& results);
 std::string error_curve_svg(const BenchResults& results);
-// isopart beside the paper's pipeline per kind of query and pair, as grouped bars (file
-// name, SVG): P@1, chosen map right, κ error median. Empty when the paper's was not run.
+// The per-vertex error curve (fraction of the source's vertices within each error, mean
+// over the pairs with truth) per kind of pair, isopart solid beside the paper's pipeline
+// dashed in the kind's colour.
+std::string vertex_error_curve_svg(const BenchResults& results);
+// isopart beside the paper's pipeline per kind of query and pair (file name, SVG): P@1,
+// chosen map right, κ error median as grouped bars, and the per-vertex error curve. Empty
+// when the paper's was not run.
 std::vector<std::pair<std::string, std::string>> pipeline_svgs(const BenchResults& results);
 
 // Writes report.md, report.json, precision_recall.svg, error_curve.svg and the

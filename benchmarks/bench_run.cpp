@@ -647,6 +647,7 @@ std::vector<PipelineRow> compare_pipelines(const BenchResults& results) {
   };
   const auto pair_figures = [&](const Group& g, bool paper, PipelineFigures& f) {
     std::vector<double> kappa_errors, vertex_errors, vertex_within;
+    int curves = 0;
     for (const PairRecord& p : results.correspondence.pairs) {
       if (!g.pair(p)) continue;
       const MatchEvaluation& e = paper ? p.paper : p.d1;
@@ -662,10 +663,17 @@ std::vector<PipelineRow> compare_pipelines(const BenchResults& results) {
         vertex_errors.push_back(e.vertex_error_x100);
         vertex_within.push_back(e.vertex_within_0_1);
       }
+      if (!e.vertex_curve.empty()) {
+        if (f.vertex_curve.empty()) f.vertex_curve.assign(e.vertex_curve.size(), 0.0);
+        for (std::size_t i = 0; i < e.vertex_curve.size(); ++i)
+          f.vertex_curve[i] += e.vertex_curve[i];
+        ++curves;
+      }
     }
     f.kappa_error_median = median_of(kappa_errors);
     f.vertex_error_x100 = mean_of(vertex_errors);
     f.vertex_within_0_1 = mean_of(vertex_within);
+    for (double& fraction : f.vertex_curve) fraction /= curves;
   };
   std::vector<PipelineRow> rows;
   for (const Group& g : groups) {

@@ -97,6 +97,9 @@ struct PipelineFigures {
   // Means over the pairs with truth of the chosen map extended to every vertex: error
   // x 100 / sqrt(area) and fraction within 0.1 (evaluation.hpp's vertex_map_score).
   double vertex_error_x100 = NAN, vertex_within_0_1 = NAN;
+  // The mean over the same pairs of their per-vertex error curves (vertex_curve_thresholds
+  // in correspondence_evaluation.hpp); empty when no pair had one.
+  std::vector<double> vertex_curve;
 };
 
 struct PipelineRow {

@@ -154,6 +154,14 @@ MatchEvaluation evaluate_match(const MatchResult& result, const ShapeDescriptor&
   return e;
 }
 
+std::vector<double> vertex_curve_thresholds() {
+  constexpr int steps = 25;
+  constexpr double end = 0.25;
+  std::vector<double> thresholds;
+  for (int i = 0; i <= steps; ++i) thresholds.push_back(end * i / steps);
+  return thresholds;
+}
+
 void evaluate_vertex_map(const MatchResult& result, const Mesh& source_mesh,
                          int source_file_vertices, const ShapeDescriptor& source,
                          const Mesh& target_mesh, const ShapeDescriptor& target,
@@ -162,11 +170,13 @@ void evaluate_vertex_map(const MatchResult& result, const Mesh& source_mesh,
   const auto start = std::chrono::steady_clock::now();
   const std::vector<int> image =
       vertex_map(source_mesh, source, target_mesh, target, result.dense().pairs, result.kappa());
-  const VertexMapScore score = vertex_map_score(
+  const VertexMapErrors errors =
       vertex_map_errors(file_vertex_map(image, source_mesh, source_file_vertices, target_mesh),
-                        truth.truth, target_mesh));
+                        truth.truth, target_mesh);
+  const VertexMapScore score = vertex_map_score(errors);
   e.vertex_error_x100 = score.mean_error_x100;
   e.vertex_within_0_1 = score.within_01;
+  e.vertex_curve = fraction_within(errors, vertex_curve_thresholds());
   e.seconds_vertex_map = seconds_since(start);
 }
 

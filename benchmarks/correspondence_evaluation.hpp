@@ -68,6 +68,9 @@ struct MatchEvaluation {
   // (evaluation.hpp): mean error x 100 / sqrt(area) and the fraction within 0.1; NaN
   // without a truth or a source mesh.
   double vertex_error_x100 = NAN, vertex_within_0_1 = NAN;
+  // Fraction of the vertices with a truth within each of vertex_curve_thresholds(); empty
+  // without a truth.
+  std::vector<double> vertex_curve;
   double seconds_vertex_map = 0;  // the extension and its scoring
 
   bool has_truth() const { return !std::isnan(d_grd_dense); }
@@ -80,6 +83,9 @@ struct MatchEvaluation {
 MatchEvaluation evaluate_match(const MatchResult& result, const ShapeDescriptor& source,
                                const ShapeDescriptor& target, const Mesh& target_mesh,
                                const GeodesicSolver& target_solver, const PairTruth& truth);
+
+// The per-vertex error curve's thresholds: e = 0, 0.01, ..., 0.25 (geodesic / sqrt(area)).
+std::vector<double> vertex_curve_thresholds();
 
 // Fills e's per-vertex figures: the chosen dense map extended to every vertex of
 // `source_mesh` (of `source_file_vertices` file vertices), scored against truth.truth.

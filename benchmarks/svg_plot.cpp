@@ -87,7 +87,9 @@ std::string render_svg(const LinePlot& plot) {
       escaped(plot.x_label), top + frame_height / 2, escaped(plot.y_label));
   for (std::size_t s = 0; s < plot.series.size(); ++s) {
     const PlotSeries& series = plot.series[s];
-    const char* colour = colours[s % colours.size()];
+    const char* colour =
+        colours[(series.colour >= 0 ? static_cast<std::size_t>(series.colour) : s) %
+                colours.size()];
     std::string points;
     for (const auto& [x, y] : series.points) points += fmt::format("{:.1f},{:.1f} ", px(x), py(y));
     svg +=

@@ -172,9 +172,9 @@ TEST_CASE("the small default benchmark writes every report section, and reuses i
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
   const nlohmann::json report = nlohmann::json::parse(run.out);
-  for (const char* file :
-       {"report.md", "report.json", "precision_recall.svg", "error_curve.svg",
-        "pipelines_p_at_1.svg", "pipelines_chosen_right.svg", "pipelines_kappa_error.svg"})
+  for (const char* file : {"report.md", "report.json", "precision_recall.svg", "error_curve.svg",
+                           "pipelines_p_at_1.svg", "pipelines_chosen_right.svg",
+                           "pipelines_kappa_error.svg", "pipelines_vertex_error_curve.svg"})
     REQUIRE(std::filesystem::exists(std::filesystem::path(out) / file));
   CHECK(nlohmann::json::parse(read_text(std::filesystem::path(out) / "report.json")) == report);
 
@@ -190,7 +190,8 @@ TEST_CASE("the small default benchmark writes every report section, and reuses i
         "### Bounded against exhaustive ranking"})
     CHECK(md.find(section) != std::string::npos);
   CHECK_THAT(md, Catch::Contains("![pipelines_p_at_1.svg](pipelines_p_at_1.svg)"));
-  for (const char* svg : {"precision_recall.svg", "error_curve.svg"}) {
+  for (const char* svg :
+       {"precision_recall.svg", "error_curve.svg", "pipelines_vertex_error_curve.svg"}) {
     const std::string text = read_text(std::filesystem::path(out) / svg);
     CHECK(text.rfind("<svg", 0) == 0);
     CHECK(text.find("<polyline") != std::string::npos);
@@ -310,11 +311,17 @@ TEST_CASE("the plots draw isopart beside the paper's pipeline per kind of query"
   cuts.isopart.kappa_error_median = 0.04;
   cuts.paper.kappa_error_median = 0.12;
   complete.group = "complete pairs";  // no queries: P@1 not measured
+  // Per-vertex curves: isopart's reaches 1 at e = 0.25, the paper's 0.5; none for complete.
+  for (int i = 0; i <= 25; ++i) {
+    cuts.isopart.vertex_curve.push_back(i / 25.0);
+    cuts.paper.vertex_curve.push_back(i / 50.0);
+  }
   r.pipelines = {cuts, complete};
   const auto plots = pipeline_svgs(r);
-  REQUIRE(plots.size() == 3);
+  REQUIRE(plots.size() == 4);
   CHECK(plots[0].first == "pipelines_p_at_1.svg");
-  for (const auto& [file, svg] : plots) {
+  for (int p = 0; p < 3; ++p) {
+    const auto& [file, svg] = plots[p];
     INFO(file);
     CHECK(svg.rfind("<svg", 0) == 0);
     CHECK_THAT(svg, Catch::Contains(">isopart<") && Catch::Contains(">the paper's pipeline<"));
@@ -325,5 +332,18 @@ TEST_CASE("the plots draw isopart beside the paper's pipeline per kind of query"
              Catch::Contains(">0.75<") && Catch::Contains(">0.25<") && Catch::Contains(">n/a<"));
   CHECK_THAT(plots[1].second, Catch::Contains(">0.75<") && Catch::Contains(">0.25<"));
   CHECK_THAT(plots[2].second, Catch::Contains(">0.04<") && Catch::Contains(">0.12<"));
+  // The per-vertex curve: both pipelines' lines for plane cuts in one colour, the paper's
+  // dashed, each ending at its fraction within 0.25 (frame top y = 40, bottom y = 365).
+  const auto& [curve_file, curve] = plots[3];
+  CHECK(curve_file == "pipelines_vertex_error_curve.svg");
+  CHECK(curve.rfind("<svg", 0) == 0);
+  CHECK_THAT(curve, Catch::Contains(">plane cuts, isopart<") &&
+                        Catch::Contains(">plane cuts, paper's<") &&
+                        !Catch::Contains("complete pairs"));
+  CHECK_THAT(curve, Catch::Contains("<polyline fill=\"none\" stroke=\"#1f77b4\" "
+                                    "stroke-width=\"2\" points=\"70.0,365.0 "));
+  CHECK_THAT(curve, Catch::Contains("stroke=\"#1f77b4\" stroke-width=\"2\" "
+                                    "stroke-dasharray=\"6 4\" points=\"70.0,365.0 "));
+  CHECK_THAT(curve, Catch::Contains(" 450.0,40.0 \"/>") && Catch::Contains(" 450.0,202.5 \"/>"));
   CHECK(pipeline_svgs(BenchResults{}).empty());
 }
