@@ -65,7 +65,7 @@ std::filesystem::path write_bench_pages(const bench::BenchResults& results,
       const std::string scan = (results.collection / entry->file).string();
       const QueryResult result = run_query(store, scan, params);
       const std::string view = "views/" + query->name + ".html";
-      write_query_page(result, scan, (out / view).string(), hits_per_view);
+      write_query_page(result, scan, (out / view).string(), hits_per_view, query->label);
       links.emplace_back(
           fmt::format("{} query: {} ({}), top hit {}, average precision {:.3f}, κ {:.3f} "
                       "(true {:.3f})",

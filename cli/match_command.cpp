@@ -50,6 +50,7 @@ struct MatchReport {
   std::vector<Candidate> candidates;
   isopart::FileVertexCorrespondence dense;  // of the chosen candidate
   std::vector<int> vertex_map;              // every source file vertex's target file vertex
+  std::vector<int> vertex_image;            // the same in internal ids (vertex_map.hpp)
   std::optional<double> d_grd_sparse, d_grd_dense;
   std::optional<isopart::VertexMapErrors> vertex_map_errors;
   std::vector<std::pair<std::string, double>> timings;  // stage, seconds
@@ -105,6 +106,7 @@ MatchReport match_report(const MatchOptions& options) {
   r.timings.emplace_back("vertex_map", pair.vertex_map_seconds);
   r.vertex_map =
       file_vertex_map(pair.vertex_image, r.source.mesh, vertex_map_length(r.source), r.target.mesh);
+  r.vertex_image = std::move(pair.vertex_image);
   r.candidates = candidate_figures(r);
   r.dense = to_file_vertices(r.result.dense().pairs, r.source_shape, r.target_shape);
 
@@ -260,7 +262,7 @@ std::string write_page(const MatchReport& r, const MatchOptions& options) {
   try {
     isopart_cli::write_match_page(
         {options.source_path, options.target_path, r.source.mesh, r.source_shape, r.target.mesh,
-         r.target_shape, r.result, r.chosen().d_iso1, r.d_grd_dense.value_or(-1.0)},
+         r.target_shape, r.result, r.vertex_image, r.chosen().d_iso1, r.d_grd_dense.value_or(-1.0)},
         options.html);
     return {};
   } catch (const std::exception& e) {

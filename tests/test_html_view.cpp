@@ -1,6 +1,10 @@
 // The HTML view's pieces: display decimation against the sphere it approximates, colours
-// carried through a known map, and a page that is self-contained.
+// carried through a known map, every scan vertex coloured by a known per-vertex map and
+// turned by the rotation that fits it, the legend and scale bars, and a page that is
+// self-contained.
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -9,6 +13,7 @@
 #include "hit_page.hpp"
 #include "html_page.hpp"
 #include "markdown_page.hpp"
+#include "mesh_io.hpp"
 #include "primitive_meshes.hpp"
 #include "test_indexer_support.hpp"
 
@@ -162,4 +167,105 @@ TEST_CASE("isopart match --html writes the page, and says so when it cannot, rep
   CHECK(refused.err == "isopart match: view not written: " + unwritable +
                            ": cannot open for writing (folder " + scratch / "missing" +
                            " does not exist)\n");
+}
+
+TEST_CASE(
+    "every scan vertex takes the colour of its image; none is grey; the scan is turned "
+    "by the map's fitted rotation",
+    "[view]") {
+  const Mesh bunny = load_mesh(std::string(ISOPART_TEST_DATA) + "/bunny.off").mesh;
+  // The scan: the bunny turned by a known rotation, rescaled and moved; its vertex v is
+  // the bunny's vertex v.
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, -1).normalized()).toRotationMatrix();
+  Mesh scan = bunny;
+  for (Eigen::Vector3d& p : scan.positions) p = 0.4 * (turn * p) + Eigen::Vector3d(3, -1, 2);
+  std::vector<int> image(scan.vertex_count());
+  for (int v = 0; v < scan.vertex_count(); ++v) image[v] = v % 3 == 0 ? -1 : v;
+  const ShapeDescriptor none;  // no sparse pairs: no sample positions are read
+  const PageMesh scan_page = page_mesh(scan);
+  const PageHit hit = correspondence_hit(none, scan_page, scan, bunny, none, image, {});
+  REQUIRE(hit.scan_colors.size() == scan_page.mesh.source_vertex.size());
+  const ColorField field = color_field(bunny);
+  int grey = 0;
+  for (std::size_t i = 0; i < hit.scan_colors.size(); ++i) {
+    const int v = scan_page.mesh.source_vertex[i];
+    const Rgb expected = v % 3 == 0 ? no_image_color : field.at(bunny.positions[v]);
+    CHECK(hit.scan_colors[i] == expected);
+    grey += v % 3 == 0;
+  }
+  CHECK(grey > 500);
+  // The scan is shown turned back onto the bunny: the fitted rotation undoes `turn`.
+  CHECK((hit.scan_turn - turn.transpose()).norm() < 1e-9);
+  CHECK((fitted_rotation(scan, bunny, std::vector<int>(scan.vertex_count(), -1)) -
+         Eigen::Matrix3d::Identity())
+            .norm() == 0);
+}
+
+TEST_CASE("a page carries its legend, a scale bar per view, each hit's turn and kappa", "[view]") {
+  const Mesh sphere = icosphere(2);
+  Page page;
+  page.title = "legend";
+  page.scan_name = "scan";
+  page.scan = page_mesh(sphere);
+  page.legend = correspondence_legend();
+  PageHit hit;
+  hit.mesh = page_mesh(sphere);
+  hit.colors.assign(hit.mesh.mesh.positions.size(), Rgb{1, 2, 3});
+  hit.scan_colors = hit.colors;
+  hit.scan_turn = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  hit.kappa = 2.5;
+  page.hits.push_back(hit);
+  const std::string html = html_page(page);
+  CHECK(html.find("<ul id=\"legend\"></ul>") != std::string::npos);
+  CHECK(html.find("<div class=\"scale-bar\" id=\"scan-scale\">") != std::string::npos);
+  CHECK(html.find("<div class=\"scale-bar\" id=\"hit-scale\">") != std::string::npos);
+  const nlohmann::json data = nlohmann::json::parse(page_data(html));
+  REQUIRE(data["legend"].size() == page.legend.size());
+  std::set<std::string> swatches;
+  for (const auto& entry : data["legend"]) swatches.insert(entry["swatch"].get<std::string>());
+  CHECK(swatches ==
+        std::set<std::string>{"position_field", "no_image", "marker", "scale_bar", "none"});
+  CHECK(data["legend"][1]["text"].get<std::string>().find("no image") != std::string::npos);
+  CHECK(data["hits"][0]["kappa"] == 2.5);
+  const auto turn = data["hits"][0]["scan_turn"].get<std::vector<double>>();
+  REQUIRE(turn.size() == 9);
+  CHECK(turn[0] == Approx(std::cos(0.5)));
+  CHECK(turn[1] == Approx(-std::sin(0.5)));  // row by row
+  CHECK(turn[3] == Approx(std::sin(0.5)));
+  CHECK(turn[8] == Approx(1));
+}
+
+TEST_CASE(
+    "isopart match --html: the map's colours, the legend, the truth's verdict and the "
+    "orientation in words",
+    "[view][cli]") {
+  const std::string bunny = std::string(ISOPART_TEST_DATA) + "/bunny.off";
+  TempDir scratch;
+  const Mesh mesh = load_mesh(bunny).mesh;
+  const std::string small = scratch / "small.off", truth = scratch / "truth.txt";
+  write_off(scaled(mesh, 0.37), small);
+  std::string lines;
+  for (int v = 0; v < mesh.vertex_count(); ++v)
+    lines += std::to_string(mesh.file_vertex_id(v)) + "\n";
+  write_text(truth, lines);
+  const std::string page = scratch / "view.html";
+  const ProcessResult run = run_isopart({"match", small, bunny, "--gt", truth, "--html", page});
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const nlohmann::json data = nlohmann::json::parse(page_data(read_text(page)));
+  CHECK(data["legend"].size() == correspondence_legend().size());
+  const nlohmann::json& hit = data["hits"][0];
+  CHECK(hit["kappa"].get<double>() == Approx(0.37).epsilon(0.05));
+  std::map<std::string, std::string> facts;
+  for (const auto& fact : hit["facts"]) facts[fact[0]] = fact[1];
+  CHECK(facts["right"].rfind("yes: D_grd ", 0) == 0);
+  CHECK(facts["orientation"].rfind("kept: left stays left", 0) == 0);
+  CHECK(facts.count("flip") == 0);
+  // The map is the identity nearly everywhere: the scan's colours are the target's.
+  const std::string scan_colors = hit["scan_colors"], colors = hit["colors"];
+  REQUIRE(scan_colors.size() == colors.size());
+  int same = 0;
+  for (std::size_t i = 0; i < colors.size(); ++i) same += scan_colors[i] == colors[i];
+  CHECK(same > 0.9 * colors.size());
 }

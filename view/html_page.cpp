@@ -66,6 +66,22 @@ nlohmann::json point_json(const Eigen::Vector3d& p) {
   return {p.x(), p.y(), p.z()};
 }
 
+const char* swatch_name(LegendEntry::Swatch swatch) {
+  switch (swatch) {
+    case LegendEntry::Swatch::position_field:
+      return "position_field";
+    case LegendEntry::Swatch::no_image:
+      return "no_image";
+    case LegendEntry::Swatch::marker:
+      return "marker";
+    case LegendEntry::Swatch::scale_bar:
+      return "scale_bar";
+    case LegendEntry::Swatch::none:
+      break;
+  }
+  return "none";
+}
+
 nlohmann::json page_json(const Page& page) {
   nlohmann::json hits = nlohmann::json::array();
   for (const PageHit& hit : page.hits) {
@@ -78,18 +94,23 @@ nlohmann::json page_json(const Page& page) {
                          {"hit_vertex", m.hit_vertex}});
     nlohmann::json facts = nlohmann::json::array();
     for (const auto& [key, value] : hit.facts) facts.push_back({key, value});
+    nlohmann::json turn = nlohmann::json::array();  // row by row
+    for (int row = 0; row < 3; ++row)
+      for (int column = 0; column < 3; ++column) turn.push_back(hit.scan_turn(row, column));
     hits.push_back({{"title", hit.title},
                     {"facts", facts},
                     {"mesh", mesh_json(hit.mesh)},
                     {"colors", colors_base64(hit.colors)},
                     {"scan_colors", colors_base64(hit.scan_colors)},
-                    {"markers", markers}});
+                    {"markers", markers},
+                    {"scan_turn", turn},
+                    {"kappa", hit.kappa}});
   }
-  return {{"title", page.title},
-          {"notes", page.notes},
-          {"scan_name", page.scan_name},
-          {"scan", mesh_json(page.scan)},
-          {"hits", hits}};
+  nlohmann::json legend = nlohmann::json::array();
+  for (const LegendEntry& entry : page.legend)
+    legend.push_back({{"swatch", swatch_name(entry.swatch)}, {"text", entry.text}});
+  return {{"title", page.title},         {"notes", page.notes},          {"legend", legend},
+          {"scan_name", page.scan_name}, {"scan", mesh_json(page.scan)}, {"hits", hits}};
 }
 
 // JSON inside <script>: no '<', '>' or '&' may reach the HTML parser ("</script" ends the
@@ -133,10 +154,15 @@ std::string html_page(const Page& page) {
   html +=
       "<header><h1 id=\"title\"></h1><div id=\"notes\"></div></header>\n"
       "<table id=\"hits\"></table>\n"
+      "<ul id=\"legend\"></ul>\n"
       "<div id=\"views\">\n"
       "<figure class=\"view\"><canvas id=\"scan-canvas\"></canvas><div class=\"labels\"></div>"
+      "<div class=\"scale-bar\" id=\"scan-scale\"><div class=\"bar\"></div>"
+      "<span class=\"length\"></span></div>"
       "<figcaption id=\"scan-caption\"></figcaption></figure>\n"
       "<figure class=\"view\"><canvas id=\"hit-canvas\"></canvas><div class=\"labels\"></div>"
+      "<div class=\"scale-bar\" id=\"hit-scale\"><div class=\"bar\"></div>"
+      "<span class=\"length\"></span></div>"
       "<figcaption id=\"hit-caption\"></figcaption></figure>\n"
       "</div>\n"
       "<div id=\"controls\"><button id=\"reset\" type=\"button\">reset views</button> "

@@ -1,6 +1,7 @@
 // One self-contained HTML page: the scan beside each hit in 3D (three.js, inlined, with
-// orbit controls: rotate, zoom, reset), correspondences as matching colours and numbered
-// marker pairs, and a table of each hit's facts. Nothing is fetched when it is viewed.
+// orbit controls: rotate, zoom, reset; the two views turn together), correspondences as
+// matching colours and numbered marker pairs, a legend, a scale bar in each view, and a
+// table of each hit's facts. Nothing is fetched when it is viewed.
 #pragma once
 
 #include <Eigen/Core>
@@ -33,11 +34,23 @@ struct PageHit {
   std::vector<Rgb> colors;       // per display vertex of `mesh`
   std::vector<Rgb> scan_colors;  // per display vertex of the page's scan
   std::vector<PageMarker> markers;
+  // The rotation the scan is shown turned by beside this hit (both cameras then look
+  // alike), and the scan's scale over the hit's (its scale bar's length on the hit).
+  Eigen::Matrix3d scan_turn = Eigen::Matrix3d::Identity();
+  double kappa = 1;
+};
+
+// One line of the page's legend and the sample drawn before it.
+struct LegendEntry {
+  enum class Swatch { none, position_field, no_image, marker, scale_bar };
+  Swatch swatch = Swatch::none;
+  std::string text;
 };
 
 struct Page {
   std::string title;
   std::vector<std::string> notes;  // lines under the title
+  std::vector<LegendEntry> legend;
   std::string scan_name;
   PageMesh scan;
   std::vector<PageHit> hits;

@@ -1,6 +1,7 @@
 // The isopart result page: the scan (left) beside the selected hit (right), each in its own
-// WebGL canvas with orbit controls; colours carry the hit's position field to the scan
-// through the dense map; numbered markers are the sparse pairs.
+// WebGL canvas with orbit controls that turn both views alike; colours carry the hit's
+// position field to every scan vertex through the per-vertex map; numbered markers are the
+// sparse pairs; a scale bar in each view; the legend from the page's data.
 (function () {
   'use strict';
   var data = JSON.parse(document.getElementById('isopart-data').textContent);
@@ -27,8 +28,23 @@
     return geometry;
   }
 
-  function View(canvas) {
+  // A length for a scale bar of about `wanted` units: 1, 2 or 5 times a power of ten.
+  function roundLength(wanted) {
+    var step = Math.pow(10, Math.floor(Math.log(wanted) / Math.LN10));
+    var length = step;
+    [2, 5, 10].forEach(function (m) { if (m * step <= wanted) length = m * step; });
+    return length;
+  }
+
+  function lengthText(value) {
+    return String(Number(value.toPrecision(3)));
+  }
+
+  function View(canvas, scaleBar) {
     this.canvas = canvas;
+    this.scaleBar = scaleBar;
+    this.kappa = null;  // the scan's view: its scale over the hit's
+    this.partner = null;
     this.labels = canvas.parentNode.querySelector('.labels');
     this.renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: true, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(window.devicePixelRatio || 1);
@@ -41,7 +57,7 @@
     this.camera.add(light);
     this.scene.add(this.camera);
     this.controls = new THREE.OrbitControls(this.camera, canvas);
-    this.controls.addEventListener('change', this.render.bind(this));
+    this.controls.addEventListener('change', this.changed.bind(this));
     this.group = null;
     this.markers = [];
     this.ids = null;
@@ -49,10 +65,39 @@
     canvas.addEventListener('pointermove', function (event) { self.pick(event); });
   }
 
-  View.prototype.show = function (mesh, colors, markers, side) {
+  var following = false;
+  View.prototype.changed = function () {
+    this.render();
+    if (this.partner && !following) {
+      following = true;
+      this.partner.follow(this);
+      following = false;
+    }
+  };
+
+  // Looks from the same direction as `other`, with the same up, keeping its own distance
+  // and target.
+  View.prototype.follow = function (other) {
+    var direction = other.camera.position.clone().sub(other.controls.target).normalize();
+    var distance = this.camera.position.distanceTo(this.controls.target);
+    this.camera.position.copy(this.controls.target).addScaledVector(direction, distance);
+    this.camera.up.copy(other.camera.up);
+    this.camera.lookAt(this.controls.target);
+    this.render();
+  };
+
+  // `turn`: a rotation (row by row) the mesh and its markers are shown turned by.
+  View.prototype.show = function (mesh, colors, markers, side, turn) {
     if (this.group) this.scene.remove(this.group);
     this.group = new THREE.Group();
     var geometry = makeGeometry(mesh, colors);
+    var rotation = new THREE.Matrix4();
+    if (turn) {
+      rotation.set(turn[0], turn[1], turn[2], 0, turn[3], turn[4], turn[5], 0,
+                   turn[6], turn[7], turn[8], 0, 0, 0, 0, 1);
+      (geometry.applyMatrix4 || geometry.applyMatrix).call(geometry, rotation);
+      geometry.computeBoundingSphere();
+    }
     var material = new THREE.MeshLambertMaterial({
       vertexColors: THREE.VertexColors !== undefined ? THREE.VertexColors : true,
       side: THREE.DoubleSide
@@ -70,7 +115,7 @@
     for (var i = 0; i < markers.length; ++i) {
       var p = markers[i][side];
       var marker = new THREE.Mesh(ball, dot);
-      marker.position.set(p[0], p[1], p[2]);
+      marker.position.set(p[0], p[1], p[2]).applyMatrix4(rotation);
       this.group.add(marker);
       var label = document.createElement('span');
       label.textContent = String(markers[i].number);
@@ -112,6 +157,20 @@
       label.style.top = ((1 - projected.y) / 2 * height) + 'px';
       label.style.display = projected.z < 1 ? '' : 'none';
     }
+    this.updateScale(height);
+  };
+
+  // A bar of a round length of about 90 pixels at the depth of the orbit's target.
+  View.prototype.updateScale = function (height) {
+    if (!this.scaleBar || !this.surface) return;
+    var distance = this.camera.position.distanceTo(this.controls.target);
+    var visible = 2 * distance * Math.tan(this.camera.fov * Math.PI / 360);
+    var perPixel = visible / Math.max(height, 1);
+    var length = roundLength(90 * perPixel);
+    this.scaleBar.querySelector('.bar').style.width = (length / perPixel).toFixed(1) + 'px';
+    var text = lengthText(length) + ' units';
+    if (this.kappa) text += ' (' + lengthText(length / this.kappa) + ' at the hit\'s scale)';
+    this.scaleBar.querySelector('.length').textContent = text;
   };
 
   // The file vertex id of the displayed vertex nearest the pointer's surface point.
@@ -148,21 +207,36 @@
     p.textContent = line;
     notes.appendChild(p);
   });
+  var legend = document.getElementById('legend');
+  (data.legend || []).forEach(function (entry) {
+    var item = document.createElement('li');
+    var swatch = document.createElement('span');
+    swatch.className = 'swatch ' + entry.swatch;
+    if (entry.swatch === 'marker') swatch.textContent = '1';
+    item.appendChild(swatch);
+    item.appendChild(document.createTextNode(entry.text));
+    legend.appendChild(item);
+  });
 
   var views = {
-    scan: new View(document.getElementById('scan-canvas')),
-    hit: new View(document.getElementById('hit-canvas'))
+    scan: new View(document.getElementById('scan-canvas'), document.getElementById('scan-scale')),
+    hit: new View(document.getElementById('hit-canvas'), document.getElementById('hit-scale'))
   };
+  views.scan.partner = views.hit;
+  views.hit.partner = views.scan;
+  window.isopartViews = views;  // for the browser test
 
   var table = document.getElementById('hits');
   var rows = [];
   function select(index) {
     var hit = data.hits[index];
     rows.forEach(function (row, i) { row.className = i === index ? 'selected' : ''; });
-    views.scan.show(data.scan, hit.scan_colors, hit.markers, 'scan');
-    views.hit.show(hit.mesh, hit.colors, hit.markers, 'hit');
+    views.scan.kappa = hit.kappa;
+    views.scan.show(data.scan, hit.scan_colors, hit.markers, 'scan', hit.scan_turn);
+    views.hit.show(hit.mesh, hit.colors, hit.markers, 'hit', null);
     document.getElementById('scan-caption').textContent =
-      'scan ' + data.scan_name + ': ' + describeMesh(data.scan) + ', coloured through the dense map';
+      'scan ' + data.scan_name + ': ' + describeMesh(data.scan) +
+      ', coloured through the per-vertex map, turned to the hit';
     document.getElementById('hit-caption').textContent = hit.title + ': ' + describeMesh(hit.mesh);
   }
   if (data.hits.length > 0) {

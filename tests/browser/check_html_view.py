@@ -1,8 +1,11 @@
 #!/usr/bin/env python3
 """The HTML view in a real browser: `isopart match --html` writes a page, headless
 Chromium opens it from the file system (DevTools protocol over a pipe), and the test
-fails on any console error, warning or uncaught exception, or when either 3D canvas is
-blank (pixel variance of its screenshot). The screenshot is kept as an artefact.
+fails on any console error, warning or uncaught exception, when either 3D canvas is
+blank (pixel variance of its screenshot), when the legend or a view's scale bar is
+missing, when the scan's vertices are not coloured through the map (too few distinct
+colours), or when turning one view does not turn the other alike. The screenshot is kept
+as an artefact.
 
 usage: check_html_view.py ISOPART MESH OUTDIR    (exit 77 = skipped: no browser)"""
 import base64
@@ -155,6 +158,51 @@ def problems_in(events):
     return found
 
 
+def page_elements(browser, session, evaluate, scan_box):
+    """The legend, both scale bars, the scan's per-vertex colours and the linked views."""
+    found = []
+    legend = evaluate("document.querySelectorAll('#legend li').length") or 0
+    if legend < 4:
+        found.append(f"the legend has {legend} entries, not the 5 written")
+    for view in ("scan", "hit"):
+        bar = json.loads(evaluate(
+            f"JSON.stringify((function () {{ var b = document.getElementById('{view}-scale');"
+            " if (!b) return null; return [b.querySelector('.bar').getBoundingClientRect().width,"
+            " b.querySelector('.length').textContent]; })())") or "null")
+        if not bar or not bar[0] > 5 or "units" not in bar[1]:
+            found.append(f"the {view} view has no scale bar ({bar!r})")
+    colours = evaluate(
+        "(function () { var v = window.isopartViews; if (!v || !v.scan.surface) return 0;"
+        " var c = v.scan.surface.geometry.attributes.color.array, seen = {};"
+        " for (var i = 0; i < c.length; i += 3) seen[c[i] + ',' + c[i + 1] + ',' + c[i + 2]] = 1;"
+        " return Object.keys(seen).length; })()") or 0
+    if colours < 200:
+        found.append(f"the scan shows {colours} distinct colours, not one per mapped vertex")
+    # Drag across the scan's view: the hit's view must turn to the same direction.
+    left, top, width, height = scan_box
+    x, y = left + width / 2, top + height / 2
+    for kind, dx in (("mousePressed", 0), ("mouseMoved", 60), ("mouseMoved", 140),
+                     ("mouseReleased", 140)):
+        browser.send("Input.dispatchMouseEvent",
+                     {"type": kind, "x": x + dx, "y": y + dx / 4, "button": "left",
+                      "buttons": 0 if kind == "mouseReleased" else 1, "clickCount": 1},
+                     session=session)
+    directions = json.loads(evaluate(
+        "JSON.stringify((function () { var v = window.isopartViews; if (!v) return null;"
+        " return ['scan', 'hit'].map(function (n) { var c = v[n].camera, t = v[n].controls.target;"
+        " var d = c.position.clone().sub(t).normalize(); return [d.x, d.y, d.z]; }); })())")
+        or "null")
+    if not directions:
+        found.append("the views cannot be read")
+    else:
+        (a, b) = directions
+        if a[2] > 0.99:
+            found.append(f"dragging did not turn the scan's view ({a})")
+        if sum(p * q for p, q in zip(a, b)) < 0.999:
+            found.append(f"the hit's view did not follow the scan's ({a} against {b})")
+    return found
+
+
 def open_page(browser, page, screenshot):
     """Loads `page` in a new tab; returns (problems, luminance variance of each canvas)."""
     first_event = len(browser.events)
@@ -194,8 +242,9 @@ def open_page(browser, page, screenshot):
         canvas_shot = base64.b64decode(browser.send(
             "Page.captureScreenshot", {"format": "png", "clip": clip}, session=session)["data"])
         variances[name] = luminance_variance(*decode_png(canvas_shot))
+    elements = page_elements(browser, session, evaluate, boxes[0])
     browser.send("Target.closeTarget", {"targetId": target})
-    problems = problems_in(browser.events[first_event:])
+    problems = problems_in(browser.events[first_event:]) + elements
     if rendered != "1":
         problems.append(f"the page did not finish showing its hit (data-rendered = {rendered!r})")
     for name, variance in variances.items():
