@@ -18,12 +18,13 @@
 //   features    describe_shape (default DescriptorParams) time against vertex count, on
 //               icospheres and on a subdivided creature, next to the paper's 3.6 s for
 //               12.5K and 30 s for 50K vertices (2.53 GHz PC, 2012).
-//   vertexmap   vertex_map (trilateration, and the nearest matched sample) of a synthetic
-//               human of 50K vertices (12K with --quick) matched into a copy of itself
-//               scaled by 0.37: seconds (median), matched pairs, and the working memory its
-//               buffers take, from their sizes (one float per vertex and matched sample on
-//               each mesh, each source vertex's nearest samples, the edge graphs), against
-//               the 0.3 s and 100 MB.
+//   vertexmap   vertex_map (trilateration as computed, its exhaustive reference, and the
+//               nearest matched sample) of a synthetic human of 50K vertices (12K with
+//               --quick) matched into a copy of itself scaled by 0.37: seconds (median), CPU
+//               seconds, matched pairs, the working memory its buffers take, from their
+//               sizes (one float per target vertex and matched sample, each source vertex's
+//               nearest samples, the edge graphs), against the 0.3 s and 100 MB, and
+//               the share of source vertices given the reference's image.
 //
 // Every timing is the median of several repeats (steady_clock); calls shorter than 5 ms
 // are run in batches and the batch time divided. Single-threaded, except the heat solves of
