@@ -52,6 +52,13 @@ void add_match_options(CLI::App& command, MatchOptions& options) {
   command.add_flag("--paper", options.paper,
                    "the paper's pipeline: N = 10, K = 5, dense maps chosen by least D^_iso "
                    "(eq. 7), no refinement, verification or orientation step");
+  command
+      .add_option("--scan-scale-quantile", options.scan_scale_quantile,
+                  "weight share at which a scan's kappa is fitted to its inliers' geodesic "
+                  "ratios (default " +
+                      fmt::format("{}", isopart::RefinementParams{}.scan_scale_quantile) +
+                      ", the weighted median; higher trusts the least detoured pairs)")
+      ->check(CLI::Range(0.05, 0.95));
   command.add_flag("--no-verify", options.no_verify,
                    "isopart's N, K and orientation step, but one dense map per candidate "
                    "chosen by least D^_iso (no refinement or verification)");
@@ -65,6 +72,7 @@ isopart::MatchChoices match_choices(const MatchOptions& options) {
   choices.measure = isopart::parse_distortion_measure(options.measure);
   choices.paper = options.paper;
   choices.verify = !options.no_verify;
+  choices.scan_scale_quantile = options.scan_scale_quantile;
   return choices;
 }
 

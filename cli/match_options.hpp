@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <limits>
 #include <string>
 
 #include "match.hpp"
@@ -17,6 +18,7 @@ struct MatchOptions {
   std::string measure = "d1";
   bool paper = false;      // the paper's pipeline: N = 10, K = 5, least D̂_iso
   bool no_verify = false;  // keep isopart's N, K and orientation step, choose by D̂_iso
+  double scan_scale_quantile = std::numeric_limits<double>::quiet_NaN();  // NaN: default
 };
 
 void add_match_options(CLI::App& command, MatchOptions& options);

@@ -77,7 +77,10 @@ RefinedMap refine_dense_map(const ShapeDescriptor& source, const ShapeDescriptor
     // The next round's anchors: this map's inliers, with kappa re-estimated from them.
     std::vector<std::pair<int, int>> inliers = verified_pairs(map.pairs, map.verification);
     if (inliers.size() < seed.size()) break;
-    if (const double fitted = robust_scale_factor(gs, gt, inliers); fitted > 0) kappa = fitted;
+    const double quantile =
+        source.sample_boundary_distances.empty() ? 0.5 : params.scan_scale_quantile;
+    if (const double fitted = robust_scale_factor(gs, gt, inliers, quantile); fitted > 0)
+      kappa = fitted;
     anchors = std::move(inliers);
     truncation = params.cost_truncation * diameter;
   }

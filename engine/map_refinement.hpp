@@ -21,6 +21,11 @@ namespace isopart {
 struct RefinementParams {
   int rounds = 3;                 // rounds after the paper's first dense map
   double cost_truncation = 0.08;  // tau, × target diameter
+  // The weight share at which kappa is re-fitted to the inliers' ratios g_T / g_S
+  // (robust_scale_factor) for a source with a boundary (a scan or a crop, whose geodesics
+  // can only be too long where they detour round its holes); 0.5, the weighted median, for
+  // a closed source always.
+  double scan_scale_quantile = 0.5;
   VerificationParams verification;
 };
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "stopwatch.hpp"
 
@@ -17,6 +18,8 @@ MatchParams match_params(const MatchChoices& choices, int target_samples) {
     params.target_extremities = std::min(params.target_extremities, target_samples);
   if (choices.candidates > 0) params.candidates = choices.candidates;
   params.measure = choices.measure;
+  if (!std::isnan(choices.scan_scale_quantile))
+    params.refinement.scan_scale_quantile = choices.scan_scale_quantile;
   return params;
 }
 

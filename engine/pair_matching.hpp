@@ -5,6 +5,7 @@
 // `query` and `bench` too.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -24,6 +25,8 @@ struct MatchChoices {
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
   bool paper = false;  // the paper's pipeline: N = 10, K = 5, least D̂_iso (eq. 7)
   bool verify = true;  // false: isopart's N, K and orientation step, least D̂_iso
+  // RefinementParams::scan_scale_quantile; NaN: the default.
+  double scan_scale_quantile = std::numeric_limits<double>::quiet_NaN();
 };
 
 // The engine's parameters for `choices`; `target_samples` > 0 caps the default N at what a

@@ -80,7 +80,7 @@ Verification verify_correspondence(const ShapeDescriptor& source, const ShapeDes
 
 double robust_scale_factor(const Eigen::MatrixXd& source_geodesics,
                            const Eigen::MatrixXd& target_geodesics,
-                           const std::vector<std::pair<int, int>>& pairs) {
+                           const std::vector<std::pair<int, int>>& pairs, double quantile) {
   // sum |g_S u - g_T| over pairs is least at the weighted median of g_T / g_S with weights
   // g_S; kappa = 1 / u.
   std::vector<std::pair<double, double>> ratios;  // (g_T / g_S, g_S)
@@ -102,9 +102,9 @@ double robust_scale_factor(const Eigen::MatrixXd& source_geodesics,
     std::nth_element(lo, mid, hi);
     double left = 0;
     for (auto r = lo; r != mid; ++r) left += r->second;
-    if (below + left >= total / 2) {
+    if (below + left >= quantile * total) {
       hi = mid;
-    } else if (below + left + mid->second >= total / 2) {
+    } else if (below + left + mid->second >= quantile * total) {
       return mid->first > 0 ? 1 / mid->first : 0;
     } else {
       below += left + mid->second;

@@ -70,9 +70,11 @@ std::vector<std::pair<int, int>> verified_pairs(const std::vector<std::pair<int,
 
 // A robust kappa (eq. 6 made robust): the scale that minimises the summed absolute pair
 // error sum |g_S / kappa - g_T| over all pairs of the given correspondences (a weighted
-// median, exact). 0 when no pair has a positive source geodesic.
+// median, exact). 0 when no pair has a positive source geodesic. Another `quantile` q
+// takes the ratio g_T / g_S at weight share q instead of the median (q > 0.5: a smaller
+// kappa, for a source whose geodesics detour and so can only be too long).
 double robust_scale_factor(const Eigen::MatrixXd& source_geodesics,
                            const Eigen::MatrixXd& target_geodesics,
-                           const std::vector<std::pair<int, int>>& pairs);
+                           const std::vector<std::pair<int, int>>& pairs, double quantile = 0.5);
 
 }  // namespace isopart

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -82,7 +83,7 @@ TEST_CASE("robust kappa is the least summed absolute pair error (brute force)", 
   for (double k = 0.2; k < 0.8; k += 0.0005) CHECK(cost(kappa) <= cost(k) + 1e-9);
 }
 
-TEST_CASE("robust kappa by selection equals the sorted weighted median", "[verification]") {
+TEST_CASE("robust kappa by selection equals the sorted weighted quantile", "[verification]") {
   std::mt19937 random(11);
   std::uniform_real_distribution<double> uniform(0.5, 2.0);
   std::uniform_int_distribution<int> level(1, 4);
@@ -97,7 +98,8 @@ TEST_CASE("robust kappa by selection equals the sorted weighted median", "[verif
       }
     std::vector<std::pair<int, int>> identity;
     for (int i = 0; i < n; ++i) identity.emplace_back(i, i);
-    // Reference: sort the (g_T / g_S, g_S) pairs, the first ratio reaching half the weight.
+    // Reference: sort the (g_T / g_S, g_S) pairs, the first ratio reaching the share q of
+    // the weight (q = 0.5: the weighted median).
     std::vector<std::pair<double, double>> ratios;
     double total = 0;
     for (int a = 0; a < n; ++a)
@@ -106,15 +108,22 @@ TEST_CASE("robust kappa by selection equals the sorted weighted median", "[verif
         total += gs(a, b);
       }
     std::sort(ratios.begin(), ratios.end());
-    double below = 0, expected = 0;
-    for (const auto& [ratio, weight] : ratios) {
-      below += weight;
-      if (below >= total / 2) {
-        expected = 1 / ratio;
-        break;
+    double previous = std::numeric_limits<double>::infinity();
+    for (const double q : {0.2, 0.5, 0.65, 0.8}) {
+      double below = 0, expected = 0;
+      for (const auto& [ratio, weight] : ratios) {
+        below += weight;
+        if (below >= q * total) {
+          expected = 1 / ratio;
+          break;
+        }
       }
+      const double kappa = q == 0.5 ? robust_scale_factor(gs, gt, identity)
+                                    : robust_scale_factor(gs, gt, identity, q);
+      CHECK(kappa == Approx(expected).epsilon(1e-12));
+      CHECK(kappa <= previous);  // a higher share: a larger ratio, a smaller kappa
+      previous = kappa;
     }
-    CHECK(robust_scale_factor(gs, gt, identity) == Approx(expected).epsilon(1e-12));
   }
 }
 
