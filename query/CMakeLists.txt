@@ -5,6 +5,7 @@ add_library(isopart_query STATIC
   stage2_scoring.cpp
   query_run.cpp
   hit_order.cpp
+  hit_confidence.cpp
   correspondence_export.cpp
   rank_group.cpp
   sharded_wire.cpp

@@ -69,6 +69,24 @@ void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   hit.refine_seconds += seconds_since(start);
 }
 
+// The confidence of every refined hit (matched, in list order) from its own terms and the
+// scored survivors' s2; the labels of the first `reranked` hits give the label agreement.
+void fill_confidences(std::vector<QueryHit>& hits, const std::vector<SurvivorScore>& survivors,
+                      int reranked, const LabelCounts& stored_labels) {
+  std::vector<std::string> reranked_labels;
+  for (std::size_t r = 0; r < hits.size() && static_cast<int>(r) < reranked; ++r)
+    reranked_labels.push_back(hits[r].label);
+  for (std::size_t r = 0; r < hits.size(); ++r) {
+    QueryHit& hit = hits[r];
+    if (!hit.refined) continue;
+    const ConfidenceEvidence evidence =
+        confidence_evidence(hit.label, hit.ordering.stage2_score, hit.match.dense().dhat_iso,
+                            static_cast<int>(r), survivors, reranked_labels, stored_labels);
+    hit.confidence = hit_confidence(evidence);
+    hit.confidence_evidence = evidence;
+  }
+}
+
 // "DB: no stored shape has the label 'L' (labels: a, b, c)".
 std::string no_such_label(Store& store, const std::string& label,
                           const std::set<std::string>& labels) {
@@ -104,7 +122,9 @@ QueryResult run_query(Store& store, PreparedScan scan, const QueryParams& params
   auto start = std::chrono::steady_clock::now();
   std::vector<ExtremityBlock> blocks;
   std::set<std::string> labels;
+  LabelCounts stored_labels;
   store.scan_extremities(params.match.target_extremities, [&](const ExtremityBlock& block) {
+    ++stored_labels[block.label];
     if (!params.label || block.label == *params.label) blocks.push_back(block);
     if (params.label && blocks.empty()) labels.insert(block.label);
   });
@@ -126,7 +146,7 @@ QueryResult run_query(Store& store, PreparedScan scan, const QueryParams& params
   // Stored records are read here, one connection, one thread; matched below.
   for (QueryHit& hit : result.hits)
     if (hit.refined) attach_record(hit, survivor_record(store, hit.name));
-  result.survivors_verified = refine_hits(result.hits, result.scan_shape, params);
+  result.survivors_verified = refine_hits(result.hits, result.scan_shape, params, stored_labels);
   result.timings.refinement = seconds_since(start);
   return result;
 }
@@ -265,7 +285,7 @@ RankingParams ranking_params(const QueryParams& params) {
 }
 
 int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
-                const QueryParams& params) {
+                const QueryParams& params, const LabelCounts& stored_labels) {
   // Stage 2 on `threads` workers (each hit is independent): the survivors scored and
   // re-ranked by their stage-2 score (stable, so ties keep the ranking order), the list cut
   // to --top, and the reported survivors matched (at least rerank_count, re-scored with
@@ -279,6 +299,8 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
   for (std::size_t r = 0; r < hits.size(); ++r) {
     QueryHit& hit = hits[r];
     hit.ordering = {};
+    hit.confidence.reset();
+    hit.confidence_evidence.reset();
     hit.ordering.stage1_distortion = hit.search_distortion;
     hit.ordering.signature_distance = hit.signature_distance;
     hit.ordering.stage1_rank = static_cast<int>(r);
@@ -310,6 +332,11 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
     if (static_cast<int>(hits.size()) > count) hits.resize(count);
   };
   std::stable_sort(hits.begin(), refined_end, by_stage2_score);
+  std::vector<SurvivorScore> survivors;
+  for (auto hit = hits.begin();
+       hit != refined_end && survivors.size() < static_cast<std::size_t>(confidence_survivors);
+       ++hit)
+    survivors.push_back({hit->label, hit->ordering.stage2_score});
   if (!score_first) {
     keep_first(params.top);
     return scored;
@@ -333,6 +360,7 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
     hit->ordering.refined = {map.dense().dhat_iso, area, map.best().chord_imbalance};
   }
   std::stable_sort(hits.begin(), rerank_end, by_stage2_score);
+  fill_confidences(hits, survivors, params.scoring.rerank_count, stored_labels);
   keep_first(params.top);
   return scored;
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hit_confidence.hpp"
 #include "hit_order.hpp"
 #include "match.hpp"
 #include "mesh_io.hpp"
@@ -57,6 +58,11 @@ struct QueryHit {
   // The tier and score that placed the hit in the list and their terms (hit_order.hpp),
   // filled by refine_hits: order_score(ordering) is non-decreasing down the list.
   HitOrdering ordering;
+  // The probability that the hit is of the scan's class and the terms it is computed from
+  // (hit_confidence.hpp), filled by refine_hits for the refined hits under isopart's rule;
+  // empty for hits of stage 1 only and under the paper's rule (and --no-verify).
+  std::optional<double> confidence;
+  std::optional<ConfidenceEvidence> confidence_evidence;
   StoredShape shape;
   double refine_seconds = 0;
 };
@@ -133,9 +139,10 @@ void attach_record(QueryHit& hit, StoredShape record);
 // params.threads workers and re-ranked by their stage-2 score (stable); the list is cut to
 // params.top; the refined hits kept get isopart's map (under the paper's rule and
 // --no-verify the map comes first, its D̂_iso being the score). Returns how many survivors
-// were scored (QueryResult::survivors_verified).
+// were scored (QueryResult::survivors_verified). Under isopart's rule the refined hits kept
+// get their confidence (hit_confidence.hpp), which weighs the stored label counts.
 int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
-                const QueryParams& params);
+                const QueryParams& params, const LabelCounts& stored_labels);
 
 // The descriptor parameters the store's shapes were indexed with, so that a scan is
 // sampled the same way; defaults for an empty store. Throws std::runtime_error naming the

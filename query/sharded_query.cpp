@@ -34,6 +34,7 @@ struct LocalShards {
   std::vector<ExtremityBlock> blocks;
   std::vector<int> store_of_block;
   long long shapes = 0;
+  LabelCounts labels;  // of every shape of these shards, whatever the query's --label
   double read_seconds = 0;
 };
 
@@ -72,6 +73,7 @@ LocalShards open_local_shards(const std::filesystem::path& directory, const Shar
             if (misplaced++ == 0) first_misplaced = block.name;
             return;
           }
+          ++local.labels[block.label];
           if (params.label && block.label != *params.label) return;
           local.blocks.push_back(block);
           local.store_of_block.push_back(static_cast<int>(i));
@@ -93,6 +95,29 @@ long long sum_over_ranks(RankGroup& group, long long value) {
   sum.put_int(total);
   group.broadcast(sum.message(), 0);
   return WireReader(sum.message()).get_int();
+}
+
+// Every rank's label counts summed at `root` (other ranks get theirs back unchanged).
+LabelCounts label_counts_at_root(RankGroup& group, const LabelCounts& local, int root) {
+  WireWriter out;
+  out.put_int(static_cast<std::int64_t>(local.size()));
+  for (const auto& [label, count] : local) {
+    out.put_string(label);
+    out.put_int(count);
+  }
+  if (group.rank() != root) {
+    group.gather(out.message(), root);
+    return local;
+  }
+  LabelCounts total;
+  for (const Message& m : group.gather(out.message(), root)) {
+    WireReader in(m);
+    for (std::int64_t n = in.get_int(); n > 0; --n) {
+      std::string label = in.get_string();
+      total[label] += static_cast<int>(in.get_int());
+    }
+  }
+  return total;
 }
 
 // Stage 1 on this rank's blocks; with other ranks, the bound is exchanged while the scan
@@ -309,6 +334,7 @@ ShardedQueryResult run_sharded_query(const std::filesystem::path& directory,
   report.shards = manifest.shard_count();
   report.shards_scanned_here = static_cast<int>(local.stores.size());
   result.stored_shapes = static_cast<int>(sum_over_ranks(group, local.shapes));
+  const LabelCounts stored_labels = label_counts_at_root(group, local.labels, 0);
   if (result.stored_shapes == 0)
     throw GroupFailure(root ? fmt::format("{}: no shapes stored in its {} shards (run `isopart "
                                           "index --shards` first)",
@@ -347,7 +373,7 @@ ShardedQueryResult run_sharded_query(const std::filesystem::path& directory,
   gather_records(wanted, local, group, result, report);
   if (root) {
     report.records_seconds = seconds_since(start);
-    result.survivors_verified = refine_hits(result.hits, result.scan_shape, params);
+    result.survivors_verified = refine_hits(result.hits, result.scan_shape, params, stored_labels);
     result.timings.refinement = seconds_since(start);
   }
   return out;
