@@ -28,6 +28,7 @@ struct QueryOptions {
   int top = isopart::QueryParams{}.top, refine = isopart::QueryParams{}.refine;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   double max_score = std::numeric_limits<double>::infinity();
+  double min_confidence = 0;  // 0: off
   bool exhaustive = false, json = false;
   std::string survivors_by = "both";  // "both" | "signature" | "distortion" (with --paper)
   isopart::Stage2Scoring scoring;
@@ -52,6 +53,15 @@ nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult
                       {"kappa", hit.kappa}, {"refined", hit.refined}};
   if (!std::isnan(hit.signature_distance)) j["signature_distance"] = hit.signature_distance;
   j["order_score"] = order_score(hit.ordering);
+  j["confidence"] = hit.confidence ? nlohmann::json(*hit.confidence) : nlohmann::json(nullptr);
+  if (hit.confidence_evidence) {
+    const ConfidenceEvidence& e = *hit.confidence_evidence;
+    j["confidence_terms"] = {{"label_margin", e.label_margin},
+                             {"label_agreement", e.label_agreement},
+                             {"label_share", e.label_share},
+                             {"dhat_iso", e.dhat_iso},
+                             {"rank", e.rank}};
+  }
   nlohmann::json order = {{"tier", to_string(hit.ordering.tier)}};
   for (const auto& [part, value] : order_parts(hit.ordering)) order[part] = value;
   j["order"] = std::move(order);
@@ -181,9 +191,29 @@ void run_sharded(const QueryOptions& options) {
   });
 }
 
+// The best confidence among the hits (hit_confidence.hpp).
+std::optional<double> best_hit_confidence(const isopart::QueryResult& result) {
+  std::vector<std::optional<double>> confidences;
+  for (const isopart::QueryHit& hit : result.hits) confidences.push_back(hit.confidence);
+  return isopart::best_confidence(confidences);
+}
+
+// "no stored shape matches (best confidence 0.12 < 0.5)".
+std::string no_match_text(std::optional<double> best, double min_confidence) {
+  if (!best)
+    return fmt::format(
+        "no stored shape matches (no hit has a confidence, which needs stage 2 under isopart's "
+        "rule; --min-confidence {:.2f})",
+        min_confidence);
+  return fmt::format("no stored shape matches (best confidence {:.2f} < {:.2f})", *best,
+                     min_confidence);
+}
+
 void print_result(const QueryOptions& options, const isopart::QueryResult& result,
                   const nlohmann::json& sharded) {
   using namespace isopart;
+  const std::optional<double> best = best_hit_confidence(result);
+  const bool match = is_match(!result.hits.empty(), best, options.min_confidence);
   const QueryTimings& t = result.timings;
   nlohmann::json timings = {{"preparation", t.preparation},
                             {"ranking_read", t.ranking_read},
@@ -199,6 +229,9 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
     out["input"] = isopart_cli::input_json(scan_changes(result));
     out["measure"] = options.match.measure;
     out["exhaustive"] = options.exhaustive;
+    out["match"] = match;
+    out["min_confidence"] = options.min_confidence;
+    out["best_confidence"] = best ? nlohmann::json(*best) : nlohmann::json(nullptr);
     out["hits"] = nlohmann::json::array();
     for (std::size_t r = 0; r < result.hits.size(); ++r)
       out["hits"].push_back(hit_json(result.hits[r], result, static_cast<int>(r) + 1));
@@ -218,14 +251,17 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
     fmt::print("no stored shape scores within the limits given\n");
     return;
   }
-  isopart_cli::Table table({"rank", "name", "label", "order score", "placed by", "D_iso", "stage 2",
-                            "verified", "kappa", "time (s)"});
+  if (!match)
+    fmt::print("{}; the nearest stored shapes:\n\n", no_match_text(best, options.min_confidence));
+  isopart_cli::Table table({"rank", "name", "label", "order score", "placed by", "confidence",
+                            "D_iso", "stage 2", "verified", "kappa", "time (s)"});
   for (std::size_t r = 0; r < result.hits.size(); ++r) {
     const QueryHit& hit = result.hits[r];
     const HitOrdering& order = hit.ordering;
     table.add({fmt::format("{}", r + 1), hit.name, hit.label,
                fmt::format("{:.6f}", order_score(order)),
                fmt::format("{} {:.4f}", to_string(order.tier), order.tier_score),
+               hit.confidence ? fmt::format("{:.3f}", *hit.confidence) : "-",
                fmt::format("{:.4f}", hit.search_distortion),
                order.tier != OrderTier::stage1 ? fmt::format("{:.4f}", order.stage2_score) : "-",
                hit.refined ? fmt::format("{:.3f}", hit.match.score()) : "-",
@@ -234,15 +270,17 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
   }
   table.print();
   fmt::print(
-      "\n{}.\nD_iso = stage 1 (ranking scan); stage 2 = s2, D^_iso (eq. 7) of the paper's dense "
+      "\n{}.\n{}\nD_iso = stage 1 (ranking scan); stage 2 = s2, D^_iso (eq. 7) of the paper's "
+      "dense "
       "map weighted by its area and chord imbalances; verified = fraction of the scan's dense "
       "samples in the "
       "reported map that are geodesically consistent; kappa = the query's scale relative to "
       "the hit. Timings (s): preparation "
       "{:.3f}, "
       "ranking {:.3f} (read {:.3f}), refinement {:.3f}; {} of {} shapes abandoned early\n",
-      order_score_legend(), t.preparation, t.ranking_read + t.ranking_search, t.ranking_read,
-      t.refinement, result.ranking_stats.shapes_abandoned, result.ranking_stats.shapes_scanned);
+      order_score_legend(), confidence_legend(), t.preparation, t.ranking_read + t.ranking_search,
+      t.ranking_read, t.refinement, result.ranking_stats.shapes_abandoned,
+      result.ranking_stats.shapes_scanned);
 }
 
 // The weights of the stage-2 score and the re-rank (query/stage2_scoring.hpp).
@@ -284,6 +322,11 @@ void add_query_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--label", options->label, "only stored shapes with this label");
   cmd->add_option("--max-score", options->max_score, "only hits with D_iso at most this");
+  cmd->add_option("--min-confidence", options->min_confidence,
+                  "say \"no stored shape matches\" (exit code 0, JSON \"match\": false) when no "
+                  "hit's confidence reaches this (0: off; RECOMMENDED)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   isopart_cli::add_match_options(*cmd, options->match);
   isopart_cli::add_threads_option(*cmd, "-j,--threads", options->threads,
                                   "threads for the ranking scan and stage 2 (default: all cores)");

@@ -153,6 +153,7 @@ py::dict hit_dict(const QueryHit& hit, const QueryResult& result, int rank) {
   for (const auto& [part, value] : order_parts(hit.ordering)) order[part.c_str()] = value;
   d["order"] = order;
   const py::none none;
+  d["confidence"] = hit.confidence ? py::object(py::float_(*hit.confidence)) : py::object(none);
   d["dhat_iso"] = none;
   d["stage2_score"] = none;
   d["verification"] = none;
@@ -498,7 +499,9 @@ PYBIND11_MODULE(isopart, m) {
            "keys: rank (1-based), name, label, d_iso (stage 1's D_iso), kappa (the scan's "
            "scale relative to the hit), refined (stage 2 matched it), order_score (what the "
            "list is ordered by, lowest first: the tier 0 re-rank, 1 stage 2, 2 stage 1, plus "
-           "its score x as x/(1+x)), order (tier and the parts of the score), and, None or "
+           "its score x as x/(1+x)), order (tier and the parts of the score), confidence (the "
+           "probability that the hit is of the scan's class, 0..1; None for hits of stage 1 "
+           "only), and, None or "
            "(0, 2) arrays unless refined: dhat_iso (eq. 7 of the reported map), stage2_score, "
            "verification (0..1), orientation (-1..1, negative: a mirror), mirror_composed, "
            "sparse and dense ((k, 2) int32 arrays of scan and stored file vertex ids)")

@@ -340,6 +340,7 @@ def test_query_hits_have_the_same_keys_refined_or_not(tmp_path):
     assert unrefined["dhat_iso"] is None and unrefined["verification"] is None
     assert refined["order"]["tier"] == "re-rank" and unrefined["order"]["tier"] == "stage 1"
     assert unrefined["order_score"] >= 2 and refined["order_score"] < 1
+    assert 0 <= refined["confidence"] <= 1 and unrefined["confidence"] is None
     # Every key of a hit and of a match is named in the docstring that returns it.
     for key in refined:
         assert key in isopart.Store.query.__doc__, key
