@@ -1,6 +1,7 @@
 # Benchmark code: correspondence evaluation, retrieval measures and SVG plots shared by
 # the reports and the study programs (studies/).
 add_library(isopart_bench_measures STATIC
+  confidence_calibration.cpp
   correspondence_evaluation.cpp
   retrieval_metrics.cpp
   svg_plot.cpp

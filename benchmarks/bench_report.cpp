@@ -137,6 +137,33 @@ std::string figure_text(double value, int digits) {
   return std::isnan(value) ? std::string("n/a") : fmt::format("{:.{}f}", value, digits);
 }
 
+namespace {
+
+// The confidence rows with their reliability bins (NaN written as null).
+nlohmann::json confidence_json(const std::vector<ConfidenceRow>& rows) {
+  const auto number = [](double x) {
+    return std::isnan(x) ? nlohmann::json(nullptr) : nlohmann::json(x);
+  };
+  nlohmann::json out = nlohmann::json::array();
+  for (const ConfidenceRow& row : rows) {
+    nlohmann::json bins = nlohmann::json::array();
+    for (const ReliabilityBin& b : row.bins)
+      bins.push_back({{"low", b.low},
+                      {"high", b.high},
+                      {"count", b.count},
+                      {"mean_confidence", number(b.mean_confidence)},
+                      {"observed", number(b.observed)}});
+    out.push_back({{"group", row.group},
+                   {"queries", row.queries},
+                   {"right", row.right},
+                   {"auc", number(row.auc)},
+                   {"reliability", bins}});
+  }
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json report_json(const BenchResults& r) {
   nlohmann::json j;
   j["preset"] = r.preset;
@@ -157,6 +184,7 @@ nlohmann::json report_json(const BenchResults& r) {
   j["failures"] = r.failures;
   j["pipelines"] = nlohmann::json(r.pipelines);
   j["instance_class"] = {{"isopart", r.instance_class}, {"paper", r.paper_instance_class}};
+  j["confidence"] = confidence_json(r.confidence);
 
   nlohmann::json retrieval;
   retrieval["overall"] = r.retrieval.overall;
@@ -164,6 +192,8 @@ nlohmann::json report_json(const BenchResults& r) {
   retrieval["queries"] = nlohmann::json::array();
   for (const QueryOutcome& q : r.retrieval.queries) {
     const RankedRelevance rel = q.relevance();
+    const nlohmann::json top_confidence =
+        q.top_confidence ? nlohmann::json(*q.top_confidence) : nlohmann::json(nullptr);
     retrieval["queries"].push_back({{"name", q.name},
                                     {"label", q.label},
                                     {"scan", q.scan},
@@ -175,6 +205,7 @@ nlohmann::json report_json(const BenchResults& r) {
                                     {"nearest_neighbour", nearest_neighbour(rel)},
                                     {"kappa", q.kappa},
                                     {"kappa_true", q.kappa_true},
+                                    {"top_confidence", top_confidence},
                                     {"seconds", q.seconds},
                                     {"timings", q.timings}});
   }
@@ -293,6 +324,32 @@ std::string instance_class_markdown(const BenchResults& r) {
          cell(a.class_survivor, b.class_survivor)});
   }
   return md + table.text();
+}
+
+// The top hit's confidence: its AUC and reliability table per kind of query.
+std::string confidence_markdown(const BenchResults& r) {
+  if (r.confidence.empty()) return "";
+  std::string md = "## Confidence of the top hit\n\n";
+  md +=
+      "isopart's pipeline. The confidence is the probability that the top hit is of the "
+      "query's class (query/hit_confidence.hpp). AUC: the chance that a right top hit has a "
+      "higher confidence than a wrong one (1 separates them, 0.5 is chance). Reliability: "
+      "the top hits binned by their confidence, each bin's mean predicted / the fraction "
+      "observed right (its count in brackets).\n\n";
+  std::vector<std::string> header = {"group", "queries", "right top hits", "AUC"};
+  for (const ReliabilityBin& b : r.confidence.front().bins)
+    header.push_back(fmt::format("{:.1f}–{:.1f}", b.low, b.high));
+  MarkdownTable table(header);
+  for (const ConfidenceRow& row : r.confidence) {
+    std::vector<std::string> cells = {row.group, std::to_string(row.queries),
+                                      std::to_string(row.right), figure_text(row.auc)};
+    for (const ReliabilityBin& b : row.bins)
+      cells.push_back(b.count == 0 ? "-"
+                                   : fmt::format("{} / {} ({})", figure_text(b.mean_confidence, 2),
+                                                 figure_text(b.observed, 2), b.count));
+    table.rows.push_back(cells);
+  }
+  return md + table.text() + "\n";
 }
 
 // The line under the title: what ran, on what, with which parameters.
@@ -536,7 +593,7 @@ std::string left_out_markdown(const std::vector<std::string>& failures) {
 
 std::string report_markdown(const BenchResults& r) {
   std::string md = "# isopart benchmark report\n\n" + header_markdown(r) + pipelines_markdown(r) +
-                   instance_class_markdown(r);
+                   instance_class_markdown(r) + confidence_markdown(r);
   md += "## 1. Retrieval\n\n";
   md +=
       "Every partial scan queries the whole store; a stored shape is relevant when it has "

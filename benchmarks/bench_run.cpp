@@ -158,7 +158,10 @@ QueryOutcome query_outcome(const ManifestEntry& scan, const QueryResult& result,
     outcome.ranked_names.push_back(hit.name);
     outcome.ranked_labels.push_back(hit.label);
   }
-  if (!result.hits.empty()) outcome.kappa = result.hits.front().kappa;
+  if (!result.hits.empty()) {
+    outcome.kappa = result.hits.front().kappa;
+    outcome.top_confidence = result.hits.front().confidence;
+  }
   outcome.kappa_true = scan.scale;  // completes are stored at scale 1
   return outcome;
 }
@@ -613,6 +616,35 @@ std::vector<InstanceClassRow> instance_class_rows(const std::vector<QueryOutcome
   return rows;
 }
 
+std::vector<ConfidenceRow> confidence_rows(const std::vector<QueryOutcome>& queries) {
+  const auto row_of = [&](const std::string& group, auto in_group) {
+    ConfidenceRow row;
+    row.group = group;
+    std::vector<ScoredOutcome> outcomes;
+    for (const QueryOutcome& q : queries) {
+      if (!in_group(q) || q.ranked_labels.empty() || !q.top_confidence) continue;
+      outcomes.push_back({*q.top_confidence, q.ranked_labels.front() == q.label});
+      row.right += outcomes.back().right;
+    }
+    row.queries = static_cast<int>(outcomes.size());
+    row.auc = roc_auc(outcomes);
+    row.bins = reliability_table(outcomes);
+    return row;
+  };
+  std::vector<ConfidenceRow> rows;
+  const std::pair<std::string, std::string> kinds[] = {{"plane cuts", "plane_cut"},
+                                                       {"range scans", "range_scan"}};
+  for (const auto& kind : kinds)
+    if (ConfidenceRow row =
+            row_of(kind.first, [&](const QueryOutcome& q) { return q.scan == kind.second; });
+        row.queries > 0)
+      rows.push_back(row);
+  if (ConfidenceRow all = row_of("all partials", [](const QueryOutcome&) { return true; });
+      all.queries > 0)
+    rows.push_back(all);
+  return rows;
+}
+
 std::vector<PipelineRow> compare_pipelines(const BenchResults& results) {
   struct Group {
     std::string name;
@@ -719,6 +751,7 @@ BenchResults run_bench(const BenchOptions& options) {
   results.correspondence.error_curve = dense_error_curve(results.correspondence.pairs);
   results.pipelines = compare_pipelines(results);
   results.instance_class = instance_class_rows(results.retrieval.queries, results.refine);
+  results.confidence = confidence_rows(results.retrieval.queries);
   if (options.compare_paper)
     results.paper_instance_class =
         instance_class_rows(results.paper_retrieval.queries, results.refine);

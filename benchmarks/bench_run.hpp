@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bench_presets.hpp"
+#include "confidence_calibration.hpp"
 #include "correspondence_evaluation.hpp"
 #include "folder_queries.hpp"
 #include "query_run.hpp"
@@ -54,7 +55,8 @@ struct QueryOutcome {
   int relevant_total = 0;                                // stored shapes of the label
   double seconds = 0;                                    // the whole query
   QueryTimings timings;
-  double kappa = 0, kappa_true = 0;  // of the top hit
+  double kappa = 0, kappa_true = 0;      // of the top hit
+  std::optional<double> top_confidence;  // of the top hit (hit_confidence.hpp); empty: none
   RankedRelevance relevance() const;
 };
 
@@ -67,6 +69,16 @@ struct InstanceClassRow {
   std::string group;  // "plane cuts", "range scans", "all partials", or a class
   int instance_queries = 0, instance_first = 0, instance_top10 = 0, instance_survivor = 0;
   int class_queries = 0, class_first = 0, class_survivor = 0;
+};
+
+// How well the top hit's confidence tells a right class from a wrong one, per group of
+// queries whose top hit has a confidence.
+struct ConfidenceRow {
+  std::string group;  // "plane cuts", "range scans", "all partials"
+  int queries = 0;    // with a confidence
+  int right = 0;      // whose top hit has the query's class
+  double auc = NAN;   // roc_auc of the top hits' confidences
+  std::vector<ReliabilityBin> bins;
 };
 
 struct RetrievalReport {
@@ -190,12 +202,17 @@ struct BenchResults {
   CorrespondenceReport correspondence;
   std::vector<PipelineRow> pipelines;  // isopart beside the paper, per group
   std::vector<InstanceClassRow> instance_class, paper_instance_class;
+  std::vector<ConfidenceRow> confidence;  // isopart's pipeline
   SpeedReport speed;
 };
 
 // The instance and class rows of one pipeline's queries: by kind of scan, then by class.
 std::vector<InstanceClassRow> instance_class_rows(const std::vector<QueryOutcome>& queries,
                                                   int refine);
+
+// The confidence rows of one pipeline's queries, by kind of scan, then all partials; a
+// group without a confidence is left out.
+std::vector<ConfidenceRow> confidence_rows(const std::vector<QueryOutcome>& queries);
 
 // The rows of the isopart-against-the-paper summary (exposed for tests).
 std::vector<PipelineRow> compare_pipelines(const BenchResults& results);

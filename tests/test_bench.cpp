@@ -190,6 +190,9 @@ TEST_CASE("the small default benchmark writes every report section, and reuses i
         "### Bounded against exhaustive ranking"})
     CHECK(md.find(section) != std::string::npos);
   CHECK_THAT(md, Catch::Contains("![pipelines_p_at_1.svg](pipelines_p_at_1.svg)"));
+  CHECK_THAT(
+      md, Catch::Contains("## Confidence of the top hit") && Catch::Contains("| all partials |"));
+  CHECK(report["confidence"].back()["group"] == "all partials");
   for (const char* svg : {"precision_recall.svg", "error_curve.svg"}) {
     const std::string text = read_text(std::filesystem::path(out) / svg);
     CHECK(text.rfind("<svg", 0) == 0);
