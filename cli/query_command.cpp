@@ -191,13 +191,6 @@ void run_sharded(const QueryOptions& options) {
   });
 }
 
-// The best confidence among the hits (hit_confidence.hpp).
-std::optional<double> best_hit_confidence(const isopart::QueryResult& result) {
-  std::vector<std::optional<double>> confidences;
-  for (const isopart::QueryHit& hit : result.hits) confidences.push_back(hit.confidence);
-  return isopart::best_confidence(confidences);
-}
-
 // "no stored shape matches (best confidence 0.12 < 0.5)".
 std::string no_match_text(std::optional<double> best, double min_confidence) {
   if (!best)
@@ -207,6 +200,13 @@ std::string no_match_text(std::optional<double> best, double min_confidence) {
         min_confidence);
   return fmt::format("no stored shape matches (best confidence {:.2f} < {:.2f})", *best,
                      min_confidence);
+}
+
+// The best confidence among the hits (hit_confidence.hpp).
+std::optional<double> best_hit_confidence(const isopart::QueryResult& result) {
+  std::vector<std::optional<double>> confidences;
+  for (const isopart::QueryHit& hit : result.hits) confidences.push_back(hit.confidence);
+  return isopart::best_confidence(confidences);
 }
 
 void print_result(const QueryOptions& options, const isopart::QueryResult& result,
@@ -324,7 +324,8 @@ void add_query_command(CLI::App& app) {
   cmd->add_option("--max-score", options->max_score, "only hits with D_iso at most this");
   cmd->add_option("--min-confidence", options->min_confidence,
                   "say \"no stored shape matches\" (exit code 0, JSON \"match\": false) when no "
-                  "hit's confidence reaches this (0: off; RECOMMENDED)")
+                  "hit's confidence reaches this (0: off; recommended: 0.4, measured in "
+                  "docs/experiments/2026-12-25-hit-confidence.md)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   isopart_cli::add_match_options(*cmd, options->match);

@@ -44,12 +44,12 @@ inline constexpr double label_share_ceiling = 0.7;
 // + w_share ln(label_share / (1 - label_share)) + w_dhat ln D̂_iso + w_rank rank, fitted by
 // scripts/fit-hit-confidence on the development queries of
 // docs/experiments/2026-12-25-hit-confidence.md.
-inline constexpr double confidence_intercept = -13.2658;
-inline constexpr double confidence_label_margin_weight = 0.2849;
-inline constexpr double confidence_label_agreement_weight = 5.5992;
-inline constexpr double confidence_label_share_weight = -1.1950;
-inline constexpr double confidence_log_dhat_iso_weight = -2.2898;
-inline constexpr double confidence_rank_weight = -0.0178;
+inline constexpr double confidence_intercept = -13.5196;
+inline constexpr double confidence_label_margin_weight = 0.2974;
+inline constexpr double confidence_label_agreement_weight = 5.7105;
+inline constexpr double confidence_label_share_weight = -1.2175;
+inline constexpr double confidence_log_dhat_iso_weight = -2.3203;
+inline constexpr double confidence_rank_weight = -0.0131;
 
 // The model's logit and its probability 1 / (1 + e^-logit), in [0, 1] (0 for a NaN term).
 double confidence_logit(const ConfidenceEvidence& evidence);

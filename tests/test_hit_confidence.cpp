@@ -63,11 +63,11 @@ TEST_CASE("the confidence is a probability that rises with the margins", "[confi
 }
 
 TEST_CASE("the confidence of a known input is the fitted model's value", "[confidence]") {
-  // By hand from the header's constants: -13.2658 + 0.2849 x 1 + 5.5992 x 0.75
-  // - 1.1950 ln(0.05 / 0.95) - 2.2898 ln 0.03 - 0.0178 x 0 = 2.76642, and
-  // 1 / (1 + e^-2.76642) = 0.940834.
-  CHECK(confidence_logit(evidence(1)) == Approx(2.76642).margin(1e-4));
-  CHECK(hit_confidence(evidence(1)) == Approx(0.940834).margin(1e-5));
+  // By hand from the header's constants: -13.5196 + 0.2974 x 1 + 5.7105 x 0.75
+  // - 1.2175 ln(0.05 / 0.95) - 2.3203 ln 0.03 - 0.0131 x 0 = 2.78180, and
+  // 1 / (1 + e^-2.78180) = 0.941684.
+  CHECK(confidence_logit(evidence(1)) == Approx(2.78180).margin(1e-4));
+  CHECK(hit_confidence(evidence(1)) == Approx(0.941684).margin(1e-5));
   // The share is taken within the range the fit saw.
   ConfidenceEvidence all_one_label = evidence(1);
   all_one_label.label_share = 1;
