@@ -37,7 +37,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MeasureSummary, pairs, with_truth, flips_know
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PipelineFigures, queries, nearest_neighbour,
                                    mean_average_precision, stage1_recall, pairs, with_truth,
                                    right_candidate, chosen_right, flips_known, dense_flips,
-                                   kappa_error_median, vertex_error_x100, vertex_within_0_1)
+                                   kappa_error_median, vertex_error_x100, vertex_within_0_1,
+                                   vertex_curve)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PipelineRow, group, isopart, paper)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(InstanceClassRow, group, instance_queries, instance_first,
                                    instance_top10, instance_survivor, class_queries, class_first,

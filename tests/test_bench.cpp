@@ -11,6 +11,7 @@
 
 #include "bench_report.hpp"
 #include "bench_run.hpp"
+#include "correspondence_evaluation.hpp"
 #include "test_indexer_support.hpp"
 
 using namespace isopart::bench;
@@ -193,6 +194,11 @@ TEST_CASE("the small default benchmark writes every report section, and reuses i
   CHECK_THAT(
       md, Catch::Contains("## Confidence of the top hit") && Catch::Contains("| all partials |"));
   CHECK(report["confidence"].back()["group"] == "all partials");
+  // The per-vertex error curve of each pipeline row, one fraction per threshold, rising.
+  const auto& vertex_curve = report["pipelines"].front()["isopart"]["vertex_curve"];
+  REQUIRE(vertex_curve.size() == vertex_curve_thresholds().size());
+  for (std::size_t i = 1; i < vertex_curve.size(); ++i)
+    CHECK(vertex_curve[i].get<double>() >= vertex_curve[i - 1].get<double>());
   for (const char* svg :
        {"precision_recall.svg", "error_curve.svg", "pipelines_vertex_error_curve.svg"}) {
     const std::string text = read_text(std::filesystem::path(out) / svg);
