@@ -240,15 +240,9 @@ TEST_CASE(
     "isopart match --html: the map's colours, the legend, the truth's verdict and the "
     "orientation in words",
     "[view][cli]") {
-  const std::string bunny = std::string(ISOPART_TEST_DATA) + "/bunny.off";
   TempDir scratch;
-  const Mesh mesh = load_mesh(bunny).mesh;
-  const std::string small = scratch / "small.off", truth = scratch / "truth.txt";
-  write_off(scaled(mesh, 0.37), small);
-  std::string lines;
-  for (int v = 0; v < mesh.vertex_count(); ++v)
-    lines += std::to_string(mesh.file_vertex_id(v)) + "\n";
-  write_text(truth, lines);
+  const ScaledBunny pair = write_scaled_bunny(scratch.path(), 0.37);
+  const std::string &bunny = pair.bunny, &small = pair.small, &truth = pair.truth;
   const std::string page = scratch / "view.html";
   const ProcessResult run = run_isopart({"match", small, bunny, "--gt", truth, "--html", page});
   INFO(run.err);

@@ -80,6 +80,27 @@ inline std::string read_text(const std::filesystem::path& path) {
   return content.str();
 }
 
+// The shared data's bunny rescaled by `scale`, written as FOLDER/small.off (as loaded), and
+// the ground truth of `isopart match --gt` for it, FOLDER/truth.txt: line v is the bunny
+// file's vertex of the copy's vertex v.
+struct ScaledBunny {
+  std::string bunny, small, truth;  // paths
+  isopart::Mesh mesh;               // the bunny as loaded
+};
+inline ScaledBunny write_scaled_bunny(const std::filesystem::path& folder, double scale) {
+  ScaledBunny b{std::string(ISOPART_TEST_DATA) + "/bunny.off",
+                (folder / "small.off").string(),
+                (folder / "truth.txt").string(),
+                {}};
+  b.mesh = isopart::load_mesh(b.bunny).mesh;
+  isopart::write_off(isopart::scaled(b.mesh, scale), b.small);
+  std::string lines;
+  for (int v = 0; v < b.mesh.vertex_count(); ++v)
+    lines += std::to_string(b.mesh.file_vertex_id(v)) + "\n";
+  write_text(b.truth, lines);
+  return b;
+}
+
 inline bool same_bits(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }

@@ -32,17 +32,10 @@ MatchRun run_match(const std::vector<std::string>& arguments) {
 
 TEST_CASE("isopart match describes the pair at its own radius, the paper's with --paper",
           "[cli][pipeline]") {
-  const std::string bunny = std::string(ISOPART_TEST_DATA) + "/bunny.off";
   TempDir scratch;
-  // The bunny scaled by 0.37 against itself: vertex v of the scaled copy (written as
-  // loaded) is the file's vertex file_vertex_id(v).
-  const Mesh mesh = load_mesh(bunny).mesh;
-  const std::string small = scratch / "small.off", truth = scratch / "truth.txt";
-  write_off(scaled(mesh, 0.37), small);
-  std::string lines;
-  for (int v = 0; v < mesh.vertex_count(); ++v)
-    lines += std::to_string(mesh.file_vertex_id(v)) + "\n";
-  write_text(truth, lines);
+  // The bunny scaled by 0.37 against itself, with the identity as its truth.
+  const ScaledBunny pair = write_scaled_bunny(scratch.path(), 0.37);
+  const std::string &bunny = pair.bunny, &small = pair.small, &truth = pair.truth;
 
   const MatchRun isopart_run = run_match({"match", small, bunny, "--gt", truth, "--json"});
   const MatchRun paper_run = run_match({"match", small, bunny, "--gt", truth, "--json", "--paper"});
