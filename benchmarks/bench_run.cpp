@@ -578,6 +578,25 @@ ErrorCurve dense_error_curve(const std::vector<PairRecord>& pairs) {
   return curve;
 }
 
+namespace {
+
+// One row per kind of partial query (plane cuts, range scans) that has any queries:
+// row_of(group name, membership predicate) makes a row, count(row) says how many it holds.
+template <class RowOf, class Count>
+auto kind_rows(const RowOf& row_of, const Count& count) {
+  using Row = decltype(row_of(std::string(), [](const QueryOutcome&) { return true; }));
+  std::vector<Row> rows;
+  const std::pair<std::string, std::string> kinds[] = {{"plane cuts", "plane_cut"},
+                                                       {"range scans", "range_scan"}};
+  for (const auto& [group, scan] : kinds)
+    if (Row row = row_of(group, [&](const QueryOutcome& q) { return q.scan == scan; });
+        count(row) > 0)
+      rows.push_back(row);
+  return rows;
+}
+
+}  // namespace
+
 std::vector<InstanceClassRow> instance_class_rows(const std::vector<QueryOutcome>& queries,
                                                   int refine) {
   const auto row_of = [&](const std::string& group, auto in_group) {
@@ -600,14 +619,8 @@ std::vector<InstanceClassRow> instance_class_rows(const std::vector<QueryOutcome
     }
     return row;
   };
-  std::vector<InstanceClassRow> rows;
-  const std::pair<std::string, std::string> kinds[] = {{"plane cuts", "plane_cut"},
-                                                       {"range scans", "range_scan"}};
-  for (const auto& kind : kinds)
-    if (InstanceClassRow row =
-            row_of(kind.first, [&](const QueryOutcome& q) { return q.scan == kind.second; });
-        row.instance_queries + row.class_queries > 0)
-      rows.push_back(row);
+  std::vector<InstanceClassRow> rows = kind_rows(
+      row_of, [](const InstanceClassRow& row) { return row.instance_queries + row.class_queries; });
   rows.push_back(row_of("all partials", [](const QueryOutcome&) { return true; }));
   std::set<std::string> labels;
   for (const QueryOutcome& q : queries) labels.insert(q.label);
@@ -631,14 +644,8 @@ std::vector<ConfidenceRow> confidence_rows(const std::vector<QueryOutcome>& quer
     row.bins = reliability_table(outcomes);
     return row;
   };
-  std::vector<ConfidenceRow> rows;
-  const std::pair<std::string, std::string> kinds[] = {{"plane cuts", "plane_cut"},
-                                                       {"range scans", "range_scan"}};
-  for (const auto& kind : kinds)
-    if (ConfidenceRow row =
-            row_of(kind.first, [&](const QueryOutcome& q) { return q.scan == kind.second; });
-        row.queries > 0)
-      rows.push_back(row);
+  std::vector<ConfidenceRow> rows =
+      kind_rows(row_of, [](const ConfidenceRow& row) { return row.queries; });
   if (ConfidenceRow all = row_of("all partials", [](const QueryOutcome&) { return true; });
       all.queries > 0)
     rows.push_back(all);

@@ -67,12 +67,11 @@ std::vector<int> mirror_from_landmarks(const Mesh& mesh, const GeodesicSolver& s
   auto descend = [&](int v, int start) {
     int u = start;
     double best = cost(v, u);
-    for (bool moved = true; moved;) {
-      moved = false;
-      for (int e = graph.offsets[u]; e < graph.offsets[u + 1]; ++e)
+    for (int at = -1; at != u;) {
+      at = u;  // the best neighbour of `at` becomes u, if better than `at`
+      for (int e = graph.offsets[at]; e < graph.offsets[at + 1]; ++e)
         if (const double c = cost(v, graph.neighbours[e]); c < best)
-          best = c, start = graph.neighbours[e], moved = true;
-      u = start;
+          best = c, u = graph.neighbours[e];
     }
     return std::pair{u, best};
   };
