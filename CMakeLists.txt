@@ -37,6 +37,21 @@ if(ISOPART_WERROR)
   target_compile_options(isopart_warnings INTERFACE -Werror)
 endif()
 
+# Precompiled headers: a target that calls isopart_precompile_headers parses the heavy
+# third-party headers (Catch2, Eigen, nlohmann-json, fmt, CLI11) once instead of once per
+# translation unit. Off by default under a compiler launcher such as ccache, which cannot
+# cache translation units compiled against a precompiled header.
+if(CMAKE_CXX_COMPILER_LAUNCHER)
+  option(ISOPART_PCH "Precompile the heavy third-party headers of the larger targets" OFF)
+else()
+  option(ISOPART_PCH "Precompile the heavy third-party headers of the larger targets" ON)
+endif()
+function(isopart_precompile_headers target)
+  if(ISOPART_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+
 # AddressSanitizer + UndefinedBehaviorSanitizer for everything built here (scripts/test-sanitize).
 option(ISOPART_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(ISOPART_SANITIZE)

@@ -38,4 +38,6 @@ target_include_directories(isopart_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_engine
   PUBLIC Eigen3::Eigen
   PRIVATE CGAL::CGAL TBB::tbb METIS::metis meshoptimizer::meshoptimizer isopart_warnings)
+isopart_precompile_headers(isopart_engine <Eigen/Core> <Eigen/Geometry> <algorithm> <cmath>
+  <string> <vector>)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_engine)

@@ -16,4 +16,6 @@ add_library(isopart_query STATIC
 target_include_directories(isopart_query PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_query PUBLIC isopart_engine isopart_schema isopart_indexer Threads::Threads
   PRIVATE isopart_warnings fmt::fmt TBB::tbb)
+isopart_precompile_headers(isopart_query <Eigen/Core> <Eigen/Geometry> <fmt/format.h> <algorithm>
+  <cmath> <string> <vector>)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_query)

@@ -22,4 +22,7 @@ add_library(isopart_schema STATIC
 target_include_directories(isopart_schema PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_schema PUBLIC isopart_engine PRIVATE SQLite::SQLite3 fmt::fmt
   isopart_warnings)
+isopart_precompile_headers(isopart_schema <Eigen/Core> <Eigen/Geometry> <fmt/format.h> <algorithm>
+  <string> <vector>)
+set_source_files_properties(${isopart_embedded_migrations} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)  # text only
 target_link_libraries(isopart_cli_libs INTERFACE isopart_schema)

@@ -24,4 +24,6 @@ target_include_directories(isopart_synth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_synth
   PUBLIC isopart_engine isopart_collection CGAL::CGAL
   PRIVATE fmt::fmt TBB::tbb isopart_warnings)
+isopart_precompile_headers(isopart_synth <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp>
+  <fmt/format.h> <algorithm> <cmath> <string> <vector>)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_synth)

@@ -10,14 +10,27 @@ target_compile_definitions(isopart_tests PRIVATE
   ISOPART_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions"
   ISOPART_BINARY="$<TARGET_FILE:isopart>")
 add_dependencies(isopart_tests isopart)
+# main.cpp compiles Catch2's runner (CATCH_CONFIG_MAIN before its include): not with the
+# precompiled header, which holds Catch2 without it.
+isopart_precompile_headers(isopart_tests <catch2/catch.hpp> <nlohmann/json.hpp> <fmt/format.h>
+  <Eigen/Core> <Eigen/Geometry> <algorithm> <filesystem> <map> <string> <vector>)
+set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+# At -O1 with the sanitizers, GCC 12 warns of std::function members "maybe uninitialized"
+# inside libstdc++'s std::regex, which Catch2's runner inlines: a false positive in the
+# standard library, silenced for this one file of that build.
+if(ISOPART_SANITIZE)
+  set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 # Test cases tagged [slow] get the label `slow` (`ctest -L slow`; `ctest -LE slow` runs the
 # others, labelled `fast`). Every test has a timeout well above the longest of its set seen
 # on a loaded 2-core machine (fast: 18 s against 300 s; slow: the small benchmark, 218 s
 # against 1200 s), so that a hang fails one test instead of stalling CI.
 catch_discover_tests(isopart_tests TEST_SPEC "~[slow]" TEST_LIST isopart_fast_tests
   PROPERTIES LABELS fast TIMEOUT 300)
+# The slow tests carry a high COST, so that `ctest -j` starts them first (without timings of
+# an earlier run, CTest otherwise starts them after every fast test).
 catch_discover_tests(isopart_tests TEST_SPEC "[slow]" TEST_LIST isopart_slow_tests
-  PROPERTIES LABELS slow TIMEOUT 1200)
+  PROPERTIES LABELS slow TIMEOUT 1200 COST 1000)
 if(TARGET isopart_mpi)
   # The sharding tests run the isopart executable under mpirun.
   target_compile_definitions(isopart_tests PRIVATE ISOPART_MPIEXEC="${MPIEXEC_EXECUTABLE}")
