@@ -1,4 +1,4 @@
-// The mirror self-maps of a shape's samples (issues 7 and 11), found intrinsically from its
+// The mirror self-maps of a shape's samples, found intrinsically from its
 // stored descriptor. A bilaterally symmetric body has a left-right mirror (reversing, swaps
 // paired extremities); a body nearly symmetric front to back (a human's front and back, a
 // quadruped's back and belly) has a front-back one as well (reversing, fixes the

@@ -334,47 +334,53 @@ void write_queries(const std::vector<QueryJob>& jobs, const std::vector<Model>& 
   }
 }
 
-}  // namespace
-
-std::map<std::string, std::string> read_classes_file(const std::filesystem::path& file) {
+// Calls `parse(name, rest_of_line, number)` for each line of `file` that names something,
+// '#' comments and blank lines skipped; throws when the file cannot be read ("cannot read
+// the WHAT file").
+template <typename Parse>
+void for_each_named_line(const std::filesystem::path& file, const std::string& what, Parse parse) {
   std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + ": cannot read the classes file");
-  std::map<std::string, std::string> classes;
+  if (!in) throw std::runtime_error(file.string() + ": cannot read the " + what + " file");
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
     if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
     std::istringstream fields(line);
-    std::string name, label, extra;
-    if (!(fields >> name)) continue;
-    if (!(fields >> label) || (fields >> extra))
-      throw std::runtime_error(
-          fmt::format("{}:{}: expected \"NAME CLASS\", two words", file.string(), number));
-    if (!classes.emplace(name, label).second)
-      throw std::runtime_error(
-          fmt::format("{}:{}: shape '{}' is given a class twice", file.string(), number, name));
+    std::string name;
+    if (fields >> name) parse(name, fields, number);
   }
+}
+
+}  // namespace
+
+std::map<std::string, std::string> read_classes_file(const std::filesystem::path& file) {
+  std::map<std::string, std::string> classes;
+  for_each_named_line(
+      file, "classes", [&](const std::string& name, std::istream& fields, int number) {
+        std::string label, extra;
+        if (!(fields >> label) || (fields >> extra))
+          throw std::runtime_error(
+              fmt::format("{}:{}: expected \"NAME CLASS\", two words", file.string(), number));
+        if (!classes.emplace(name, label).second)
+          throw std::runtime_error(
+              fmt::format("{}:{}: shape '{}' is given a class twice", file.string(), number, name));
+      });
   if (classes.empty()) throw std::runtime_error(file.string() + ": no \"NAME CLASS\" lines");
   return classes;
 }
 
 std::map<std::string, std::vector<std::pair<int, int>>> read_symmetry_file(
     const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error(file.string() + ": cannot read the symmetry file");
   std::map<std::string, std::vector<std::pair<int, int>>> symmetry;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    std::istringstream fields(line);
-    std::string name, extra;
-    long long a = -1, b = -1;
-    if (!(fields >> name)) continue;
-    if (!(fields >> a >> b) || (fields >> extra) || a < 0 || b < 0 || a > INT32_MAX ||
-        b > INT32_MAX)
-      throw std::runtime_error(fmt::format(
-          "{}:{}: expected \"NAME A B\", A and B file vertex numbers", file.string(), number));
-    symmetry[name].emplace_back(static_cast<int>(a), static_cast<int>(b));
-  }
+  for_each_named_line(
+      file, "symmetry", [&](const std::string& name, std::istream& fields, int number) {
+        std::string extra;
+        long long a = -1, b = -1;
+        if (!(fields >> a >> b) || (fields >> extra) || a < 0 || b < 0 || a > INT32_MAX ||
+            b > INT32_MAX)
+          throw std::runtime_error(fmt::format(
+              "{}:{}: expected \"NAME A B\", A and B file vertex numbers", file.string(), number));
+        symmetry[name].emplace_back(static_cast<int>(a), static_cast<int>(b));
+      });
   if (symmetry.empty()) throw std::runtime_error(file.string() + ": no \"NAME A B\" lines");
   return symmetry;
 }

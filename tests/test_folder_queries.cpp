@@ -218,6 +218,8 @@ TEST_CASE("folder queries: classes files", "[folder_queries]") {
   CHECK_THROWS_WITH(read_classes_file(file), Catch::Contains("classes.txt:2"));
   { std::ofstream(file) << "1 human\n1 cup\n"; }
   CHECK_THROWS_WITH(read_classes_file(file), Catch::Contains("given a class twice"));
+  CHECK_THROWS_WITH(read_classes_file(data.path / "absent.txt"),
+                    Catch::Contains("absent.txt: cannot read the classes file"));
 }
 
 TEST_CASE("bench: instance and class retrieval rows", "[folder_queries][bench]") {
@@ -338,4 +340,6 @@ TEST_CASE("folder queries: symmetry files", "[folder_queries]") {
   CHECK_THROWS_WITH(read_symmetry_file(file), Catch::Contains("symmetry.txt:1"));
   { std::ofstream(file) << "# nothing\n"; }
   CHECK_THROWS_WITH(read_symmetry_file(file), Catch::Contains("no \"NAME A B\" lines"));
+  CHECK_THROWS_WITH(read_symmetry_file(data.path / "absent.txt"),
+                    Catch::Contains("absent.txt: cannot read the symmetry file"));
 }
