@@ -19,8 +19,7 @@
 // CorrespondenceRow and the report's top level are written by hand below: they leave out
 // fields, derive values (dense_flip) or rename keys.
 namespace isopart {
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(QueryTimings, preparation, ranking_read, ranking_search,
-                                   refinement)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(QueryTimings, preparation, ranking_read, ranking_search, stage2)
 }  // namespace isopart
 
 namespace isopart::bench {
@@ -178,7 +177,7 @@ nlohmann::json report_json(const BenchResults& r) {
                      {"K", r.match.candidates},
                      {"retrieval_measure", to_string(r.match.measure)},
                      {"orientation_step", r.match.use_orientation},
-                     {"refine", r.refine},
+                     {"survivors", r.survivors},
                      {"threads", r.threads},
                      {"geodesics", to_string(r.indexing.backend)}};
   j["total_seconds"] = r.total_seconds;
@@ -359,13 +358,13 @@ std::string header_markdown(const BenchResults& r) {
   for (const auto& e : r.manifest.shapes) classes.insert(e.label);
   return fmt::format(
       "{} · collection `{}` · {} stored shapes, {} partial queries, {} classes  \n"
-      "Search M={}, N={}, K={}; retrieval measure {}; top R={} refined; geodesics {}; "
+      "Search M={}, N={}, K={}; retrieval measure {}; R={} survivors matched; geodesics {}; "
       "orientation step {}; {} threads (this machine has {}); {:.1f} s in all; {}.\n\n",
       r.preset.empty() ? std::string("Given collection")
                        : fmt::format("Preset `{}`, seed {}", r.preset, r.seed),
       r.collection.string(), r.stored_shapes, r.retrieval.queries.size(), classes.size(),
       r.match.source_samples, r.match.target_extremities, r.match.candidates,
-      measure_name(r.match.measure), r.refine, to_string(r.indexing.backend),
+      measure_name(r.match.measure), r.survivors, to_string(r.indexing.backend),
       r.match.use_orientation ? "on" : "off (the paper's rule)", r.threads,
       std::thread::hardware_concurrency(), r.total_seconds, utc_now());
 }
@@ -533,21 +532,20 @@ std::string query_latency_markdown(const BenchResults& r) {
   const SpeedReport& s = r.speed;
   std::string md = "### Queries\n\n";
   MarkdownTable latency({"queries", "mean scan vertices", "latency mean", "median", "p95",
-                         "preparation", "ranking read", "ranking search", "refinement"});
+                         "preparation", "ranking read", "ranking search", "stage 2"});
   latency.rows.push_back(
       {std::to_string(s.query_seconds.size()), fmt::format("{:.0f}", s.query_mean_vertices),
        seconds_text(mean_of(s.query_seconds)), seconds_text(percentile_of(s.query_seconds, 0.5)),
        seconds_text(percentile_of(s.query_seconds, 0.95)),
        seconds_text(s.query_stage_means.preparation),
        seconds_text(s.query_stage_means.ranking_read),
-       seconds_text(s.query_stage_means.ranking_search),
-       seconds_text(s.query_stage_means.refinement)});
+       seconds_text(s.query_stage_means.ranking_search), seconds_text(s.query_stage_means.stage2)});
   md += latency.text();
   return md + fmt::format(
-                  "One thread per query; the ranking covers all {} stored shapes and the top {} "
-                  "are refined (preparation = loading and sampling the scan; stage columns are "
-                  "means).\n\n",
-                  r.stored_shapes, r.refine);
+                  "One thread per query; the ranking covers all {} stored shapes and the {} "
+                  "survivors are matched (preparation = loading and sampling the scan; stage "
+                  "columns are means).\n\n",
+                  r.stored_shapes, r.survivors);
 }
 
 std::string ranking_comparison_markdown(const BenchResults& r) {

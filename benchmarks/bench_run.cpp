@@ -118,15 +118,15 @@ int stage1_rank_of(const std::vector<QueryHit>& hits, Wanted wanted) {
   return best;
 }
 
-// The query parameters of a bench query: the full ranking of the store, the top R
-// refined, one thread (the latency of one query on one core).
+// The query parameters of a bench query: the full ranking of the store, the R survivors
+// matched, one thread (the latency of one query on one core).
 QueryParams bench_query_params(Store& store, const BenchOptions& options, const MatchParams& match,
                                SurvivorSelection survivors_by) {
   QueryParams params;
   params.match = match;
   params.survivors_by = survivors_by;
   params.top = store.shape_count();
-  params.refine = options.refine;
+  params.survivors = options.survivors;
   params.threads = 1;
   return params;
 }
@@ -202,11 +202,10 @@ QueryTimings mean_stage_timings(const std::vector<QueryTimings>& timings) {
     mean.preparation += t.preparation;
     mean.ranking_read += t.ranking_read;
     mean.ranking_search += t.ranking_search;
-    mean.refinement += t.refinement;
+    mean.stage2 += t.stage2;
   }
   const double n = static_cast<double>(timings.size());
-  for (double* stage :
-       {&mean.preparation, &mean.ranking_read, &mean.ranking_search, &mean.refinement})
+  for (double* stage : {&mean.preparation, &mean.ranking_read, &mean.ranking_search, &mean.stage2})
     *stage /= n;
   return mean;
 }
@@ -220,7 +219,7 @@ void score_retrieval(RetrievalReport& retrieval) {
     retrieval.by_class[label] = scores_of(retrieval.queries, &label);
 }
 
-// Every partial scan as a query: a full ranking of the store, the top R refined. With
+// Every partial scan as a query: a full ranking of the store, the R survivors matched. With
 // `speed` (the default pipeline's run), also the stage timings, the bounded-vs-exhaustive
 // comparison and the scans' descriptors for the correspondence stage.
 RetrievalReport run_queries(Store& store, const synth::Collection& collection,
@@ -598,7 +597,7 @@ auto kind_rows(const RowOf& row_of, const Count& count) {
 }  // namespace
 
 std::vector<InstanceClassRow> instance_class_rows(const std::vector<QueryOutcome>& queries,
-                                                  int refine) {
+                                                  int survivors) {
   const auto row_of = [&](const std::string& group, auto in_group) {
     InstanceClassRow row;
     row.group = group;
@@ -610,11 +609,11 @@ std::vector<InstanceClassRow> instance_class_rows(const std::vector<QueryOutcome
         ++row.instance_queries;
         row.instance_first += rank == 0;
         row.instance_top10 += rank < 10 && at != q.ranked_names.end();
-        row.instance_survivor += q.stage1_source_rank >= 0 && q.stage1_source_rank < refine;
+        row.instance_survivor += q.stage1_source_rank >= 0 && q.stage1_source_rank < survivors;
       } else {
         ++row.class_queries;
         row.class_first += q.ranked_labels.front() == q.label;
-        row.class_survivor += q.stage1_rank >= 0 && q.stage1_rank < refine;
+        row.class_survivor += q.stage1_rank >= 0 && q.stage1_rank < survivors;
       }
     }
     return row;
@@ -675,7 +674,7 @@ std::vector<PipelineRow> compare_pipelines(const BenchResults& results) {
     for (const QueryOutcome& q : queries) {
       if (!g.query(q.scan)) continue;
       rankings.push_back(q.relevance());
-      recalled += q.stage1_rank >= 0 && q.stage1_rank < results.refine;
+      recalled += q.stage1_rank >= 0 && q.stage1_rank < results.survivors;
     }
     f.queries = static_cast<int>(rankings.size());
     if (rankings.empty()) return;
@@ -740,7 +739,7 @@ BenchResults run_bench(const BenchOptions& options) {
   results.manifest = collection.manifest;
   results.database = options.database.empty() ? options.out / "index.db" : options.database;
   results.match = options.match;
-  results.refine = options.refine;
+  results.survivors = options.survivors;
   results.threads = options.threads;
   results.survivors_by = options.survivors_by;
 
@@ -765,11 +764,11 @@ BenchResults run_bench(const BenchOptions& options) {
   results.correspondence.rows = summarize_pairs(results.correspondence.pairs);
   results.correspondence.error_curve = dense_error_curve(results.correspondence.pairs);
   results.pipelines = compare_pipelines(results);
-  results.instance_class = instance_class_rows(results.retrieval.queries, results.refine);
+  results.instance_class = instance_class_rows(results.retrieval.queries, results.survivors);
   results.confidence = confidence_rows(results.retrieval.queries);
   if (options.compare_paper)
     results.paper_instance_class =
-        instance_class_rows(results.paper_retrieval.queries, results.refine);
+        instance_class_rows(results.paper_retrieval.queries, results.survivors);
 
   // The preset names the probe sizes also when a collection is given.
   const std::vector<int> probe_sizes = options.speed_probe_vertices.empty()

@@ -29,10 +29,10 @@ struct BenchOptions {
   // (`isopart synth --from-folder`) and benchmark that.
   std::optional<synth::FolderQueryOptions> folder_queries;
   std::string preset = "small";
-  unsigned seed = 0;                  // of the preset's collection; 0: the preset's own
-  MatchParams match;                  // M, N, K, dense radius; the measure is the retrieval's
-  int refine = QueryParams{}.refine;  // R: stage-1 survivors verified per query
-  int threads = 1;                    // indexing and correspondence workers
+  unsigned seed = 0;                        // of the preset's collection; 0: the preset's own
+  MatchParams match;                        // M, N, K, dense radius; the measure is the retrieval's
+  int survivors = QueryParams{}.survivors;  // R: stage-1 survivors matched per query
+  int threads = 1;                          // indexing and correspondence workers
   bool force_index = false;
   std::vector<int> speed_probe_vertices;  // empty: the preset's
   // Also run the paper's pipeline (paper_match_params, same M, R and measure) on every
@@ -166,7 +166,7 @@ struct SpeedReport {
   int shapes_indexed = 0, shapes_reused = 0;
   double index_seconds = 0, index_describe_seconds = 0;  // wall; describe summed over files
   long long index_vertices = 0;
-  // Queries (full ranking of every stored shape, top R refined).
+  // Queries (full ranking of every stored shape, the R survivors matched).
   double query_mean_vertices = 0;
   std::vector<double> query_seconds;
   QueryTimings query_stage_means;
@@ -195,7 +195,7 @@ struct BenchResults {
   Manifest manifest;
   int stored_shapes = 0;
   MatchParams match;
-  int refine = 5, threads = 1;
+  int survivors = 5, threads = 1;
   SurvivorSelection survivors_by = SurvivorSelection::both;
   DescriptorParams indexing;
   double total_seconds = 0;
@@ -211,7 +211,7 @@ struct BenchResults {
 
 // The instance and class rows of one pipeline's queries: by kind of scan, then by class.
 std::vector<InstanceClassRow> instance_class_rows(const std::vector<QueryOutcome>& queries,
-                                                  int refine);
+                                                  int survivors);
 
 // The confidence rows of one pipeline's queries, by kind of scan, then all partials; a
 // group without a confidence is left out.

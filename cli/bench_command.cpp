@@ -210,8 +210,9 @@ void add_bench_command(CLI::App& app) {
       ->needs(collection)
       ->capture_default_str();
   isopart_cli::add_match_options(*command, options->match);
-  command->add_option("--refine", bench.refine, "Stage-1 survivors verified per query (R)")
+  command->add_option("--survivors", bench.survivors, "Stage-1 survivors matched per query (R)")
       ->capture_default_str();
+  isopart_cli::add_hidden_alias(*command, "--refine", bench.survivors);
   isopart_cli::add_threads_option(*command, "-j,--threads", bench.threads,
                                   "Indexing and matching workers")
       ->capture_default_str();

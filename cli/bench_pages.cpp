@@ -54,7 +54,7 @@ std::filesystem::path write_bench_pages(const bench::BenchResults& results,
     QueryParams params;  // as the bench ran its queries (bench_run.cpp)
     params.match = results.match;
     params.top = store.shape_count();
-    params.refine = results.refine;
+    params.survivors = results.survivors;
     params.threads = results.threads;
     params.survivors_by = results.survivors_by;
     for (const auto& [role, query] : {std::pair{"best", &*best}, std::pair{"worst", &*worst}}) {
@@ -80,7 +80,7 @@ std::filesystem::path write_bench_pages(const bench::BenchResults& results,
   std::ofstream html(page, std::ios::binary);
   if (!html) throw std::runtime_error(page.string() + ": cannot open for writing");
   html << markdown_page("isopart benchmark report", read_text(out / "report.md"),
-                        "3D views (the scan beside its refined hits)", links);
+                        "3D views (the scan beside its matched hits)", links);
   if (!html) throw std::runtime_error(page.string() + ": write failed");
   return page;
 }

@@ -25,7 +25,7 @@ struct DemoOptions {
   bool json = false;
 };
 
-// D_grd (eq. 8) of a refined hit's dense map, with the partial's ground truth; the
+// D_grd (eq. 8) of a matched hit's dense map, with the partial's ground truth; the
 // stored pose shares the class connectivity, so the ground truth holds for it.
 double dense_error(const isopart::QueryHit& hit, const isopart::QueryResult& result,
                    const std::filesystem::path& ground_truth) {
@@ -72,7 +72,7 @@ void run(const DemoOptions& options) {
   params.top = 3;
   params.threads = options.threads;
   isopart_cli::Table table(
-      {"query", "class", "top hit", "D_iso(1)", "verified", "kappa", "true", "D_grd dense"});
+      {"query", "class", "top hit", "D_iso(1)", "verification", "kappa", "true", "D_grd dense"});
   nlohmann::json rows = nlohmann::json::array();
   int correct = 0, queries = 0;
   std::string last_partial;
@@ -95,7 +95,7 @@ void run(const DemoOptions& options) {
                     {"top_hit", top.name},
                     {"top_label", top.label},
                     {"search_distortion", top.search_distortion},
-                    {"verification", top.match.score()},
+                    {"verification_score", top.match.score()},
                     {"dhat_iso", top.match.dense().dhat_iso},
                     {"kappa", top.kappa},
                     {"true_scale", shape.scale},

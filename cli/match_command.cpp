@@ -155,8 +155,8 @@ nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
                           {"kappa", c.kappa},
                           {"orientation", c.orientation},
                           {"mirror_composed", c.mirror_composed},
-                          {"refined", c.refined},
-                          {"verification", c.verification.score},
+                          {"shortlisted", c.shortlisted},
+                          {"verification_score", c.verification.score},
                           {"pair_consistency", c.verification.pair_consistency},
                           {"fit", c.verification.fit},
                           {"dhat_iso", c.dense.dhat_iso},
@@ -169,7 +169,7 @@ nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
   out["d_iso1"] = r.chosen().d_iso1;
   out["d_iso2"] = r.chosen().d_iso2;
   out["dhat_iso"] = r.result.dense().dhat_iso;
-  out["verification"] = r.result.score();
+  out["verification_score"] = r.result.score();
   out["orientation"] = r.result.best().orientation;
   out["sparse"] = r.chosen().sparse;
   out["dense"] = r.dense;
@@ -210,21 +210,21 @@ void print_report(const MatchReport& r, const MatchOptions& options) {
   fmt::print("target {}: {} vertices, {} samples\n  input: {}\n\n",
              isopart_cli::printable(options.target_path), r.target.mesh.vertex_count(),
              r.target_shape.samples.size(), changes(r.target, r.target_shape));
-  isopart_cli::Table table(
-      {"candidate", "D_iso(1)", "D_iso(2)", "kappa", "verified", "D^_iso", "orient.", "dense", ""});
+  isopart_cli::Table table({"candidate", "D_iso(1)", "D_iso(2)", "kappa", "verification", "D^_iso",
+                            "orient.", "dense", ""});
   const std::size_t shown = std::min(r.candidates.size(), static_cast<std::size_t>(options.top));
   for (std::size_t c = 0; c < r.candidates.size(); ++c) {
     if (c >= shown && static_cast<int>(c) != r.result.chosen) continue;
     const isopart::MatchCandidate& candidate = r.result.candidates[c];
-    table.add({fmt::format("{}", c), fmt::format("{:.4f}", r.candidates[c].d_iso1),
-               fmt::format("{:.4f}", r.candidates[c].d_iso2),
-               fmt::format("{:.4f}", candidate.kappa),
-               fmt::format("{:.3f}{}", candidate.verification.score, candidate.refined ? "" : "*"),
-               fmt::format("{:.4f}", candidate.dense.dhat_iso),
-               fmt::format("{:+.2f}", candidate.orientation),
-               fmt::format("{}", candidate.dense.pairs.size()),
-               std::string(candidate.mirror_composed ? "mirror-composed " : "") +
-                   (int(c) == r.result.chosen ? "<- chosen" : "")});
+    table.add(
+        {fmt::format("{}", c), fmt::format("{:.4f}", r.candidates[c].d_iso1),
+         fmt::format("{:.4f}", r.candidates[c].d_iso2), fmt::format("{:.4f}", candidate.kappa),
+         fmt::format("{:.3f}{}", candidate.verification.score, candidate.shortlisted ? "" : "*"),
+         fmt::format("{:.4f}", candidate.dense.dhat_iso),
+         fmt::format("{:+.2f}", candidate.orientation),
+         fmt::format("{}", candidate.dense.pairs.size()),
+         std::string(candidate.mirror_composed ? "mirror-composed " : "") +
+             (int(c) == r.result.chosen ? "<- chosen" : "")});
   }
   table.print();
   const std::size_t hidden =
@@ -233,9 +233,9 @@ void print_report(const MatchReport& r, const MatchOptions& options) {
     fmt::print("... {} more candidates (--top {} shows every one; --json lists them all)\n", hidden,
                r.candidates.size());
   fmt::print(
-      "(candidates numbered as in --json's candidates[i] and chosen; verified: fraction of the "
-      "source's dense samples in a geodesically consistent map; * screened only, not fully "
-      "refined)\n");
+      "(candidates numbered as in --json's candidates[i] and chosen; verification: the "
+      "verification score, inliers / (source dense samples + unexplained target samples); * "
+      "screened only, not shortlisted)\n");
   fmt::print("\nsparse map (source vertex -> target vertex):");
   for (const auto& [s, t] : r.chosen().sparse) fmt::print(" {}->{}", s, t);
   fmt::print("\nkappa (source scale / target scale) = {:.4f}\n", r.result.kappa());

@@ -28,6 +28,13 @@ void add_match_options(CLI::App& command, MatchOptions& options);
 CLI::Option* add_threads_option(CLI::App& command, const std::string& name, int& threads,
                                 const std::string& what);
 
+// An option's former name, kept for one release: it sets the same value and is hidden from
+// --help.
+template <typename T>
+void add_hidden_alias(CLI::App& command, const std::string& name, T& value) {
+  command.add_option(name, value)->group("");
+}
+
 // Throws CLI::ValidationError "NAME must be at least LEAST" when `value` is below it.
 void require_at_least(const std::string& name, long long value, long long least);
 

@@ -1,4 +1,4 @@
-// `isopart query DB SCAN`: rank the stored shapes against a partial scan, refine the top.
+// `isopart query DB SCAN`: rank the stored shapes against a partial scan, match the survivors.
 #include <fmt/core.h>
 #include <cmath>
 
@@ -25,16 +25,16 @@ struct QueryOptions {
   std::string database, scan, label, export_dir, html;
   std::string shards;  // a sharded collection's folder instead of DB
   isopart_cli::MatchOptions match;
-  int top = isopart::QueryParams{}.top, refine = isopart::QueryParams{}.refine;
+  int top = isopart::QueryParams{}.top, survivors = isopart::QueryParams{}.survivors;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  double max_score = std::numeric_limits<double>::infinity();
+  double max_distortion = std::numeric_limits<double>::infinity();
   double min_confidence = 0;  // 0: off
   bool exhaustive = false, json = false;
   std::string survivors_by = "both";  // "both" | "signature" | "distortion" (with --paper)
   isopart::Stage2Scoring scoring;
 };
 
-// The scan's map for every vertex into a refined hit's stored mesh, in file vertex ids, of
+// The scan's map for every vertex into a matched hit's stored mesh, in file vertex ids, of
 // the scan file's length (-1: none).
 std::vector<int> hit_vertex_map(const isopart::QueryHit& hit, const isopart::QueryResult& result,
                                 const isopart::Mesh& stored) {
@@ -50,7 +50,7 @@ nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult
   using namespace isopart;
   nlohmann::json j = {{"rank", rank},       {"name", hit.name},
                       {"label", hit.label}, {"search_distortion", hit.search_distortion},
-                      {"kappa", hit.kappa}, {"refined", hit.refined}};
+                      {"kappa", hit.kappa}, {"matched", hit.matched}};
   if (!std::isnan(hit.signature_distance)) j["signature_distance"] = hit.signature_distance;
   j["order_score"] = order_score(hit.ordering);
   j["confidence"] = hit.confidence ? nlohmann::json(*hit.confidence) : nlohmann::json(nullptr);
@@ -65,19 +65,19 @@ nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult
   nlohmann::json order = {{"tier", to_string(hit.ordering.tier)}};
   for (const auto& [part, value] : order_parts(hit.ordering)) order[part] = value;
   j["order"] = std::move(order);
-  if (hit.refined) {
+  if (hit.matched) {
     const MatchResult& match = hit.match;
     const ShapeDescriptor& stored = hit.shape.descriptor;
     j["dhat_iso"] = match.dense().dhat_iso;
     j["stage2_score"] = hit.stage2_score;
-    j["verification"] = match.score();
+    j["verification_score"] = match.score();
     j["pair_consistency"] = match.best().verification.pair_consistency;
     j["orientation"] = match.best().orientation;
     j["mirror_composed"] = match.best().mirror_composed;
     j["sparse"] = to_file_vertices(sample_pairs(match.sparse()), result.scan_shape, stored);
     j["dense"] = to_file_vertices(match.dense().pairs, result.scan_shape, stored);
     j["chosen_candidate"] = match.chosen;
-    j["seconds"] = hit.refine_seconds;
+    j["seconds"] = hit.match_seconds;
     try {  // the stored file may have moved since indexing
       j["vertex_map"] = hit_vertex_map(hit, result, load_mesh(hit.source_path).mesh);
     } catch (const std::exception& e) {
@@ -88,13 +88,13 @@ nlohmann::json hit_json(const isopart::QueryHit& hit, const isopart::QueryResult
   return j;
 }
 
-// Returns the number of refined hits that could not be exported.
+// Returns the number of matched hits that could not be exported.
 int export_hits(const QueryOptions& options, const isopart::QueryResult& result) {
   using namespace isopart;
   int failures = 0;
   for (std::size_t r = 0; r < result.hits.size(); ++r) {
     const QueryHit& hit = result.hits[r];
-    if (!hit.refined) continue;
+    if (!hit.matched) continue;
     try {
       const Mesh stored = load_mesh(hit.source_path).mesh;
       export_correspondence(options.export_dir, fmt::format("{}_{}", r + 1, hit.name),
@@ -123,9 +123,9 @@ isopart::QueryParams query_params(const QueryOptions& options) {
   QueryParams params;
   params.match = isopart_cli::match_params(options.match);
   params.top = options.top;
-  params.refine = options.refine;
+  params.survivors = options.survivors;
   if (!options.label.empty()) params.label = options.label;
-  params.max_score = options.max_score;
+  params.max_distortion = options.max_distortion;
   params.threads = options.threads;
   params.exhaustive = options.exhaustive;
   params.survivors_by = options.survivors_by == "distortion" || options.match.paper
@@ -218,13 +218,13 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
   nlohmann::json timings = {{"preparation", t.preparation},
                             {"ranking_read", t.ranking_read},
                             {"ranking_search", t.ranking_search},
-                            {"refinement", t.refinement}};
+                            {"stage2", t.stage2}};
   if (options.json) {
     nlohmann::json out;
     out["query"] = options.scan;
     out["database"] = options.database;
     out["stored_shapes"] = result.stored_shapes;
-    out["survivors_verified"] = result.survivors_verified;
+    out["survivors_matched"] = result.survivors_matched;
     out["query_vertices"] = result.scan.mesh.vertex_count();
     out["input"] = isopart_cli::input_json(scan_changes(result));
     out["measure"] = options.match.measure;
@@ -254,7 +254,7 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
   if (!match)
     fmt::print("{}; the nearest stored shapes:\n\n", no_match_text(best, options.min_confidence));
   isopart_cli::Table table({"rank", "name", "label", "order score", "placed by", "confidence",
-                            "D_iso", "stage 2", "verified", "kappa", "time (s)"});
+                            "D_iso", "stage 2", "verification", "kappa", "time (s)"});
   for (std::size_t r = 0; r < result.hits.size(); ++r) {
     const QueryHit& hit = result.hits[r];
     const HitOrdering& order = hit.ordering;
@@ -264,22 +264,22 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
                hit.confidence ? fmt::format("{:.3f}", *hit.confidence) : "-",
                fmt::format("{:.4f}", hit.search_distortion),
                order.tier != OrderTier::stage1 ? fmt::format("{:.4f}", order.stage2_score) : "-",
-               hit.refined ? fmt::format("{:.3f}", hit.match.score()) : "-",
+               hit.matched ? fmt::format("{:.3f}", hit.match.score()) : "-",
                fmt::format("{:.4f}", hit.kappa),
-               hit.refined ? fmt::format("{:.3f}", hit.refine_seconds) : "-"});
+               hit.matched ? fmt::format("{:.3f}", hit.match_seconds) : "-"});
   }
   table.print();
   fmt::print(
       "\n{}.\n{}\nD_iso = stage 1 (ranking scan); stage 2 = s2, D^_iso (eq. 7) of the paper's "
       "dense "
-      "map weighted by its area and chord imbalances; verified = fraction of the scan's dense "
-      "samples in the "
-      "reported map that are geodesically consistent; kappa = the query's scale relative to "
+      "map weighted by its area and chord imbalances; verification = the reported map's "
+      "verification score, inliers / (scan dense samples + unexplained stored samples); kappa = "
+      "the query's scale relative to "
       "the hit. Timings (s): preparation "
       "{:.3f}, "
-      "ranking {:.3f} (read {:.3f}), refinement {:.3f}; {} of {} shapes abandoned early\n",
+      "ranking {:.3f} (read {:.3f}), stage 2 {:.3f}; {} of {} shapes abandoned early\n",
       order_score_legend(), confidence_legend(), t.preparation, t.ranking_read + t.ranking_search,
-      t.ranking_read, t.refinement, result.ranking_stats.shapes_abandoned,
+      t.ranking_read, t.stage2, result.ranking_stats.shapes_abandoned,
       result.ranking_stats.shapes_scanned);
 }
 
@@ -318,10 +318,14 @@ void add_query_command(CLI::App& app) {
                   "query this sharded collection's folder instead of DB (under mpirun the "
                   "ranks scan its shards together)");
   cmd->add_option("--top", options->top, "hits reported (at least 1)")->capture_default_str();
-  cmd->add_option("--refine", options->refine, "top hits refined with dense matching (R)")
+  cmd->add_option("--survivors", options->survivors,
+                  "stage-1 survivors stage 2 matches with dense maps (R)")
       ->capture_default_str();
+  isopart_cli::add_hidden_alias(*cmd, "--refine", options->survivors);
   cmd->add_option("--label", options->label, "only stored shapes with this label");
-  cmd->add_option("--max-score", options->max_score, "only hits with D_iso at most this");
+  cmd->add_option("--max-distortion", options->max_distortion,
+                  "only hits with stage 1's D_iso at most this");
+  isopart_cli::add_hidden_alias(*cmd, "--max-score", options->max_distortion);
   cmd->add_option("--min-confidence", options->min_confidence,
                   "say \"no stored shape matches\" (exit code 0, JSON \"match\": false) when no "
                   "hit's confidence reaches this (0: off; recommended: 0.4, measured in "
@@ -340,13 +344,13 @@ void add_query_command(CLI::App& app) {
       ->capture_default_str();
   add_scoring_options(*cmd, options->scoring);
   cmd->add_option("--export", options->export_dir,
-                  "write colored PLY pairs and per-vertex maps (text) of refined hits here");
+                  "write colored PLY pairs and per-vertex maps (text) of matched hits here");
   cmd->add_option("--html", options->html,
-                  "write a self-contained HTML page: the scan beside each refined hit in 3D");
+                  "write a self-contained HTML page: the scan beside each matched hit in 3D");
   cmd->add_flag("--json", options->json, "print one JSON object");
   cmd->callback([options] {
     isopart_cli::require_at_least("--top", options->top, 1);
-    isopart_cli::require_at_least("--refine", options->refine, 0);
+    isopart_cli::require_at_least("--survivors", options->survivors, 0);
     if (!options->shards.empty()) {
       if (options->scan.empty()) options->scan = options->database;
       options->database = options->shards;

@@ -34,7 +34,7 @@ void add_match_facts(PageHit& hit, const MatchResult& match, double kappa) {
   hit.kappa = kappa;
   hit.facts.emplace_back("D^_iso", fmt::format("{:.4f}", match.dense().dhat_iso));
   hit.facts.emplace_back("kappa", fmt::format("{:.4f}", kappa));
-  hit.facts.emplace_back("verified", fmt::format("{:.3f}", match.score()));
+  hit.facts.emplace_back("verification score", fmt::format("{:.3f}", match.score()));
   hit.facts.emplace_back("orientation", orientation_verdict(match.best()));
   hit.facts.emplace_back("dense pairs", fmt::format("{}", match.dense().pairs.size()));
 }
@@ -69,13 +69,13 @@ int write_query_page(const QueryResult& result, const std::string& scan_path,
   Page page =
       correspondence_page(fmt::format("isopart query {}", scan_path), scan_path, result.scan.mesh);
   page.notes.push_back(fmt::format(
-      "{} stored shapes ranked; the refined hits below, best first (click a row to view it). "
+      "{} stored shapes ranked; the matched hits below, best first (click a row to view it). "
       "kappa = the scan's scale relative to the hit. {}.",
       result.stored_shapes, order_score_legend()));
   int failures = 0;
   for (std::size_t r = 0; r < result.hits.size(); ++r) {
     const QueryHit& hit = result.hits[r];
-    if (!hit.refined) continue;
+    if (!hit.matched) continue;
     if (static_cast<int>(page.hits.size()) == max_hits) break;
     try {
       const Mesh stored = load_mesh(hit.source_path).mesh;

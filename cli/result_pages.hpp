@@ -1,4 +1,4 @@
-// `--html FILE`: the HTML views of a query's refined hits and of one match (view/).
+// `--html FILE`: the HTML views of a query's matched hits and of one match (view/).
 #pragma once
 
 #include <string>
@@ -10,7 +10,7 @@
 
 namespace isopart_cli {
 
-// The first `max_hits` refined hits of `result` beside the scan. A hit whose stored file
+// The first `max_hits` matched hits of `result` beside the scan. A hit whose stored file
 // cannot be read any more is left out with one line on stderr; returns how many were.
 // `scan_label`, when known (a benchmark's query), is the scan's class: each hit is then
 // said right or wrong by its label.

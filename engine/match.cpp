@@ -229,7 +229,7 @@ int choose_by_verification(std::vector<MatchCandidate>& candidates, const PairCo
   std::stable_sort(order.begin(), order.end(),
                    [&](int a, int b) { return better_verified(candidates[a], candidates[b]); });
   std::vector<SampleCorrespondence> shortlisted;
-  std::vector<int> refined_ids;
+  std::vector<int> shortlisted_ids;
   for (int c : order) {
     if (static_cast<int>(shortlisted.size()) >= params.shortlist) break;
     MatchCandidate& candidate = candidates[c];
@@ -239,11 +239,11 @@ int choose_by_verification(std::vector<MatchCandidate>& candidates, const PairCo
       continue;
     shortlisted.push_back(candidate.dense.pairs);
     densify_refined(candidate, pair, candidate.dense.pairs, params.refinement.rounds);
-    candidate.refined = true;
-    refined_ids.push_back(c);
+    candidate.shortlisted = true;
+    shortlisted_ids.push_back(c);
   }
   if (params.use_orientation)
-    for (const int c : refined_ids) {
+    for (const int c : shortlisted_ids) {
       if (candidates[c].orientation >= 1) continue;
       // Each reversing self-map repairs a different flip: the left-right mirror a map that
       // swapped the sides, the front-back mirror one that swapped front and back.
@@ -257,13 +257,13 @@ int choose_by_verification(std::vector<MatchCandidate>& candidates, const PairCo
         candidates.push_back(std::move(repaired));
       }
     }
-  const auto refined = [](const MatchCandidate& c) { return c.refined; };
-  int chosen = best_candidate(candidates, better_verified, refined);
+  const auto is_shortlisted = [](const MatchCandidate& c) { return c.shortlisted; };
+  int chosen = best_candidate(candidates, better_verified, is_shortlisted);
   if (!params.use_orientation) return chosen;
-  const auto refined_preserving = [](const MatchCandidate& c) {
-    return c.refined && c.orientation > 0;
+  const auto shortlisted_preserving = [](const MatchCandidate& c) {
+    return c.shortlisted && c.orientation > 0;
   };
-  if (const int p = best_candidate(candidates, better_verified, refined_preserving); p >= 0)
+  if (const int p = best_candidate(candidates, better_verified, shortlisted_preserving); p >= 0)
     chosen = p;
   return chosen;
 }

@@ -73,7 +73,7 @@ struct MatchCandidate {
   double orientation = 0;        // orientation consistency of the dense map (+1 preserving)
   Verification verification;     // of the dense map
   bool mirror_composed = false;  // a reversing candidate composed with the target's mirror
-  bool refined = false;          // went through the full refinement (the shortlist)
+  bool shortlisted = false;      // on the shortlist: refined fully
   // Chord imbalance of the dense map (chord_balance.hpp): how far its bending between
   // matched samples differs from the target's; 0 when it cannot be measured.
   double chord_imbalance = 0;

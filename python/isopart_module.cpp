@@ -111,7 +111,7 @@ py::dict match(const py::handle& source_argument, const py::handle& target_argum
       pair.source_shape.samples.geodesics.topLeftCorner(m, m),
       pair.target_shape.samples.geodesics.topLeftCorner(extent, extent), sparse);
   out["dhat_iso"] = result.dense().dhat_iso;
-  out["verification"] = result.score();
+  out["verification_score"] = result.score();
   out["orientation"] = result.best().orientation;
   out["mirror_composed"] = result.best().mirror_composed;
   out["sparse"] = pairs_array(to_file_vertices(sparse, pair.source_shape, pair.target_shape));
@@ -138,7 +138,7 @@ py::dict summary_dict(const ShapeSummary& s) {
 }
 
 // The keys of a query hit (the Store.query docstring lists them): the same for every hit;
-// those of stage 2 are None, and the maps (0, 2) arrays, for a hit stage 2 did not refine.
+// those of stage 2 are None, and the maps (0, 2) arrays, for a hit stage 2 did not match.
 py::dict hit_dict(const QueryHit& hit, const QueryResult& result, int rank) {
   py::dict d;
   d["rank"] = rank;
@@ -146,7 +146,7 @@ py::dict hit_dict(const QueryHit& hit, const QueryResult& result, int rank) {
   d["label"] = escaped_text(hit.label);
   d["d_iso"] = hit.search_distortion;
   d["kappa"] = hit.kappa;
-  d["refined"] = hit.refined;
+  d["matched"] = hit.matched;
   d["order_score"] = order_score(hit.ordering);
   py::dict order;
   order["tier"] = to_string(hit.ordering.tier);
@@ -156,16 +156,16 @@ py::dict hit_dict(const QueryHit& hit, const QueryResult& result, int rank) {
   d["confidence"] = hit.confidence ? py::object(py::float_(*hit.confidence)) : py::object(none);
   d["dhat_iso"] = none;
   d["stage2_score"] = none;
-  d["verification"] = none;
+  d["verification_score"] = none;
   d["orientation"] = none;
   d["mirror_composed"] = none;
   d["sparse"] = pairs_array({});
   d["dense"] = pairs_array({});
-  if (hit.refined) {
+  if (hit.matched) {
     const ShapeDescriptor& stored = hit.shape.descriptor;
     d["dhat_iso"] = hit.match.dense().dhat_iso;
     d["stage2_score"] = hit.stage2_score;
-    d["verification"] = hit.match.score();
+    d["verification_score"] = hit.match.score();
     d["orientation"] = hit.match.best().orientation;
     d["mirror_composed"] = hit.match.best().mirror_composed;
     d["sparse"] =
@@ -257,13 +257,13 @@ class PyStore {
     return d;
   }
 
-  py::list query(const py::handle& scan, int top, int refine,
+  py::list query(const py::handle& scan, int top, int survivors,
                  const std::optional<std::string>& label, const std::optional<int>& threads) {
     require_at_least("top", top, 1);
-    require_at_least("refine", refine, 0);
+    require_at_least("survivors", survivors, 0);
     QueryParams params;
     params.top = top;
-    params.refine = refine;
+    params.survivors = survivors;
     params.label = label;
     params.threads = thread_count(threads);
     Store& shapes = store();
@@ -467,7 +467,7 @@ PYBIND11_MODULE(isopart, m) {
         "Match a (partial) source into a target (paths, (V, F) arrays or isopart.Mesh); "
         "candidates: K within 1..1000 (None: the default). Returns a dict: kappa (source "
         "scale / target scale, eq. 6), d_iso (D_iso^(1) of the chosen sparse map), dhat_iso "
-        "(eq. 7 of the chosen dense map), verification (0..1), orientation (-1..1, negative: "
+        "(eq. 7 of the chosen dense map), verification_score (0..1), orientation (-1..1, negative: "
         "a mirror), mirror_composed (repaired through the target's mirror), sparse and dense "
         "((k, 2) int32 arrays of source and target file vertex ids), candidates (how many "
         "sparse maps were weighed), chosen (the index of the chosen one), vertex_map (the "
@@ -491,19 +491,20 @@ PYBIND11_MODULE(isopart, m) {
            "seconds} (threads: at least 1, None for every core, clamped to "
            "max_worker_threads())")
       .def("query", &PyStore::query, py::arg("scan"), py::kw_only(), py::arg("top") = 10,
-           py::arg("refine") = 20, py::arg("label") = std::nullopt,
+           py::arg("survivors") = 20, py::arg("label") = std::nullopt,
            py::arg("threads") = std::nullopt,
-           "Rank the stored shapes against a scan (path or (V, F) arrays), refine the top "
-           "(top >= 1, refine >= 0; threads: at least 1, None for every core, clamped to "
+           "Rank the stored shapes against a scan (path or (V, F) arrays), match the first "
+           "survivors of stage 1 (top >= 1, survivors >= 0; threads: at least 1, None for every "
+           "core, clamped to "
            "max_worker_threads()). Returns the hits in list order, each a dict with the same "
            "keys: rank (1-based), name, label, d_iso (stage 1's D_iso), kappa (the scan's "
-           "scale relative to the hit), refined (stage 2 matched it), order_score (what the "
+           "scale relative to the hit), matched (stage 2 matched it), order_score (what the "
            "list is ordered by, lowest first: the tier 0 re-rank, 1 stage 2, 2 stage 1, plus "
            "its score x as x/(1+x)), order (tier and the parts of the score), confidence (the "
            "probability that the hit is of the scan's class, 0..1; None for hits of stage 1 "
            "only), and, None or "
-           "(0, 2) arrays unless refined: dhat_iso (eq. 7 of the reported map), stage2_score, "
-           "verification (0..1), orientation (-1..1, negative: a mirror), mirror_composed, "
+           "(0, 2) arrays unless matched: dhat_iso (eq. 7 of the reported map), stage2_score, "
+           "verification_score (0..1), orientation (-1..1, negative: a mirror), mirror_composed, "
            "sparse and dense ((k, 2) int32 arrays of scan and stored file vertex ids)")
       .def("list", &PyStore::list,
            "The stored shapes: dicts of name, label, source_path, indexed_at, vertices, faces, "

@@ -1,4 +1,4 @@
-// A hit's confidence: the probability that a refined hit is of the query's class (class, not
+// A hit's confidence: the probability that a matched hit is of the query's class (class, not
 // instance: whether the store holds the scan's own model cannot be known at query time),
 // from terms stage 2 measured for it and for the other survivors. A logistic model over a
 // few of them, fitted outside the product on development queries (scripts/fit-hit-confidence;
@@ -18,7 +18,7 @@
 
 namespace isopart {
 
-// The terms of one refined hit the confidence is computed from.
+// The terms of one matched hit the confidence is computed from.
 struct ConfidenceEvidence {
   // ln(s2 of the best compared survivor of another label / s2 of this hit), within
   // ±margin_cap (margin_cap when every compared survivor has this hit's label).

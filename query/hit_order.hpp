@@ -4,7 +4,7 @@
 // (stage2_scoring.hpp): the first Stage2Scoring::rerank_count survivors by the re-rank's
 // s (their refined maps weighed in), the other survivors by stage 2's s2 (the paper's
 // dense map; D̂_iso of the match's map under the paper's rule and --no-verify), and the
-// shapes not refined by stage 1's order (its rank when the pair signature and D_iso were
+// shapes stage 2 did not match, by stage 1's order (its rank when the pair signature and D_iso were
 // taken in turn; D_iso under the paper's stage 1; the signature distance alone). The scores of two
 // tiers are not on one scale, so the order score is the tier (0, 1 or 2) plus the tier's score x
 // squashed into [0, 1) as x / (1 + x): non-decreasing down every list, and the same for the same
@@ -31,7 +31,7 @@ struct Stage2Terms {
   double chord_imbalance = 0;
 };
 
-// How a hit was placed, filled by stage 1 and refine_hits (query_run.hpp).
+// How a hit was placed, filled by stage 1 and match_survivors (query_run.hpp).
 struct HitOrdering {
   OrderTier tier = OrderTier::stage1;
   double tier_score = 0;         // the score the tier sorts by (s, s2 or D_iso)

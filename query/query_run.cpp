@@ -44,7 +44,7 @@ void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
     hit.ordering.stage2 = {hit.stage2_score, 0, 0};
     hit.ordering.stage2_weighted = false;
   }
-  hit.refine_seconds += seconds_since(start);
+  hit.match_seconds += seconds_since(start);
 }
 
 // The stage-2 score of a survivor under isopart's rule (QueryHit::stage2_score,
@@ -66,10 +66,10 @@ void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   hit.ordering.tier = OrderTier::stage2;
   hit.ordering.tier_score = hit.ordering.stage2_score = hit.stage2_score;
   hit.ordering.stage2 = {map.dense().dhat_iso, imbalance.value_or(0), map.best().chord_imbalance};
-  hit.refine_seconds += seconds_since(start);
+  hit.match_seconds += seconds_since(start);
 }
 
-// The confidence of every refined hit (matched, in list order) from its own terms and the
+// The confidence of every matched hit (in list order) from its own terms and the
 // scored survivors' s2; the labels of the first `reranked` hits give the label agreement.
 void fill_confidences(std::vector<QueryHit>& hits, const std::vector<SurvivorScore>& survivors,
                       int reranked, const LabelCounts& stored_labels) {
@@ -78,7 +78,7 @@ void fill_confidences(std::vector<QueryHit>& hits, const std::vector<SurvivorSco
     reranked_labels.push_back(hits[r].label);
   for (std::size_t r = 0; r < hits.size(); ++r) {
     QueryHit& hit = hits[r];
-    if (!hit.refined) continue;
+    if (!hit.matched) continue;
     const ConfidenceEvidence evidence =
         confidence_evidence(hit.label, hit.ordering.stage2_score, hit.match.dense().dhat_iso,
                             static_cast<int>(r), survivors, reranked_labels, stored_labels);
@@ -145,9 +145,9 @@ QueryResult run_query(Store& store, PreparedScan scan, const QueryParams& params
   mark_survivors(result.hits, params);
   // Stored records are read here, one connection, one thread; matched below.
   for (QueryHit& hit : result.hits)
-    if (hit.refined) attach_record(hit, survivor_record(store, hit.name));
-  result.survivors_verified = refine_hits(result.hits, result.scan_shape, params, stored_labels);
-  result.timings.refinement = seconds_since(start);
+    if (hit.matched) attach_record(hit, survivor_record(store, hit.name));
+  result.survivors_matched = match_survivors(result.hits, result.scan_shape, params, stored_labels);
+  result.timings.stage2 = seconds_since(start);
   return result;
 }
 
@@ -202,7 +202,7 @@ std::vector<QueryHit> stage_one_order(std::vector<QueryHit> candidates, const Qu
     if (std::isnan(a.signature_distance)) return a.name < b.name;
     return signature_ranks_before(a.signature_distance, a.name, b.signature_distance, b.name);
   };
-  const auto count = static_cast<std::size_t>(stage_one_survivors(params));
+  const auto count = static_cast<std::size_t>(stage_one_kept(params));
   if (params.survivors_by != SurvivorSelection::both) {
     if (params.survivors_by == SurvivorSelection::distortion)
       std::sort(candidates.begin(), candidates.end(), by_distortion);
@@ -252,10 +252,10 @@ QueryHit stage_one_hit(const RankedShape& ranked, const ExtremityBlock& block,
 }
 
 void mark_survivors(std::vector<QueryHit>& hits, const QueryParams& params) {
-  const auto survivors = static_cast<std::size_t>(stage_one_survivors(params));
-  if (hits.size() > survivors) hits.resize(survivors);
-  for (std::size_t r = 0; r < hits.size() && static_cast<int>(r) < params.refine; ++r)
-    hits[r].refined = true;
+  const auto kept = static_cast<std::size_t>(stage_one_kept(params));
+  if (hits.size() > kept) hits.resize(kept);
+  for (std::size_t r = 0; r < hits.size() && static_cast<int>(r) < params.survivors; ++r)
+    hits[r].matched = true;
 }
 
 StoredShape survivor_record(Store& store, const std::string& name) {
@@ -269,23 +269,23 @@ void attach_record(QueryHit& hit, StoredShape record) {
   hit.source_path = hit.shape.source_path;
 }
 
-int stage_one_survivors(const QueryParams& params) {
-  return std::max(params.top, params.refine);
+int stage_one_kept(const QueryParams& params) {
+  return std::max(params.top, params.survivors);
 }
 
 RankingParams ranking_params(const QueryParams& params) {
   RankingParams ranking;
   ranking.extremities = params.match.target_extremities;
   ranking.measure = params.match.measure;
-  ranking.top = stage_one_survivors(params);
-  ranking.max_score = params.max_score;
+  ranking.top = stage_one_kept(params);
+  ranking.max_distortion = params.max_distortion;
   ranking.threads = params.threads;
   ranking.exhaustive = params.exhaustive;
   return ranking;
 }
 
-int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
-                const QueryParams& params, const LabelCounts& stored_labels) {
+int match_survivors(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
+                    const QueryParams& params, const LabelCounts& stored_labels) {
   // Stage 2 on `threads` workers (each hit is independent): the survivors scored and
   // re-ranked by their stage-2 score (stable, so ties keep the ranking order), the list cut
   // to --top, and the reported survivors matched (at least rerank_count, re-scored with
@@ -309,32 +309,32 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
         : params.survivors_by == SurvivorSelection::pair_signature ? hit.signature_distance
                                                                    : static_cast<double>(r);
   }
-  const auto for_each_refined = [&](auto&& work) {
+  const auto for_each_survivor = [&](auto&& work) {
     const auto end =
-        std::partition_point(hits.begin(), hits.end(), [](const QueryHit& h) { return h.refined; });
+        std::partition_point(hits.begin(), hits.end(), [](const QueryHit& h) { return h.matched; });
     const auto count = static_cast<std::size_t>(end - hits.begin());
     workers.execute(
         [&] { tbb::parallel_for(std::size_t{0}, count, [&](std::size_t r) { work(hits[r]); }); });
     return end;
   };
   const bool score_first = params.match.verify;
-  const auto refined_end = for_each_refined([&](QueryHit& hit) {
+  const auto survivors_end = for_each_survivor([&](QueryHit& hit) {
     if (score_first)
       score_hit(hit, scan_shape, params.match, params.scoring);
     else
       match_hit(hit, scan_shape, params.match);
   });
-  const auto scored = static_cast<int>(refined_end - hits.begin());
+  const auto scored = static_cast<int>(survivors_end - hits.begin());
   const auto by_stage2_score = [](const QueryHit& a, const QueryHit& b) {
     return a.stage2_score < b.stage2_score;
   };
   const auto keep_first = [&](int count) {
     if (static_cast<int>(hits.size()) > count) hits.resize(count);
   };
-  std::stable_sort(hits.begin(), refined_end, by_stage2_score);
+  std::stable_sort(hits.begin(), survivors_end, by_stage2_score);
   std::vector<SurvivorScore> survivors;
   for (auto hit = hits.begin();
-       hit != refined_end && survivors.size() < static_cast<std::size_t>(confidence_survivors);
+       hit != survivors_end && survivors.size() < static_cast<std::size_t>(confidence_survivors);
        ++hit)
     survivors.push_back({hit->label, hit->ordering.stage2_score});
   if (!score_first) {
@@ -345,7 +345,7 @@ int refine_hits(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_shape,
   // matcher; the first rerank_count re-ranked with their refined maps' scores.
   keep_first(std::max(params.top, params.scoring.rerank_count));
   const auto matched_end =
-      for_each_refined([&](QueryHit& hit) { match_hit(hit, scan_shape, params.match); });
+      for_each_survivor([&](QueryHit& hit) { match_hit(hit, scan_shape, params.match); });
   const auto rerank_end = hits.begin() + std::min<std::ptrdiff_t>(params.scoring.rerank_count,
                                                                   matched_end - hits.begin());
   for (auto hit = hits.begin(); hit != rerank_end; ++hit) {

@@ -12,8 +12,8 @@ namespace {
 // The best `top` shape scores so far; its worst is the bound every later shape must meet.
 class SharedBound {
  public:
-  SharedBound(int top, double max_score, ExternalBound* external)
-      : top_(top), bound_(max_score), external_(external) {}
+  SharedBound(int top, double max_distortion, ExternalBound* external)
+      : top_(top), bound_(max_distortion), external_(external) {}
 
   double bound() const {
     const double own = bound_.load(std::memory_order_relaxed);
@@ -52,7 +52,8 @@ std::vector<RankedShape> rank_shapes(const Eigen::MatrixXd& query_geodesics,
                                      const std::vector<ExtremityBlock>& blocks,
                                      const RankingParams& params, RankingStats* stats) {
   const int m = static_cast<int>(query_geodesics.rows());
-  SharedBound shared(params.top, params.max_score, params.exhaustive ? nullptr : params.external);
+  SharedBound shared(params.top, params.max_distortion,
+                     params.exhaustive ? nullptr : params.external);
   std::vector<std::optional<SparseMap>> best(blocks.size());
   std::atomic<int> next{0};
   std::mutex stats_mutex;
@@ -71,7 +72,7 @@ std::vector<RankedShape> rank_shapes(const Eigen::MatrixXd& query_geodesics,
       const int n = std::min<int>(params.extremities, static_cast<int>(blocks[b].geodesics.rows()));
       if (n < m) continue;
       problem.target_geodesics = blocks[b].geodesics.topLeftCorner(n, n);
-      problem.worst_wanted = params.exhaustive ? params.max_score : shared.bound();
+      problem.worst_wanted = params.exhaustive ? params.max_distortion : shared.bound();
       SearchStats search;
       std::vector<SparseMap> maps = params.exhaustive
                                         ? k_best_maps_brute_force(problem, &search)

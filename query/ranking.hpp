@@ -28,7 +28,7 @@ struct RankingParams {
   int extremities = MatchParams{}.target_extremities;  // N (at most what each shape stores)
   DistortionMeasure measure = DistortionMeasure::scale_invariant;
   int top = 10;  // hits wanted
-  double max_score = std::numeric_limits<double>::infinity();
+  double max_distortion = std::numeric_limits<double>::infinity();
   // Workers, clamped to [1, max_worker_threads()] (engine/worker_threads.hpp).
   int threads = 1;
   bool exhaustive = false;  // brute force every map of every shape, no shared bound
@@ -56,7 +56,7 @@ bool ranks_before(double distortion_a, const std::string& name_a, double distort
                   const std::string& name_b);
 
 // Hits in rank order (ranks_before), at most params.top of them, none worse than
-// params.max_score. Shapes with fewer than M samples are skipped. The bounded and the
+// params.max_distortion. Shapes with fewer than M samples are skipped. The bounded and the
 // exhaustive scan return identical hits.
 std::vector<RankedShape> rank_shapes(const Eigen::MatrixXd& query_geodesics,
                                      const std::vector<ExtremityBlock>& blocks,

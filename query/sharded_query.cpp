@@ -265,7 +265,7 @@ Message gather_hits(const std::vector<QueryHit>& hits, const RankingStats& stats
   WireWriter request;
   mark_survivors(result.hits, params);
   for (const QueryHit& hit : result.hits)
-    if (hit.refined) {
+    if (hit.matched) {
       request.put_int(owner_of_name.at(hit.name));
       request.put_string(hit.name);
     }
@@ -306,7 +306,7 @@ void gather_records(Message& wanted, LocalShards& local, RankGroup& group, Query
     }
   }
   for (QueryHit& hit : result.hits)
-    if (hit.refined) attach_record(hit, std::move(by_name.at(hit.name)));
+    if (hit.matched) attach_record(hit, std::move(by_name.at(hit.name)));
 }
 
 }  // namespace
@@ -373,8 +373,9 @@ ShardedQueryResult run_sharded_query(const std::filesystem::path& directory,
   gather_records(wanted, local, group, result, report);
   if (root) {
     report.records_seconds = seconds_since(start);
-    result.survivors_verified = refine_hits(result.hits, result.scan_shape, params, stored_labels);
-    result.timings.refinement = seconds_since(start);
+    result.survivors_matched =
+        match_survivors(result.hits, result.scan_shape, params, stored_labels);
+    result.timings.stage2 = seconds_since(start);
   }
   return out;
 }

@@ -6,7 +6,7 @@
 //     exchanged by non-blocking minimum reductions as the scans tighten it;
 //  3. the ranks' hits are gathered at rank 0 and merged into the top k (distortion, then
 //     name, as one scan orders them); the records of the top R are gathered from the
-//     ranks that hold them, and rank 0 runs stage 2 on them (refine_hits).
+//     ranks that hold them, and rank 0 runs stage 2 on them (match_survivors).
 // The hits are those of run_query over one database holding every shard's shapes.
 #pragma once
 

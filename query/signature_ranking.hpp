@@ -12,7 +12,7 @@
 
 namespace isopart {
 
-// Which score picks stage 1's survivors (and orders the shapes stage 2 does not verify).
+// Which score picks stage 1's survivors (and orders the shapes stage 2 does not match).
 enum class SurvivorSelection {
   // The two rankings below taken in turn (first by signature, first by distortion, second
   // by signature, ...; a shape once): the signature finds a crop's own model, D_iso finds
@@ -30,7 +30,7 @@ struct SignatureRanked {
 
 // The params.top shapes of least signature distance (ties by name), among those with a
 // signature and at least M samples, each with its least distorted map (none worse than
-// params.max_score, or the shape is left out), in that order. The ranking is exact: every
+// params.max_distortion, or the shape is left out), in that order. The ranking is exact: every
 // shape's distance is computed.
 std::vector<SignatureRanked> rank_by_signature(const Eigen::MatrixXd& query_geodesics,
                                                std::span<const float> scan_signature,

@@ -92,12 +92,12 @@ struct Tally {
 int main(int argc, char** argv) {
   CLI::App app("retrieval by a scale-free pair signature, alone and fused with stage 1");
   std::string collection_dir, db_path;
-  int refine = 20, threads = 2, max_samples = 400;
+  int survivors = 20, threads = 2, max_samples = 400;
   std::vector<int> bin_counts = {8, 6, 6};
   std::vector<double> boundary_factors = {0, 1};
   app.add_option("COLLECTION", collection_dir)->required();
   app.add_option("DB", db_path)->required();
-  app.add_option("-R", refine);
+  app.add_option("-R", survivors);
   app.add_option("-j", threads);
   app.add_option("--bins", bin_counts, "rho, u = v, w bins")->delimiter(',');
   app.add_option("--boundary", boundary_factors,
@@ -178,12 +178,12 @@ int main(int argc, char** argv) {
             ++t.instance;
             t.instance_first += source_rank == 0;
             t.instance_top10 += source_rank >= 0 && source_rank < 10;
-            t.instance_survivor += source_rank >= 0 && source_rank < refine;
+            t.instance_survivor += source_rank >= 0 && source_rank < survivors;
           } else {
             ++t.classes;
             t.class_first += class_rank == 0;
             t.class_top10 += class_rank >= 0 && class_rank < 10;
-            t.class_survivor += class_rank >= 0 && class_rank < refine;
+            t.class_survivor += class_rank >= 0 && class_rank < survivors;
           }
         }
       }
@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
   fmt::print(
       "| boundary | method | scans | instance first | top 10 | among R={} | class first | top 10 | "
       "among R |\n|---|---|---|---|---|---|---|---|---|\n",
-      refine);
+      survivors);
   for (const auto& [key, t] : tallies) {
     const auto& [factor, method, kind] = key;
     fmt::print("| {} | {} | {} | {}/{} | {} | {} | {}/{} | {} | {} |\n", factor, method, kind,

@@ -46,14 +46,14 @@ struct Tally {
 int main(int argc, char** argv) {
   CLI::App app("stage-1 recall of instance and class queries by query-sample choice and N");
   std::string collection_dir, db_path;
-  int refine = 20, threads = 2, m = 5;
+  int survivors = 20, threads = 2, m = 5;
   std::vector<double> taus = {0, 0.5, 1};
   std::vector<int> ns = {16, 32};
   std::vector<int> recall_at = {20, 50, 100, 200};
   int pool = 0;  // > M: the best M-subset of the first `pool` chosen samples
   app.add_option("COLLECTION", collection_dir)->required();
   app.add_option("DB", db_path)->required();
-  app.add_option("-R", refine);
+  app.add_option("-R", survivors);
   app.add_option("-j", threads);
   app.add_option("-M", m);
   app.add_option("--tau", taus)->delimiter(',');
@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
       for (const int n : ns) {
         RankingParams params;
         params.extremities = n;
-        params.top = std::max(refine, *std::max_element(recall_at.begin(), recall_at.end()));
+        params.top = std::max(survivors, *std::max_element(recall_at.begin(), recall_at.end()));
         params.threads = threads;
         const std::vector<ExtremityBlock>& blocks = blocks_of_n[n];
         std::map<int, double> best_of_block;  // least distortion over the subsets
@@ -124,12 +124,12 @@ int main(int argc, char** argv) {
             ++t.instance;
             t.instance_first += source_rank == 0;
             t.instance_top10 += source_rank >= 0 && source_rank < 10;
-            t.instance_survivor += source_rank >= 0 && source_rank < refine;
+            t.instance_survivor += source_rank >= 0 && source_rank < survivors;
             t.instance_ranks.push_back(source_rank < 0 ? 1 << 30 : source_rank);
           } else {
             ++t.classes;
             t.class_first += class_rank == 0;
-            t.class_survivor += class_rank >= 0 && class_rank < refine;
+            t.class_survivor += class_rank >= 0 && class_rank < survivors;
           }
         }
       }
@@ -138,7 +138,7 @@ int main(int argc, char** argv) {
   }
   fmt::print(stderr, "\n");
   fmt::print("| tau | N | scans | instance first | top 10 | among R={} | class first | among R |",
-             refine);
+             survivors);
   for (const int r : recall_at) fmt::print(" instance within {} |", r);
   fmt::print("\n|---|---|---|---|---|---|---|---|{}\n", std::string(recall_at.size() * 4, '-'));
   for (const auto& [key, t] : tallies) {

@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
   CLI::App app{"Stage-1 recall: D_iso^(1) against D_iso^(1) over a per-shape baseline"};
   std::string collection_path, database;
   std::vector<std::string> extra;
-  int r = QueryParams{}.refine, threads = 2;
+  int r = QueryParams{}.survivors, threads = 2;
   app.add_option("COLLECTION", collection_path)->required();
   app.add_option("DB", database, "index of the collection's complete shapes")->required();
   app.add_option("EXTRA", extra, "more indexes, pooled with DB");

@@ -4,7 +4,7 @@
 // matcher refined fully, their verification score and dense D_grd; then whether a right
 // candidate exists, whether the chosen one is right, and the same under the paper's rule.
 // The summary counts the pairs where a right orientation-preserving map was among the
-// refined candidates (what a perfect final choice would reach) and sorts the chosen maps
+// shortlisted candidates (what a perfect final choice would reach) and sorts the chosen maps
 // by kind (right, near right, half turn, flip, not chosen, lost in screening, no right
 // sparse candidate). A measurement program, not a test.
 #include <fmt/core.h>
@@ -55,8 +55,8 @@ enum class Failure {
   near_right,          // D_grd within 1.5 times the threshold, not a flip
   half_turn,           // near the mirrored truth, yet orientation-preserving
   flip,                // near the mirrored truth, orientation-reversing
-  not_chosen,          // a right orientation-preserving map was refined, another chosen
-  lost_in_screening,   // a right sparse map existed, no refined map is right
+  not_chosen,          // a right orientation-preserving map was shortlisted, another chosen
+  lost_in_screening,   // a right sparse map existed, no shortlisted map is right
   no_right_candidate,  // no right sparse map among the K
 };
 constexpr std::array<const char*, 7> failure_names{
@@ -64,7 +64,7 @@ constexpr std::array<const char*, 7> failure_names{
     "near right (D_grd <= 1.5 x threshold)",
     "half turn (near the mirror, orientation-preserving)",
     "flip (near the mirror, reversing)",
-    "a right preserving map was refined, another chosen",
+    "a right preserving map was shortlisted, another chosen",
     "a right sparse map lost in screening",
     "no right sparse candidate"};
 
@@ -72,7 +72,7 @@ struct PairLine {
   std::string text;
   bool exists = false, chosen_right = false, paper_right = false, has_truth = false;
   double kappa_error = 0;
-  bool right_refined = false;          // a right orientation-preserving map among the refined
+  bool right_shortlisted = false;      // a right orientation-preserving map among the shortlisted
   bool truth_verifies_better = false;  // than the chosen map
   Failure failure = Failure::none;
 };
@@ -101,13 +101,13 @@ int main(int argc, char** argv) {
   app.add_option("--kind", kind, "only partials whose cut text contains this");
   bool complete = false;
   app.add_flag("--complete", complete, "complete pairs (each pose to the next) instead");
-  app.add_flag("-v", verbose, "one line per refined candidate");
+  app.add_flag("-v", verbose, "one line per shortlisted candidate");
   app.add_flag("--every-candidate", every_candidate,
                "with -v, every candidate (screened ones with their screening figures)");
   bool retrieval = false;
-  int refine = QueryParams{}.refine;
+  int survivors = QueryParams{}.survivors;
   app.add_flag("--retrieval", retrieval, "rank the store for every partial instead");
-  app.add_option("-R", refine, "stage-1 survivors verified");
+  app.add_option("-R", survivors, "stage-1 survivors matched");
   double perturb = 0;
   app.add_option("--perturb", perturb,
                  "scale each scan's intrinsic lengths by 1 + this (1e-7: what near ties alone "
@@ -138,14 +138,14 @@ int main(int argc, char** argv) {
     for (const ManifestEntry& e : collection.manifest.shapes) {
       if (e.kind != "partial" || e.cut.find(kind) == std::string::npos) continue;
       QueryParams params;
-      params.refine = refine;
-      params.top = refine;
+      params.survivors = survivors;
+      params.top = survivors;
       params.match = matcher;
       params.threads = threads;
       const QueryResult r = run_query(store, collection.path_of(e.file).string(), params);
       QueryParams paper;
       paper.match = paper_match_params();
-      paper.refine = QueryParams{}.refine;
+      paper.survivors = QueryParams{}.survivors;
       paper.threads = threads;
       const QueryResult p = run_query(store, collection.path_of(e.file).string(), paper);
       int stage1_rank = -1;
@@ -158,7 +158,7 @@ int main(int argc, char** argv) {
           break;
         }
       for (const QueryHit& h : r.hits) {
-        if (!h.refined) continue;
+        if (!h.matched) continue;
         const auto& gs = r.scan_shape.samples.geodesics;
         const auto& gt = h.shape.descriptor.samples.geodesics;
         const double diameter = h.shape.descriptor.samples.max_geodesic;
@@ -188,7 +188,7 @@ int main(int argc, char** argv) {
             area_imbalance(r.scan_shape, h.shape.descriptor, pairs, h.match.kappa()).value_or(-1));
       }
       for (const QueryHit& h : p.hits)
-        if (h.refined)
+        if (h.matched)
           features << fmt::format("{} {} {} {} paper {:.5f}\n", e.name, e.label, h.label, h.name,
                                   h.match.dense().dhat_iso);
       ++queries;
@@ -201,10 +201,10 @@ int main(int argc, char** argv) {
                             r.hits[i].match.best().verification.unexplained);
       fmt::print("{:<20} {} stage-1 rank {:>2} | paper top {:<10} | {} {:.2f} s [{}]\n", e.name,
                  r.hits[0].label == e.label ? "RIGHT" : "wrong", stage1_rank, p.hits[0].name, hits,
-                 r.timings.refinement + r.timings.ranking_search, e.cut);
+                 r.timings.stage2 + r.timings.ranking_search, e.cut);
     }
     fmt::print("\n{} queries: P@1 {} (paper {}), right class among stage-1 top {}: {}\n", queries,
-               top1, top1_paper, refine, stage1);
+               top1, top1_paper, survivors, stage1);
     return 0;
   }
 
@@ -306,9 +306,10 @@ int main(int argc, char** argv) {
         const double error = d_grd(result.dense().pairs, truth.truth);
         const double mirrored =
             truth.mirrored.empty() ? INFINITY : d_grd(result.dense().pairs, truth.mirrored);
-        line.right_refined = std::any_of(
-            result.candidates.begin(), result.candidates.end(),
-            [&](const auto& m) { return m.refined && m.orientation > 0 && right(m.dense.pairs); });
+        line.right_shortlisted =
+            std::any_of(result.candidates.begin(), result.candidates.end(), [&](const auto& m) {
+              return m.shortlisted && m.orientation > 0 && right(m.dense.pairs);
+            });
         line.truth_verifies_better =
             candidate_merit(truth_verification, truth_chord, params) >
             candidate_merit(result.best().verification, result.best().chord_imbalance, params);
@@ -318,7 +319,7 @@ int main(int argc, char** argv) {
           line.failure = Failure::near_right;
         else if (mirrored <= bench::right_map_d_grd)
           line.failure = result.best().orientation > 0 ? Failure::half_turn : Failure::flip;
-        else if (line.right_refined)
+        else if (line.right_shortlisted)
           line.failure = Failure::not_chosen;
         else if (line.exists)
           line.failure = Failure::lost_in_screening;
@@ -384,7 +385,7 @@ int main(int argc, char** argv) {
       if (verbose)
         for (int c = 0; c < static_cast<int>(result.candidates.size()); ++c) {
           const MatchCandidate& m = result.candidates[c];
-          if (!m.refined && c != first_right && !every_candidate) continue;
+          if (!m.shortlisted && c != first_right && !every_candidate) continue;
           const SampleCorrespondence inliers = verified_pairs(m.dense.pairs, m.verification);
           const std::vector<char> reversed = reversed_neighbourhoods(source, target, inliers);
           const double reversed_share = inliers.empty()
@@ -395,7 +396,7 @@ int main(int argc, char** argv) {
               "    cand {:>2}{} D_iso {:.4f} sparse D_grd {:.3f} | score {:.3f} pairs {:.3f} "
               "dense D_grd {:.3f} (mirror {:.3f}) orient {:+.2f} reversed {:.2f} kappa {:.3f} n {} "
               "|e|<=.02-.08:{}\n",
-              c, m.mirror_composed ? "m" : (m.refined ? "*" : " "), m.sparse.distortion,
+              c, m.mirror_composed ? "m" : (m.shortlisted ? "*" : " "), m.sparse.distortion,
               d_grd(sample_pairs(m.sparse), truth.truth), m.verification.score,
               m.verification.pair_consistency, d_grd(m.dense.pairs, truth.truth),
               truth.mirrored.empty() ? NAN : d_grd(m.dense.pairs, truth.mirrored), m.orientation,
@@ -403,7 +404,7 @@ int main(int argc, char** argv) {
         }
     });
   });
-  int exists = 0, chosen = 0, paper = 0, n = 0, refined_right = 0;
+  int exists = 0, chosen = 0, paper = 0, n = 0, shortlisted_right = 0;
   std::vector<double> kappa_errors;
   std::array<int, failure_names.size()> failures{}, searched{};
   for (const PairLine& l : lines) {
@@ -412,7 +413,7 @@ int main(int argc, char** argv) {
     ++n;
     ++failures[static_cast<int>(l.failure)];
     searched[static_cast<int>(l.failure)] += !l.chosen_right && l.truth_verifies_better;
-    refined_right += l.right_refined;
+    shortlisted_right += l.right_shortlisted;
     exists += l.exists;
     chosen += l.chosen_right;
     paper += l.paper_right;
@@ -423,8 +424,8 @@ int main(int argc, char** argv) {
       "\n{} pairs: right sparse candidate exists {}, chosen dense map right {}, paper's "
       "dense map right {}; kappa error median {:.3f}\n",
       n, exists, chosen, paper, kappa_errors.empty() ? NAN : kappa_errors[kappa_errors.size() / 2]);
-  fmt::print("a right orientation-preserving map among the refined candidates: {}\n",
-             refined_right);
+  fmt::print("a right orientation-preserving map among the shortlisted candidates: {}\n",
+             shortlisted_right);
   const int search_failures = std::accumulate(searched.begin(), searched.end(), 0);
   fmt::print(
       "wrong choices: {} where the true map verifies better (the search missed it), {} where "

@@ -104,7 +104,7 @@ TEST_CASE("the dense error curve is the fraction of correspondences within each 
 
 TEST_CASE("isopart beside the paper: per group retrieval, stage-1 recall and map counts") {
   BenchResults r;
-  r.refine = 2;  // R
+  r.survivors = 2;  // R
   const auto query = [](const std::string& scan, int stage1_rank,
                         std::vector<std::string> ranked_labels) {
     QueryOutcome q;

@@ -123,7 +123,7 @@ TEST_CASE("isopart query --min-confidence says no stored shape matches, exit 0",
               .exit_code == 0);
   write_off(stretched(icosphere(2), {0.6, 0.65, 0.5}), dir / "scan.off");
   const std::vector<std::string> query = {
-      "query", dir / "db.sqlite", dir / "scan.off", "--top", "6", "--refine", "4"};
+      "query", dir / "db.sqlite", dir / "scan.off", "--top", "6", "--survivors", "4"};
 
   std::vector<std::string> json_query = query;
   json_query.push_back("--json");
@@ -136,7 +136,7 @@ TEST_CASE("isopart query --min-confidence says no stored shape matches, exit 0",
   REQUIRE(hits.size() == 6);
   for (const auto& hit : hits) {
     REQUIRE(hit.contains("confidence"));
-    if (hit["refined"].get<bool>()) {
+    if (hit["matched"].get<bool>()) {
       REQUIRE(hit["confidence"].is_number());
       CHECK(hit["confidence"].get<double>() >= 0);
       CHECK(hit["confidence"].get<double>() <= 1);

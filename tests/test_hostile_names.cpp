@@ -90,7 +90,7 @@ TEST_CASE(
     names.push_back(shape["name"]);
   CHECK(names == std::vector<std::string>{"<!--<script>", "bad\\xffname", "plain"});
 
-  const auto queried = run_isopart({"query", db, bad, "--top", "3", "--refine", "2", "--json"});
+  const auto queried = run_isopart({"query", db, bad, "--top", "3", "--survivors", "2", "--json"});
   REQUIRE(queried.exit_code == 0);
   const nlohmann::json result = nlohmann::json::parse(queried.out);
   CHECK(result["query"] == escaped_text(bad));
@@ -98,7 +98,7 @@ TEST_CASE(
 
   const std::string page = dir / "page.html";
   const auto viewed =
-      run_isopart({"query", db, markup, "--top", "3", "--refine", "3", "--html", page});
+      run_isopart({"query", db, markup, "--top", "3", "--survivors", "3", "--html", page});
   REQUIRE(viewed.exit_code == 0);
   const std::string data = page_data(isopart_test::read_text(page));
   REQUIRE(!data.empty());
@@ -180,7 +180,7 @@ TEST_CASE(
 
   const std::string page = dir / "page.html";
   const auto queried = run_isopart(
-      {"query", db, scan, "--top", "30", "--refine", "30", "--json", "--html", page, "-j", "2"});
+      {"query", db, scan, "--top", "30", "--survivors", "30", "--json", "--html", page, "-j", "2"});
   INFO(queried.err);
   REQUIRE(queried.exit_code == 0);
   const nlohmann::json result = nlohmann::json::parse(queried.out);

@@ -46,7 +46,8 @@ TEST_CASE("isopart match describes the pair at its own radius, the paper's with 
   CHECK(paper_run.radius_factor == DescriptorParams{}.dense_radius_factor);
   CHECK(asked.radius_factor == 0.2);
   // Samples run down to a fixed fraction of the radius, so their count goes as 1 / f^2:
-  // (0.17 / 0.12)^2 = 2.0 times the paper's, (0.17 / 0.2)^2 = 0.72 times.
+  // (0.17 / 0.08)^2 = 4.5 times the paper's (fewer where the sample cap binds),
+  // (0.17 / 0.2)^2 = 0.72 times.
   INFO("samples " << isopart_run.source_samples << ", paper's " << paper_run.source_samples
                   << ", at 0.2 " << asked.source_samples);
   CHECK(isopart_run.source_samples >= 1.6 * paper_run.source_samples);

@@ -142,7 +142,7 @@ TEST_CASE("stage 1's order from any split of the blocks equals the order over al
         SurvivorSelection::distortion}) {
     QueryParams params;
     params.top = 9;
-    params.refine = 6;
+    params.survivors = 6;
     params.survivors_by = selection;
     const std::vector<QueryHit> whole =
         stage_one_order(stage_one_candidates(query, scan, blocks, params, nullptr), params);
@@ -177,7 +177,7 @@ TEST_CASE("stage 1 over a store without signatures is the paper's order",
   const Eigen::MatrixXd query = blocks[12].geodesics.topLeftCorner(5, 5);
   QueryParams both;
   both.top = 25;
-  both.refine = 5;
+  both.survivors = 5;
   QueryParams paper = both;
   paper.survivors_by = SurvivorSelection::distortion;
   const auto a = stage_one_order(stage_one_candidates(query, scan, blocks, both, nullptr), both);

@@ -43,7 +43,7 @@ TEST_CASE("the bounded ranking equals the exhaustive ranking", "[query][slow]") 
       CHECK(fast_stats.complete_maps_scored < slow_stats.complete_maps_scored);
     }
   RankingParams limited;
-  limited.max_score = 0.05;
+  limited.max_distortion = 0.05;
   for (const auto& hit : rank_shapes(query, blocks, limited)) CHECK(hit.best.distortion <= 0.05);
 }
 
@@ -76,36 +76,55 @@ TEST_CASE("isopart query ranks a synthetic collection like --exhaustive, in full
       CHECK(a["hits"][r]["name"] == b["hits"][r]["name"]);
       CHECK(a["hits"][r]["search_distortion"] == b["hits"][r]["search_distortion"]);
     }
-    for (const auto& key : {"preparation", "ranking_read", "ranking_search", "refinement"})
+    for (const auto& key : {"preparation", "ranking_read", "ranking_search", "stage2"})
       CHECK(a["timings"][key].is_number());
-    int refined = 0;
+    int matched = 0;
     for (const auto& hit : a["hits"]) {
       for (const auto& key : {"name", "label", "search_distortion", "kappa"})
         CHECK(hit.contains(key));
       CHECK(hit["kappa"].get<double>() > 0);
-      if (!hit["refined"].get<bool>()) continue;
-      ++refined;
+      if (!hit["matched"].get<bool>()) continue;
+      ++matched;
       CHECK(hit["dhat_iso"].is_number());
-      CHECK(hit["verification"].get<double>() >= 0);
-      CHECK(hit["verification"].get<double>() <= 1);
+      CHECK(hit["verification_score"].get<double>() >= 0);
+      CHECK(hit["verification_score"].get<double>() <= 1);
       CHECK(hit["sparse"].size() == 5);
       CHECK(hit["dense"].size() >= 5);
       for (const auto& pair : hit["dense"]) CHECK(pair.size() == 2);
     }
-    CHECK(refined == 4);  // --refine defaults to 20, more than the hits
-    CHECK(a["survivors_verified"] == 4);
-    // Stage 2 verifies R survivors however few hits are reported: the one hit of --top 1
-    // is the best of the R verified, the first hit of the longer list.
+    CHECK(matched == 4);  // --survivors defaults to 20, more than the hits
+    CHECK(a["survivors_matched"] == 4);
+    // Stage 2 scores R survivors however few hits are reported: the one hit of --top 1
+    // is the best of the R scored, the first hit of the longer list.
     const auto one = run_isopart({"query", dir / "db.sqlite", scan, "--json", "--top", "1"});
     REQUIRE(one.exit_code == 0);
     const auto c = nlohmann::json::parse(one.out);
     REQUIRE(c["hits"].size() == 1);
-    CHECK(c["survivors_verified"] == 4);
+    CHECK(c["survivors_matched"] == 4);
     CHECK(c["hits"][0]["name"] == a["hits"][0]["name"]);
     const auto few =
-        run_isopart({"query", dir / "db.sqlite", scan, "--json", "--top", "4", "--refine", "2"});
+        run_isopart({"query", dir / "db.sqlite", scan, "--json", "--top", "4", "--survivors", "2"});
     REQUIRE(few.exit_code == 0);
-    CHECK(nlohmann::json::parse(few.out)["survivors_verified"] == 2);
+    CHECK(nlohmann::json::parse(few.out)["survivors_matched"] == 2);
+    // --refine, the former name of --survivors, still sets R.
+    const auto old_name =
+        run_isopart({"query", dir / "db.sqlite", scan, "--json", "--top", "4", "--refine", "2"});
+    REQUIRE(old_name.exit_code == 0);
+    CHECK(nlohmann::json::parse(old_name.out)["survivors_matched"] == 2);
+  }
+  // --max-distortion bounds stage 1's D_iso; --max-score, its former name, still does.
+  for (const std::string name : {"--max-distortion", "--max-score"}) {
+    const auto bounded =
+        run_isopart({"query", dir / "db.sqlite", partials.at(0), "--json", name, "0"});
+    REQUIRE(bounded.exit_code == 0);
+    CHECK(nlohmann::json::parse(bounded.out)["hits"].empty());
+  }
+  // The former names are hidden from --help, of query and of bench.
+  for (const std::string command : {"query", "bench"}) {
+    const auto help = run_isopart({command, "--help"});
+    CHECK(help.out.find("--survivors") != std::string::npos);
+    CHECK(help.out.find("--refine") == std::string::npos);
+    CHECK(help.out.find("--max-score") == std::string::npos);
   }
 }
 

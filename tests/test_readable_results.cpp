@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "input_changes.hpp"
+#include "match.hpp"
 #include "mesh_io.hpp"
 #include "primitive_meshes.hpp"
 #include "test_indexer_support.hpp"
@@ -176,10 +177,10 @@ TEST_CASE("isopart query lists its hits by one order score, shown with its parts
   REQUIRE(run_isopart({"index", dir / "db.sqlite", dir / "shapes", "--label", "ball", "--json"})
               .exit_code == 0);
   write_off(stretched(icosphere(2), {0.6, 0.65, 0.5}), dir / "scan.off");
-  // --refine 6 of --top 8: five re-ranked with their refined maps, one by stage 2 alone,
+  // --survivors 6 of --top 8: five re-ranked with their refined maps, one by stage 2 alone,
   // two by stage 1 alone.
   const std::vector<std::string> query = {
-      "query", dir / "db.sqlite", dir / "scan.off", "--top", "8", "--refine", "6"};
+      "query", dir / "db.sqlite", dir / "scan.off", "--top", "8", "--survivors", "6"};
   std::vector<std::string> json_query = query;
   json_query.push_back("--json");
   const ProcessResult as_json = run_isopart(json_query);
@@ -265,6 +266,19 @@ TEST_CASE("the CLI says what is wrong at its edges", "[cli][edges]") {
     if (row.back().find("<- chosen") != std::string::npos) chosen_row = std::stoi(row.front());
   CHECK(chosen_row == chosen);
   CHECK(pair["candidates"][chosen]["candidate"] == chosen);
+  // The chosen map is shortlisted; at most MatchParams::shortlist are, besides mirror-composed
+  // repairs of them; the table marks the others' verification with "*".
+  CHECK(pair["candidates"][chosen]["shortlisted"].get<bool>());
+  int shortlisted = 0;
+  for (const auto& c : pair["candidates"])
+    shortlisted += c["shortlisted"].get<bool>() && !c["mirror_composed"].get<bool>();
+  CHECK(shortlisted >= 1);
+  CHECK(shortlisted <= isopart::MatchParams{}.shortlist);
+  for (const auto& row : rows) {
+    REQUIRE(row.size() > 4);
+    const bool marked = row[4].find('*') != std::string::npos;
+    CHECK(marked != pair["candidates"][std::stoi(row.front())]["shortlisted"].get<bool>());
+  }
   CHECK_THAT(few.out, Catch::Contains(std::to_string(pair["candidates"].size() - rows.size()) +
                                       " more candidates"));
   CHECK(table_rows(run_isopart({"match", scan, other}).out).size() ==

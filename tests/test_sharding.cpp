@@ -71,8 +71,8 @@ void check_same_hits(const QueryResult& a, const QueryResult& b) {
     CHECK(isopart_test::same_bits(a.hits[r].search_distortion, b.hits[r].search_distortion));
     CHECK(a.hits[r].best.target_of == b.hits[r].best.target_of);
     CHECK(isopart_test::same_bits(a.hits[r].kappa, b.hits[r].kappa));
-    CHECK(a.hits[r].refined == b.hits[r].refined);
-    if (a.hits[r].refined && b.hits[r].refined) {
+    CHECK(a.hits[r].matched == b.hits[r].matched);
+    if (a.hits[r].matched && b.hits[r].matched) {
       CHECK(isopart_test::same_bits(a.hits[r].stage2_score, b.hits[r].stage2_score));
       CHECK(a.hits[r].match.dense().pairs == b.hits[r].match.dense().pairs);
       CHECK(a.hits[r].source_path == b.hits[r].source_path);
@@ -205,7 +205,7 @@ TEST_CASE("sharded query in one process: the hits of one database holding every 
 
   QueryParams params;
   params.top = 8;
-  params.refine = 3;
+  params.survivors = 3;
   params.threads = 2;
   const std::string scan = folder + "/shape_017.off";
   const QueryResult expected = run_query(single, scan, params);
@@ -267,7 +267,7 @@ ShardManifest sharded_collection(const std::filesystem::path& sharded, const std
 std::string sharded_query_refusal(const std::filesystem::path& sharded, const std::string& scan) {
   QueryParams params;
   params.top = 3;
-  params.refine = 1;
+  params.survivors = 1;
   LocalGroup alone;
   try {
     run_sharded_query(sharded, scan, params, alone);
@@ -416,13 +416,13 @@ TEST_CASE("a single database with mixed parameter sets is refused by query and r
   const std::string db = dir / "shapes.db";
   REQUIRE(run_isopart({"index", db, folder, "--quiet"}).exit_code == 0);
   const std::string scan = folder + "/shape_001.off";
-  REQUIRE(run_isopart({"query", db, scan, "--top", "2", "--refine", "1"}).exit_code == 0);
+  REQUIRE(run_isopart({"query", db, scan, "--top", "2", "--survivors", "1"}).exit_code == 0);
   REQUIRE(run_isopart({"check", db}).exit_code == 0);
 
   REQUIRE(run_isopart({"index", db, folder + "/shape_002.off", "--geodesics", "dijkstra", "--force",
                        "--quiet"})
               .exit_code == 0);
-  const auto refused = run_isopart({"query", db, scan, "--top", "2", "--refine", "1"});
+  const auto refused = run_isopart({"query", db, scan, "--top", "2", "--survivors", "1"});
   CHECK(refused.exit_code == 1);
   CHECK(refused.out.empty());
   CHECK(lines_of(refused.err).size() == 1);
@@ -435,7 +435,7 @@ TEST_CASE("a single database with mixed parameter sets is refused by query and r
   CHECK_THAT(checked.err, Catch::Contains("2 parameter sets"));
 
   REQUIRE(run_isopart({"index", db, folder, "--force", "--quiet"}).exit_code == 0);
-  CHECK(run_isopart({"query", db, scan, "--top", "2", "--refine", "1"}).exit_code == 0);
+  CHECK(run_isopart({"query", db, scan, "--top", "2", "--survivors", "1"}).exit_code == 0);
   CHECK(run_isopart({"check", db}).exit_code == 0);
 }
 
@@ -500,7 +500,7 @@ TEST_CASE("mpirun: 2 and 4 ranks index and query shards as one database would", 
   // Survivors by both rankings (no bound to share: each rank's own top k by each score is
   // enough), and by distortion alone (the bound exchanged while the ranks scan).
   for (const std::string selection : {"both", "distortion"}) {
-    const std::vector<std::string> query = {"--top",          "10",      "--refine", "4", "-j1",
+    const std::vector<std::string> query = {"--top",          "10",      "--survivors", "4", "-j1",
                                             "--survivors-by", selection, "--json"};
     std::vector<std::string> single_query = {"query", single, scan};
     single_query.insert(single_query.end(), query.begin(), query.end());

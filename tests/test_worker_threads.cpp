@@ -71,7 +71,7 @@ TEST_CASE("a query or an index run with a huge -j is clamped, not aborted", "[th
   for (const char* threads : {"35000", "99999999999"}) {
     INFO(threads);
     const auto query =
-        run_isopart({"query", db, scan, "--top", "1", "--refine", "1", "-j", threads});
+        run_isopart({"query", db, scan, "--top", "1", "--survivors", "1", "-j", threads});
     CHECK(query.exit_code == 0);
     CHECK(query.err.find("terminate") == std::string::npos);
     CHECK_THAT(query.out, Catch::Contains("shape_001"));

@@ -255,7 +255,7 @@
     });
     select(0);
   } else {
-    notes.appendChild(document.createTextNode('No refined hit to show.'));
+    notes.appendChild(document.createTextNode('No matched hit to show.'));
   }
 
   document.getElementById('reset').addEventListener('click', function () {

@@ -110,7 +110,7 @@ def test_match_recovers_scale_and_identity_of_a_scaled_shuffled_copy():
     # True image of source row s is bunny vertex order[s]: compare positions.
     error = np.linalg.norm(bunny[order[dense[:, 0]]] - bunny[dense[:, 1]], axis=1)
     assert error.mean() < 0.02 * diagonal(bunny)
-    assert result["verification"] > 0.8 and result["orientation"] > 0
+    assert result["verification_score"] > 0.8 and result["orientation"] > 0
 
 
 def test_vertex_map_covers_the_scan_and_agrees_with_the_cli(tmp_path):
@@ -136,8 +136,8 @@ def test_vertex_map_covers_the_scan_and_agrees_with_the_cli(tmp_path):
 
 
 def test_match_describes_the_pair_denser_than_the_papers_pipeline():
-    # As `isopart match`: r = 0.12 sqrt(A / pi) against the paper's 0.17, so about
-    # (0.17 / 0.12)^2 = 2 times the samples in each dense map; both maps right.
+    # As `isopart match`: r = 0.08 sqrt(A / pi) against the paper's 0.17, so up to
+    # (0.17 / 0.08)^2 = 4.5 times the samples in each dense map; both maps right.
     source, order, bunny = scaled_shuffled_bunny(0.37, seed=5)
     ours, papers = isopart.match(source, BUNNY), isopart.match(source, BUNNY, paper=True)
     assert len(ours["dense"]) >= 1.6 * len(papers["dense"])
@@ -177,10 +177,10 @@ def test_store_finds_a_part_of_the_bunny(tmp_path):
     # cut stay in V, unreferenced, so rows and internal ids differ).
     x = bunny[:, 0]
     kept = faces[np.all(x[faces] < np.quantile(x, 0.9), axis=1)]
-    hits = store.query((bunny, kept), top=2, refine=2, threads=2)
+    hits = store.query((bunny, kept), top=2, survivors=2, threads=2)
     assert [h["name"] for h in hits] == ["bunny", "ellipsoid"]
     best = hits[0]
-    assert best["refined"] and best["kappa"] == pytest.approx(1.0, rel=0.1)
+    assert best["matched"] and best["kappa"] == pytest.approx(1.0, rel=0.1)
     # Scan ids are rows of V; the part was not moved, so pairs sit on each other.
     dense = best["dense"]
     assert np.isin(dense[:, 0], kept).all()
@@ -191,7 +191,7 @@ def test_store_finds_a_part_of_the_bunny(tmp_path):
     answers = [None, None]
 
     def ask(i):
-        answers[i] = store.query((bunny, kept), top=2, refine=2, threads=1)
+        answers[i] = store.query((bunny, kept), top=2, survivors=2, threads=1)
 
     workers = [threading.Thread(target=ask, args=(i,)) for i in range(2)]
     for w in workers:
@@ -243,7 +243,7 @@ def test_arguments_are_checked_as_the_cli_checks_them(tmp_path):
     for arguments, message in [
         ({"top": -5}, "top must be at least 1, not -5"),
         ({"top": 0}, "top must be at least 1"),
-        ({"refine": -1}, "refine must be at least 0, not -1"),
+        ({"survivors": -1}, "survivors must be at least 0, not -1"),
         ({"threads": 0}, "threads must be at least 1, not 0"),
         ({"threads": -3}, "threads must be at least 1"),
     ]:
@@ -262,7 +262,7 @@ def test_a_huge_thread_count_is_clamped_not_fatal(tmp_path):
     # In a child interpreter: before, thread creation failed and the process aborted.
     script = (
         "import sys, isopart\n"
-        "hits = isopart.Store(sys.argv[1], read_only=True).query(sys.argv[2], top=1, refine=1,"
+        "hits = isopart.Store(sys.argv[1], read_only=True).query(sys.argv[2], top=1, survivors=1,"
         " threads=100000)\n"
         "print(hits[0]['name'])\n"
     )
@@ -285,7 +285,7 @@ def test_names_that_are_not_utf8_come_back_escaped_as_the_cli_prints_them(tmp_pa
     (shape,) = store.list()
     assert shape["name"] == "bad\\xffname"
     assert shape["source_path"].endswith("bad\\xffname.off")
-    hits = store.query(os.fsdecode(bad), top=1, refine=1, threads=1)
+    hits = store.query(os.fsdecode(bad), top=1, survivors=1, threads=1)
     assert [h["name"] for h in hits] == ["bad\\xffname"]
 
 
@@ -330,19 +330,19 @@ def test_store_takes_a_pathlib_path_and_is_a_context_manager(tmp_path):
             store.remove(7)
 
 
-def test_query_hits_have_the_same_keys_refined_or_not(tmp_path):
+def test_query_hits_have_the_same_keys_matched_or_not(tmp_path):
     store, ellipsoid = ellipsoid_store(tmp_path)
-    (refined,) = store.query(ellipsoid, top=1, refine=1, threads=1)
-    (unrefined,) = store.query(ellipsoid, top=1, refine=0, threads=1)
-    assert refined["refined"] and not unrefined["refined"]
-    assert refined.keys() == unrefined.keys()
-    assert unrefined["dense"].shape == (0, 2) and unrefined["sparse"].shape == (0, 2)
-    assert unrefined["dhat_iso"] is None and unrefined["verification"] is None
-    assert refined["order"]["tier"] == "re-rank" and unrefined["order"]["tier"] == "stage 1"
-    assert unrefined["order_score"] >= 2 and refined["order_score"] < 1
-    assert 0 <= refined["confidence"] <= 1 and unrefined["confidence"] is None
+    (matched,) = store.query(ellipsoid, top=1, survivors=1, threads=1)
+    (unmatched,) = store.query(ellipsoid, top=1, survivors=0, threads=1)
+    assert matched["matched"] and not unmatched["matched"]
+    assert matched.keys() == unmatched.keys()
+    assert unmatched["dense"].shape == (0, 2) and unmatched["sparse"].shape == (0, 2)
+    assert unmatched["dhat_iso"] is None and unmatched["verification_score"] is None
+    assert matched["order"]["tier"] == "re-rank" and unmatched["order"]["tier"] == "stage 1"
+    assert unmatched["order_score"] >= 2 and matched["order_score"] < 1
+    assert 0 <= matched["confidence"] <= 1 and unmatched["confidence"] is None
     # Every key of a hit and of a match is named in the docstring that returns it.
-    for key in refined:
+    for key in matched:
         assert key in isopart.Store.query.__doc__, key
     for key in isopart.match(ellipsoid, ellipsoid):
         assert key in isopart.match.__doc__, key
