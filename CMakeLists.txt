@@ -61,6 +61,14 @@ if(ISOPART_SANITIZE)
                       -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# In the sanitizer build, code that computes little (the tests, the CLI, the pages and the
+# reports) compiles at -O0, in about half the time of -O1; the engine and the libraries the
+# tests exercise keep the build type's -O1 (docs/experiments/2026-12-25-ci-time.md).
+function(isopart_sanitizer_unoptimized target)
+  if(ISOPART_SANITIZE)
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endfunction()
 
 # The one-off study programs (studies/), each answering one question about the engine; not
 # built by default (scripts/build-studies builds them, as CI does).

@@ -18,6 +18,7 @@ target_link_libraries(isopart_bench
   PUBLIC isopart_synth isopart_bench_measures isopart_indexer isopart_query nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt TBB::tbb isopart_warnings)
 target_link_libraries(isopart_cli_libs INTERFACE isopart_bench)
+isopart_sanitizer_unoptimized(isopart_bench)
 
 # Micro-benchmarks of the hot paths (search, assignment, geodesics), fast against brute
 # force in one run: scripts/microbench.

@@ -10,17 +10,12 @@ target_compile_definitions(isopart_tests PRIVATE
   ISOPART_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz_regressions"
   ISOPART_BINARY="$<TARGET_FILE:isopart>")
 add_dependencies(isopart_tests isopart)
+isopart_sanitizer_unoptimized(isopart_tests)
 # main.cpp compiles Catch2's runner (CATCH_CONFIG_MAIN before its include): not with the
 # precompiled header, which holds Catch2 without it.
 isopart_precompile_headers(isopart_tests <catch2/catch.hpp> <nlohmann/json.hpp> <fmt/format.h>
   <Eigen/Core> <Eigen/Geometry> <algorithm> <filesystem> <map> <string> <vector>)
 set_source_files_properties(main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
-# At -O1 with the sanitizers, GCC 12 warns of std::function members "maybe uninitialized"
-# inside libstdc++'s std::regex, which Catch2's runner inlines: a false positive in the
-# standard library, silenced for this one file of that build.
-if(ISOPART_SANITIZE)
-  set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
-endif()
 # Test cases tagged [slow] get the label `slow` (`ctest -L slow`; `ctest -LE slow` runs the
 # others, labelled `fast`). Every test has a timeout well above the longest of its set seen
 # on a loaded 2-core machine (fast: 18 s against 300 s; slow: the small benchmark, 218 s

@@ -40,6 +40,7 @@ add_library(isopart_view STATIC
 target_include_directories(isopart_view PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isopart_view PUBLIC isopart_engine nlohmann_json::nlohmann_json
   PRIVATE CGAL::CGAL isopart_warnings)
+isopart_sanitizer_unoptimized(isopart_view)
 isopart_precompile_headers(isopart_view <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp>
   <algorithm> <string> <vector>)
 set_source_files_properties(${isopart_view_assets} PROPERTIES SKIP_PRECOMPILE_HEADERS ON)  # text only
