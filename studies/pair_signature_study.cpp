@@ -8,9 +8,10 @@
 // holds (sample positions, normals, geodesics); a query's from its own samples, pairs
 // near its boundary optionally left out. Shapes are ranked by a histogram distance, alone
 // and fused with stage 1's rank; printed as instance first / top 10 / among R and class
-// first / among R, per kind of scan. A measurement program.
+// first / among R, per kind of scan; a signature over near pairs only (each sample with its
+// K nearest, --neighbours K) beside it. A measurement program.
 //
-// Usage: pair_signature_study COLLECTION DB [-R 20] [-j 2] [--bins 8,6,6,6]
+// Usage: pair_signature_study COLLECTION DB [-R 20] [-j 2] [--bins 8,6,6,6] [--neighbours 8]
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
@@ -39,17 +40,36 @@ int bin(double x, double lo, double hi, int n) {
   return std::clamp(b, 0, n - 1);
 }
 
+// near[a][b]: b is among the `neighbours` samples geodesically nearest to a, or a among
+// b's (every pair when neighbours is 0).
+std::vector<std::vector<bool>> near_pairs(const ShapeDescriptor& shape, int n, int neighbours) {
+  std::vector<std::vector<bool>> near(n, std::vector<bool>(n, neighbours == 0));
+  if (neighbours == 0) return near;
+  for (int a = 0; a < n; ++a) {
+    std::vector<int> order;
+    for (int b = 0; b < n; ++b)
+      if (b != a) order.push_back(b);
+    const int k = std::min<int>(neighbours, static_cast<int>(order.size()));
+    std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int x, int y) {
+      return shape.samples.geodesics(a, x) < shape.samples.geodesics(a, y);
+    });
+    for (int i = 0; i < k; ++i) near[a][order[i]] = near[order[i]][a] = true;
+  }
+  return near;
+}
+
 // Normalised histogram of the pair signature over the pairs of samples both at least
-// `min_boundary` from the boundary (every pair when 0).
+// `min_boundary` from the boundary (every pair when 0), near pairs only when neighbours > 0.
 std::vector<double> pair_histogram(const ShapeDescriptor& shape, const Bins& bins,
-                                   double min_boundary, int max_samples) {
+                                   double min_boundary, int max_samples, int neighbours = 0) {
   const int n = std::min<int>(max_samples, shape.samples.size());
+  const std::vector<std::vector<bool>> near = near_pairs(shape, n, neighbours);
   std::vector<double> h(static_cast<std::size_t>(bins.rho * bins.u * bins.u * bins.w), 0.0);
   double total = 0;
   for (int a = 0; a < n; ++a) {
     if (shape.boundary_distance(a) < min_boundary) continue;
     for (int b = a + 1; b < n; ++b) {
-      if (shape.boundary_distance(b) < min_boundary) continue;
+      if (shape.boundary_distance(b) < min_boundary || !near[a][b]) continue;
       const Eigen::Vector3d chord = shape.sample_positions[b] - shape.sample_positions[a];
       const double c = chord.norm(), g = shape.samples.geodesics(a, b);
       if (c <= 0 || g <= 0) continue;
@@ -104,6 +124,9 @@ int main(int argc, char** argv) {
                  "query pairs kept at least this many dense radii from the boundary")
       ->delimiter(',');
   app.add_option("--max-samples", max_samples, "samples per shape in the signature");
+  int neighbours = 8;
+  app.add_option("--neighbours", neighbours,
+                 "the near-pair signature's pairs: each sample with its K nearest");
   CLI11_PARSE(app, argc, argv);
   const Bins bins{bin_counts.at(0), bin_counts.at(1), bin_counts.at(2)};
 
@@ -111,11 +134,12 @@ int main(int argc, char** argv) {
   Store store = Store::open(db_path, {.create_if_missing = false, .read_only = true});
   const DescriptorParams indexing = indexing_params(store);
   std::vector<std::string> names, labels;
-  std::vector<std::vector<double>> histograms;
+  std::vector<std::vector<double>> histograms, near_histograms;
   store.for_each_shape([&](const StoredShape& s) {
     names.push_back(s.name);
     labels.push_back(s.label);
     histograms.push_back(pair_histogram(s.descriptor, bins, 0, max_samples));
+    near_histograms.push_back(pair_histogram(s.descriptor, bins, 0, max_samples, neighbours));
   });
   std::vector<ExtremityBlock> blocks;
   store.scan_extremities(16, [&](const ExtremityBlock& b) { blocks.push_back(b); });
@@ -123,8 +147,30 @@ int main(int argc, char** argv) {
   for (std::size_t i = 0; i < names.size(); ++i) histogram_of_name[names[i]] = static_cast<int>(i);
   fmt::print(stderr, "{} stored shapes\n", names.size());
 
-  const std::vector<std::string> methods = {"stage 1", "bhattacharyya", "L1", "chi2",
-                                            "stage 1 x bhattacharyya (rank product)"};
+  const std::vector<std::string> methods = {"stage 1",
+                                            "bhattacharyya",
+                                            "L1",
+                                            "chi2",
+                                            "stage 1 x bhattacharyya (rank product)",
+                                            "chi2 near pairs",
+                                            "chi2 + chi2 near pairs",
+                                            "chi2 in turn with stage 1",
+                                            "chi2 near pairs in turn with stage 1",
+                                            "chi2 + chi2 near in turn with stage 1"};
+  // The order of taking the shapes by `first` and by `second` in turn (each shape once),
+  // as a rank per shape.
+  const auto in_turn = [&](const std::vector<double>& first, const std::vector<double>& second) {
+    std::vector<int> a(names.size()), b(names.size());
+    for (std::size_t i = 0; i < a.size(); ++i) a[i] = b[i] = static_cast<int>(i);
+    std::sort(a.begin(), a.end(), [&](int x, int y) { return first[x] < first[y]; });
+    std::sort(b.begin(), b.end(), [&](int x, int y) { return second[x] < second[y]; });
+    std::vector<double> rank(names.size(), -1);
+    int next = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      for (const int s : {a[i], b[i]})
+        if (rank[s] < 0) rank[s] = next++;
+    return rank;
+  };
   std::map<std::tuple<double, std::string, std::string>, Tally> tallies;
   int done = 0;
   for (const ManifestEntry& e : collection.manifest.shapes) {
@@ -145,12 +191,19 @@ int main(int argc, char** argv) {
     for (const double factor : boundary_factors) {
       const std::vector<double> hq =
           pair_histogram(scan, bins, factor * scan.dense_radius(), max_samples);
+      const std::vector<double> hq_near =
+          pair_histogram(scan, bins, factor * scan.dense_radius(), max_samples, neighbours);
       std::vector<std::vector<double>> scores(methods.size(), std::vector<double>(names.size()));
       std::vector<double> bhattacharyya_rank(names.size());
       for (std::size_t s = 0; s < names.size(); ++s) {
         scores[0][s] = stage1_rank[s];
         for (int k = 0; k < 3; ++k) scores[1 + k][s] = histogram_distance(hq, histograms[s], k);
+        scores[5][s] = histogram_distance(hq_near, near_histograms[s], 2);
+        scores[6][s] = scores[3][s] + scores[5][s];
       }
+      scores[7] = in_turn(scores[3], scores[0]);
+      scores[8] = in_turn(scores[5], scores[0]);
+      scores[9] = in_turn(scores[6], scores[0]);
       {
         std::vector<int> order(names.size());
         for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
