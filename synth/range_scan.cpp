@@ -133,7 +133,7 @@ RangeScan make_range_scan(const Mesh& posed, DeterministicRandom& random,
   const double complete_area = surface_area(posed);
   const MeshAdjacency adjacency = mesh_adjacency(posed);
 
-  constexpr int attempts = 40;
+  constexpr int attempts = 200;
   RangeScan result;
   std::vector<bool> kept;
   for (int attempt = 0; attempt < attempts && kept.empty(); ++attempt) {
