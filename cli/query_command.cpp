@@ -270,14 +270,13 @@ void print_result(const QueryOptions& options, const isopart::QueryResult& resul
   }
   table.print();
   fmt::print(
-      "\n{}.\n{}\nD_iso = stage 1 (ranking scan); stage 2 = s2, D^_iso (eq. 7) of the paper's "
-      "dense "
-      "map weighted by its area and chord imbalances; verification = the reported map's "
-      "verification score, inliers / (scan dense samples + unexplained stored samples); kappa = "
-      "the query's scale relative to "
-      "the hit. Timings (s): preparation "
-      "{:.3f}, "
-      "ranking {:.3f} (read {:.3f}), stage 2 {:.3f}; {} of {} shapes abandoned early\n",
+      "\n{}.\n{}\n"
+      "D_iso = stage 1 (ranking scan); stage 2 = s2, D^_iso (eq. 7) of the paper's dense map "
+      "weighted by its area and chord imbalances; verification = the reported map's "
+      "verification score, inliers / (scan dense samples + unexplained stored samples); "
+      "kappa = the query's scale relative to the hit. "
+      "Timings (s): preparation {:.3f}, ranking {:.3f} (read {:.3f}), stage 2 {:.3f}; "
+      "{} of {} shapes abandoned early\n",
       order_score_legend(), confidence_legend(), t.preparation, t.ranking_read + t.ranking_search,
       t.ranking_read, t.stage2, result.ranking_stats.shapes_abandoned,
       result.ranking_stats.shapes_scanned);
