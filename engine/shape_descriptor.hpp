@@ -46,8 +46,8 @@ struct DescriptorParams {
 // paper's). Denser samples make the screening of the sparse candidates see more of each
 // map, so a right one is lost there less often, and on real bodies they see the front-back
 // features that tell a half turn from the truth; they cost ranking, about three times the
-// bytes per stored shape and several times the query time, and a pair match about twice
-// the time of 0.12; a pair match ranks and stores nothing
+// bytes per stored shape and several times the query time, and a pair match more time
+// than at 0.12; a pair match ranks and stores nothing
 // (docs/experiments/2026-12-15-denser-samples.md, 2026-12-25-pair-radius-on-real-pairs.md).
 inline constexpr double pair_match_radius_factor = 0.08;
 

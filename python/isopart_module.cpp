@@ -493,10 +493,10 @@ PYBIND11_MODULE(isopart, m) {
       .def("query", &PyStore::query, py::arg("scan"), py::kw_only(), py::arg("top") = 10,
            py::arg("survivors") = 20, py::arg("label") = std::nullopt,
            py::arg("threads") = std::nullopt,
-           "Rank the stored shapes against a scan (path or (V, F) arrays), match the first "
-           "survivors of stage 1 (top >= 1, survivors >= 0; threads: at least 1, None for every "
-           "core, clamped to "
-           "max_worker_threads()). Returns the hits in list order, each a dict with the same "
+           "Rank the stored shapes against a scan (path or (V, F) arrays) and match stage 1's "
+           "`survivors` first shapes with dense maps (top >= 1, survivors >= 0; threads: at "
+           "least 1, None for every core, clamped to max_worker_threads()). Returns the hits in "
+           "list order, each a dict with the same "
            "keys: rank (1-based), name, label, d_iso (stage 1's D_iso), kappa (the scan's "
            "scale relative to the hit), matched (stage 2 matched it), order_score (what the "
            "list is ordered by, lowest first: the tier 0 re-rank, 1 stage 2, 2 stage 1, plus "
