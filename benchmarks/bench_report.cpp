@@ -233,6 +233,7 @@ nlohmann::json report_json(const BenchResults& r) {
   speed["indexing"] = {
       {"shapes_indexed", s.shapes_indexed},
       {"shapes_reused", s.shapes_reused},
+      {"shapes_removed", s.shapes_removed},
       {"seconds", s.index_seconds},
       {"describe_seconds_summed", s.index_describe_seconds},
       {"vertices", s.index_vertices},
@@ -513,6 +514,11 @@ std::string stages_markdown(const SpeedReport& s) {
 
 std::string indexing_markdown(const SpeedReport& s) {
   std::string md = "### Indexing\n\n";
+  if (s.shapes_removed > 0)
+    md += fmt::format(
+        "{} shapes of an earlier run that this collection does not store were "
+        "removed from the index.\n\n",
+        s.shapes_removed);
   if (s.shapes_indexed == 0)
     return md + fmt::format(
                     "The index was reused: {} shapes unchanged, none indexed in this run (run "

@@ -81,6 +81,21 @@ void index_collection(Store& store, const synth::Collection& collection,
   }
   if (entries.empty())
     throw std::runtime_error(collection.root.string() + ": no complete shapes to index");
+  // A store of an earlier run with another hold-out keeps shapes this collection holds out:
+  // its queries would find their own models. The bench's own store drops them; a store
+  // given by --database is not the bench's to change.
+  std::set<std::string> collection_names;
+  for (const IndexEntry& entry : entries) collection_names.insert(entry.name);
+  std::vector<std::string> stale;
+  for (const ShapeSummary& shape : store.list())
+    if (!collection_names.contains(shape.name)) stale.push_back(shape.name);
+  if (!stale.empty() && !options.database.empty())
+    throw std::runtime_error(fmt::format(
+        "{}: holds {} shapes the collection {} does not store (first: {}), which its queries "
+        "could find; give a database of this collection alone",
+        store.path(), stale.size(), collection.root.string(), stale.front()));
+  if (!stale.empty()) store.remove(stale);
+  speed.shapes_removed = static_cast<int>(stale.size());
   IndexOptions index_options;
   index_options.threads = options.threads;
   index_options.force = options.force_index;

@@ -164,6 +164,7 @@ struct SpeedProbe {
 struct SpeedReport {
   // Indexing of this run.
   int shapes_indexed = 0, shapes_reused = 0;
+  int shapes_removed = 0;  // stored by an earlier run, not in this collection
   double index_seconds = 0, index_describe_seconds = 0;  // wall; describe summed over files
   long long index_vertices = 0;
   // Queries (full ranking of every stored shape, the R survivors matched).

@@ -1,6 +1,7 @@
 // isopart bench: the Table-1 summaries and the error curve on hand-made pair records, and
 // the small default benchmark end to end (every report section, metrics consistent with
 // the ranked lists, index reuse on a second run).
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
@@ -355,4 +356,41 @@ TEST_CASE("the plots draw isopart beside the paper's pipeline per kind of query"
                                     "stroke-dasharray=\"6 4\" points=\"70.0,365.0 "));
   CHECK_THAT(curve, Catch::Contains(" 450.0,40.0 \"/>") && Catch::Contains(" 450.0,202.5 \"/>"));
   CHECK(pipeline_svgs(BenchResults{}).empty());
+}
+
+TEST_CASE(
+    "bench drops stored shapes its collection does not store, and refuses a given store "
+    "that holds them",
+    "[slow]") {
+  TempDir scratch;
+  const std::string collection = scratch / "collection";
+  const ProcessResult made = run_isopart({"synth", collection, "--classes", "human,cat", "--poses",
+                                          "2", "--partials", "1", "--vertices", "1200", "--json"});
+  REQUIRE(made.exit_code == 0);
+  const std::string out = scratch / "report";
+  const std::vector<std::string> bench = {"bench", collection,    "--out",
+                                          out,     "--no-probes", "--json"};
+  const ProcessResult first = run_isopart(bench);
+  INFO(first.err);
+  REQUIRE(first.exit_code == 0);
+  const int stored = nlohmann::json::parse(first.out)["stored_shapes"];
+  // A shape the collection holds out (here one of its partial scans) stored by another run.
+  const std::string stray = scratch / "stray.off";
+  std::filesystem::copy_file(collection + "/partial/human_part0.off", stray);
+  for (const std::string& db : {out + "/index.db", std::string(scratch / "given.db")})
+    REQUIRE(run_isopart({"index", db, stray, "-q"}).exit_code == 0);
+  const ProcessResult again = run_isopart(bench);
+  INFO(again.err);
+  REQUIRE(again.exit_code == 0);
+  const nlohmann::json second = nlohmann::json::parse(again.out);
+  CHECK(second["stored_shapes"] == stored);
+  CHECK(second["speed"]["indexing"]["shapes_removed"] == 1);
+  for (const auto& q : second["retrieval"]["queries"])
+    CHECK(std::ranges::count(q["ranked"].get<std::vector<std::string>>(), "stray") == 0);
+  std::vector<std::string> given = bench;
+  given.insert(given.end(), {"--db", scratch / "given.db"});
+  const ProcessResult refused = run_isopart(given);
+  CHECK(refused.exit_code != 0);
+  CHECK_THAT(refused.err, Catch::Contains("given.db") && Catch::Contains("does not store") &&
+                              Catch::Contains("stray"));
 }
