@@ -303,6 +303,10 @@ void add_scoring_options(CLI::App& cmd, isopart::Stage2Scoring& scoring) {
          "re-rank: weight of the refined map's chord imbalance (w'_chord)");
   weight("--rerank-area-weight", scoring.rerank_area_weight,
          "re-rank: weight of the refined map's local area imbalance (w'_area)");
+  cmd.add_flag_function(
+      "--no-rigid-fit", [&scoring](std::int64_t) { scoring.rigid_fit_tier = false; },
+      "no rigid fit of the survivors' maps: the hits a scan fits as stored are not placed first "
+      "(intrinsic scores alone)");
 }
 
 }  // namespace

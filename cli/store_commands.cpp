@@ -80,6 +80,7 @@ nlohmann::json stats_json(const isopart::StoreStats& stats) {
         {"geodesic_matrices", stats.geodesic_bytes},
         {"extremity_blocks", stats.extremity_bytes},
         {"sample_arrays", stats.sample_bytes},
+        {"surface_points", stats.surface_bytes},
         {"per_shape", stats.shapes > 0 ? double(stats.file_bytes) / stats.shapes : 0.0}}}};
   if (stats.last_run) {
     const auto& r = *stats.last_run;
@@ -117,11 +118,14 @@ void print_stats(const isopart::StoreStats& stats) {
   fmt::print(
       "size            {} on disk, {:.0f} bytes per shape in use ({:.0f} of BLOBs), {} free\n",
       format_bytes(stats.file_bytes), mean(double(stats.file_bytes - stats.free_bytes)),
-      mean(double(stats.geodesic_bytes + stats.extremity_bytes + stats.sample_bytes)),
+      mean(double(stats.geodesic_bytes + stats.extremity_bytes + stats.sample_bytes +
+                  stats.surface_bytes)),
       format_bytes(stats.free_bytes));
-  fmt::print("                geodesic matrices {}, extremity blocks {}, other sample data {}\n",
-             format_bytes(stats.geodesic_bytes), format_bytes(stats.extremity_bytes),
-             format_bytes(stats.sample_bytes));
+  fmt::print(
+      "                geodesic matrices {}, extremity blocks {}, other sample data {}, surface "
+      "points {}\n",
+      format_bytes(stats.geodesic_bytes), format_bytes(stats.extremity_bytes),
+      format_bytes(stats.sample_bytes), format_bytes(stats.surface_bytes));
   if (stats.last_run) {
     const auto& r = *stats.last_run;
     fmt::print("last index run  {}: indexed {}, skipped {}, failed {}{} in {:.1f} s (-j{})\n",

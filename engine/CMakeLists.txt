@@ -9,6 +9,8 @@ add_library(isopart_engine STATIC
   geodesics.cpp
   farthest_point_sampling.cpp
   shape_descriptor.cpp
+  surface_points.cpp
+  rigid_fit.cpp
   decimation.cpp
   distortion.cpp
   combinatorial_search.cpp

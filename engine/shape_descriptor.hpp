@@ -6,14 +6,15 @@
 #include <string>
 
 #include "farthest_point_sampling.hpp"
+#include "surface_points.hpp"
 
 namespace isopart {
 
 // Bumped whenever a change alters the descriptor computed from the same mesh.
 // 2: outward normals, 3: open meshes by local convexity, 4: open meshes' intrinsic lengths
 // with their noise's lengthening divided out, 5: meshes above describe_vertex_budget
-// described on a decimated copy.
-inline constexpr int descriptor_algorithm_version = 5;
+// described on a decimated copy, 6: surface points (surface_points.hpp).
+inline constexpr int descriptor_algorithm_version = 6;
 
 // Vertices above which describe_shape measures a decimated copy (decimation.hpp) of the
 // mesh: a bound on the cost of very large meshes (a 655K-vertex sphere takes 52 s whole).
@@ -69,6 +70,9 @@ struct ShapeDescriptor {
   std::vector<int> sample_file_vertex_ids;
   std::vector<Eigen::Vector3d> sample_positions;
   std::vector<Eigen::Vector3d> sample_normals;
+  // The surface as points for extrinsic checks (rigid_fit.hpp), from the input mesh; empty
+  // in a record older than schema version 6.
+  SurfacePoints surface;
   // Distance of each sample to the mesh boundary (scan_boundary.hpp), computed for a scan
   // and not stored: empty for a stored shape, which is complete.
   std::vector<double> sample_boundary_distances;

@@ -7,6 +7,8 @@ namespace isopart {
 
 std::string to_string(OrderTier tier) {
   switch (tier) {
+    case OrderTier::rigid_fit:
+      return "rigid fit";
     case OrderTier::rerank:
       return "re-rank";
     case OrderTier::stage2:
@@ -42,12 +44,16 @@ std::vector<std::pair<std::string, double>> order_parts(const HitOrdering& order
     parts.emplace_back("refined_area_imbalance", ordering.refined.area_imbalance);
     parts.emplace_back("refined_chord_imbalance", ordering.refined.chord_imbalance);
   }
+  if (!std::isnan(ordering.rigid_residual))
+    parts.emplace_back("rigid_residual", ordering.rigid_residual);
   return parts;
 }
 
 std::string order_score_legend() {
-  return "order = the tier that placed the hit (0: re-ranked with its refined map, score s; "
-         "1: stage 2, score s2 of the paper's dense map; 2: stage 1 only, score its stage-1 rank, "
+  return "order = the tier that placed the hit (0: the scan fits it rigidly up to scale, a "
+         "piece of it as stored, score the fit's residual over its threshold; 1: re-ranked with "
+         "its refined map, score s; 2: stage 2, score s2 of the paper's dense map; 3: stage 1 "
+         "only, score its stage-1 rank, "
          "the pair signature and D_iso taken in turn, or D_iso under the paper's stage 1) plus "
          "that score x as x/(1+x): hits are listed by it, lowest first "
          "(query/hit_order.hpp)";

@@ -1,12 +1,14 @@
 // The one number a query's hits are listed by (lower first), and the parts it is made of.
 //
-// The list has up to three tiers, in this order, each sorted by its own score
-// (stage2_scoring.hpp): the first Stage2Scoring::rerank_count survivors by the re-rank's
-// s (their refined maps weighed in), the other survivors by stage 2's s2 (the paper's
+// The list has up to four tiers, in this order, each sorted by its own score
+// (stage2_scoring.hpp): the matched survivors the scan fits rigidly up to scale
+// (rigid_fit.hpp: a residual below rigid_fit_threshold, a piece of the stored shape as it
+// is), by that residual over the threshold; the first Stage2Scoring::rerank_count survivors by the
+// re-rank's s (their refined maps weighed in), the other survivors by stage 2's s2 (the paper's
 // dense map; D̂_iso of the match's map under the paper's rule and --no-verify), and the
 // shapes stage 2 did not match, by stage 1's order (its rank when the pair signature and D_iso were
 // taken in turn; D_iso under the paper's stage 1; the signature distance alone). The scores of two
-// tiers are not on one scale, so the order score is the tier (0, 1 or 2) plus the tier's score x
+// tiers are not on one scale, so the order score is the tier (0 to 3) plus the tier's score x
 // squashed into [0, 1) as x / (1 + x): non-decreasing down every list, and the same for the same
 // tier and score in any query.
 #pragma once
@@ -18,9 +20,9 @@
 
 namespace isopart {
 
-enum class OrderTier { rerank = 0, stage2 = 1, stage1 = 2 };
+enum class OrderTier { rigid_fit = 0, rerank = 1, stage2 = 2, stage1 = 3 };
 
-// "re-rank", "stage 2" or "stage 1".
+// "rigid fit", "re-rank", "stage 2" or "stage 1".
 std::string to_string(OrderTier tier);
 
 // The terms of a stage-2 or re-rank score: D̂_iso of the map, its local area imbalance and
@@ -46,6 +48,9 @@ struct HitOrdering {
   bool stage2_weighted = true;  // false under the paper's rule: s2 is D̂_iso alone
   // The refined map's terms, for the tier rerank.
   Stage2Terms refined;
+  // The least residual of the scan's rigid fit onto the shape (rigid_fit.hpp) from the paper's
+  // dense map and, for a matched hit, from the reported map; NaN where not measured.
+  double rigid_residual = std::numeric_limits<double>::quiet_NaN();
 };
 
 // tier + x / (1 + x), x = the tier's score (clamped at 0).
@@ -55,7 +60,8 @@ double order_score(const HitOrdering& ordering);
 // tier's terms: "stage1_distortion", "stage1_rank" and (where computed)
 // "signature_distance" for stage 1; "stage2_score", "dhat_iso" and (unless
 // under the paper's rule) "area_imbalance", "chord_imbalance" for stage 2; and for the
-// re-rank also "refined_dhat_iso", "refined_area_imbalance", "refined_chord_imbalance".
+// re-rank also "refined_dhat_iso", "refined_area_imbalance", "refined_chord_imbalance"; then
+// "rigid_residual" wherever it was measured.
 std::vector<std::pair<std::string, double>> order_parts(const HitOrdering& ordering);
 
 // The table legend's sentence.

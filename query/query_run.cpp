@@ -14,6 +14,7 @@
 #include "area_balance.hpp"
 #include "pair_signature.hpp"
 #include "parameter_sets.hpp"
+#include "rigid_fit.hpp"
 #include "stopwatch.hpp"
 #include "worker_threads.hpp"
 
@@ -30,13 +31,20 @@ DescriptorParams indexing_params(Store& store) {
 namespace {
 
 // isopart's matcher for a survivor's reported map.
-void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params) {
+void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params,
+               bool rigid_fit_tier) {
   const auto start = std::chrono::steady_clock::now();
   MatchParams match = params;
   match.target_extremities =
       std::min(match.target_extremities, hit.shape.descriptor.samples.size());
   hit.match = match_shapes(scan, hit.shape.descriptor, match);
   hit.kappa = hit.match.kappa();
+  if (match.verify && rigid_fit_tier)
+    if (const std::optional<RigidFit> fit =
+            rigid_fit(scan, hit.shape.descriptor, hit.match.dense().pairs))
+      hit.ordering.rigid_residual = std::isnan(hit.ordering.rigid_residual)
+                                        ? fit->residual
+                                        : std::min(hit.ordering.rigid_residual, fit->residual);
   if (!match.verify) {
     hit.stage2_score = hit.match.dense().dhat_iso;
     hit.ordering.tier = OrderTier::stage2;
@@ -66,6 +74,10 @@ void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   hit.ordering.tier = OrderTier::stage2;
   hit.ordering.tier_score = hit.ordering.stage2_score = hit.stage2_score;
   hit.ordering.stage2 = {map.dense().dhat_iso, imbalance.value_or(0), map.best().chord_imbalance};
+  if (scoring.rigid_fit_tier)
+    if (const std::optional<RigidFit> fit =
+            rigid_fit(scan, hit.shape.descriptor, map.dense().pairs))
+      hit.ordering.rigid_residual = fit->residual;
   hit.match_seconds += seconds_since(start);
 }
 
@@ -82,7 +94,8 @@ void fill_confidences(std::vector<QueryHit>& hits, const std::vector<SurvivorSco
     const ConfidenceEvidence evidence =
         confidence_evidence(hit.label, hit.ordering.stage2_score, hit.match.dense().dhat_iso,
                             static_cast<int>(r), survivors, reranked_labels, stored_labels);
-    hit.confidence = hit_confidence(evidence);
+    hit.confidence =
+        hit.ordering.tier == OrderTier::rigid_fit ? rigid_fit_confidence : hit_confidence(evidence);
     hit.confidence_evidence = evidence;
   }
 }
@@ -322,7 +335,7 @@ int match_survivors(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_sha
     if (score_first)
       score_hit(hit, scan_shape, params.match, params.scoring);
     else
-      match_hit(hit, scan_shape, params.match);
+      match_hit(hit, scan_shape, params.match, false);
   });
   const auto scored = static_cast<int>(survivors_end - hits.begin());
   const auto by_stage2_score = [](const QueryHit& a, const QueryHit& b) {
@@ -341,11 +354,21 @@ int match_survivors(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_sha
     keep_first(params.top);
     return scored;
   }
+  // Survivors the scan fits rigidly first (by their residual), so that they are matched.
+  const auto fits_rigidly = [](const QueryHit& h) {
+    return h.ordering.rigid_residual < rigid_fit_threshold;  // false for NaN
+  };
+  const auto by_rigid_residual = [](const QueryHit& a, const QueryHit& b) {
+    return a.ordering.rigid_residual < b.ordering.rigid_residual;
+  };
+  std::stable_sort(hits.begin(), std::stable_partition(hits.begin(), survivors_end, fits_rigidly),
+                   by_rigid_residual);
   // The reported survivors (and at least the first rerank_count) matched by isopart's
   // matcher; the first rerank_count re-ranked with their refined maps' scores.
   keep_first(std::max(params.top, params.scoring.rerank_count));
-  const auto matched_end =
-      for_each_survivor([&](QueryHit& hit) { match_hit(hit, scan_shape, params.match); });
+  const auto matched_end = for_each_survivor([&](QueryHit& hit) {
+    match_hit(hit, scan_shape, params.match, params.scoring.rigid_fit_tier);
+  });
   const auto rerank_end = hits.begin() + std::min<std::ptrdiff_t>(params.scoring.rerank_count,
                                                                   matched_end - hits.begin());
   for (auto hit = hits.begin(); hit != rerank_end; ++hit) {
@@ -360,6 +383,13 @@ int match_survivors(std::vector<QueryHit>& hits, const ShapeDescriptor& scan_sha
     hit->ordering.refined = {map.dense().dhat_iso, area, map.best().chord_imbalance};
   }
   std::stable_sort(hits.begin(), rerank_end, by_stage2_score);
+  // The matched hits the scan fits rigidly (their reported maps measured too) ahead of all.
+  const auto fitted_end = std::stable_partition(hits.begin(), matched_end, fits_rigidly);
+  std::stable_sort(hits.begin(), fitted_end, by_rigid_residual);
+  for (auto hit = hits.begin(); hit != fitted_end; ++hit) {
+    hit->ordering.tier = OrderTier::rigid_fit;
+    hit->ordering.tier_score = hit->ordering.rigid_residual / rigid_fit_threshold;
+  }
   fill_confidences(hits, survivors, params.scoring.rerank_count, stored_labels);
   keep_first(params.top);
   return scored;

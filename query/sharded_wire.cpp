@@ -109,6 +109,8 @@ void put_stored_shape(WireWriter& out, const StoredShape& shape) {
   out.put_ints(d.sample_file_vertex_ids);
   out.put_vectors3(d.sample_positions);
   out.put_vectors3(d.sample_normals);
+  out.put_vectors3(d.surface.positions);
+  out.put_vectors3(d.surface.normals);
   out.put_doubles(d.sample_boundary_distances);
   out.put_string(to_string(d.params.backend));
   out.put_int(d.params.base_vertices);
@@ -137,6 +139,8 @@ StoredShape get_stored_shape(WireReader& in) {
   d.sample_file_vertex_ids = in.get_ints();
   d.sample_positions = in.get_vectors3();
   d.sample_normals = in.get_vectors3();
+  d.surface.positions = in.get_vectors3();
+  d.surface.normals = in.get_vectors3();
   d.sample_boundary_distances = in.get_doubles();
   d.params.backend = parse_geodesic_backend(in.get_string());
   d.params.base_vertices = static_cast<int>(in.get_int());

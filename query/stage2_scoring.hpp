@@ -37,6 +37,10 @@ struct Stage2Scoring {
   double rerank_refined_exponent = 0.5;  // α, the refined map's share of the score
   double rerank_chord_weight = 15;       // w'_chord
   double rerank_area_weight = 6;         // w'_area
+
+  // The rigid fit (rigid_fit.hpp) of every survivor's map: the matched survivors the scan
+  // fits as stored ahead of all others (hit_order.hpp); off, stage 2 stays intrinsic.
+  bool rigid_fit_tier = true;
 };
 
 // s2 from the paper's dense map's D̂_iso, area imbalance a and chord imbalance c.

@@ -31,7 +31,7 @@ constexpr int triangle_layout_version = 3;
 // From this version on, insertion radii, positions and normals are float32.
 constexpr int float32_samples_version = 4;
 
-// Columns of a full record, in the order read_shape() expects them.
+// Columns of a full record, in the order read_shape() expects them (then the surface points).
 constexpr std::string_view shape_columns =
     "s.name, s.label, s.source_path, s.content_hash, s.file_size, s.vertex_count, "
     "s.face_count, s.area, s.max_geodesic, s.bbox_min_x, s.bbox_min_y, s.bbox_min_z, "
@@ -42,6 +42,9 @@ constexpr std::string_view shape_columns =
 
 // From this version on, shapes hold their pair signature.
 constexpr int pair_signature_version = 5;
+// From this version on, shape_samples hold the surface points (surface_points.hpp): the
+// positions then the normals, float32.
+constexpr int surface_points_version = 6;
 
 // Columns of a ranking scan's row, in the order read_extremities() expects them.
 std::string extremity_columns(int schema_version) {
@@ -51,9 +54,10 @@ std::string extremity_columns(int schema_version) {
       schema_version >= pair_signature_version ? "s.pair_signature" : "NULL");
 }
 
-std::string full_record_query(std::string_view tail) {
-  return fmt::format("SELECT {} FROM shapes s JOIN shape_samples p USING (shape_id) {}",
-                     shape_columns, tail);
+std::string full_record_query(int schema_version, std::string_view tail) {
+  return fmt::format("SELECT {}, {} FROM shapes s JOIN shape_samples p USING (shape_id) {}",
+                     shape_columns,
+                     schema_version >= surface_points_version ? "p.surface_points" : "NULL", tail);
 }
 
 DescriptorParams read_params(const SqliteStatement& row, int first, int* algorithm_version,
@@ -109,6 +113,8 @@ std::string record_problem(const ShapeDescriptor& d) {
     if (!(std::isfinite(r) && r >= 0)) return fmt::format("insertion radius {}", r);
   if (!all_finite(d.sample_positions)) return "sample position not finite";
   if (!all_finite(d.sample_normals)) return "sample normal not finite";
+  if (!all_finite(d.surface.positions) || !all_finite(d.surface.normals))
+    return "surface point not finite";
   if (!d.samples.geodesics.allFinite() || (d.samples.geodesics.array() < 0).any())
     return "geodesic distance not finite or negative";
   return {};
@@ -153,6 +159,18 @@ StoredShape read_shape(const SqliteStatement& row, int schema_version, std::stri
   d.sample_normals = vectors(row.column_blob(26), count, fmt::format("{}.normals", n));
   d.samples.geodesics =
       decode_geodesics(row.column_blob(27), u, u, schema_version, fmt::format("{}.geodesics", n));
+  const auto surface = row.column_blob(28);
+  if (!surface.empty()) {
+    // 6 float32 values a point: positions, then normals.
+    if (surface.size() % 24 != 0)
+      throw StoreError(
+          fmt::format("{}: damaged record: surface points of {} bytes", owner, surface.size()));
+    const std::size_t points = surface.size() / 24;
+    std::vector<Eigen::Vector3d> both =
+        decode_float32_vectors3(surface, 2 * points, fmt::format("{}.surface_points", n));
+    d.surface.positions.assign(both.begin(), both.begin() + static_cast<std::ptrdiff_t>(points));
+    d.surface.normals.assign(both.begin() + static_cast<std::ptrdiff_t>(points), both.end());
+  }
   return shape;
 }
 
@@ -163,6 +181,8 @@ std::string descriptor_problem(const ShapeDescriptor& d) {
   if (d.sample_file_vertex_ids.size() != u) return "file vertex ids and samples differ in count";
   if (d.sample_positions.size() != u) return "positions and samples differ in count";
   if (d.sample_normals.size() != u) return "normals and samples differ in count";
+  if (d.surface.normals.size() != d.surface.positions.size())
+    return "surface points and normals differ in count";
   if (static_cast<std::size_t>(d.samples.geodesics.rows()) != u ||
       static_cast<std::size_t>(d.samples.geodesics.cols()) != u)
     return fmt::format("geodesic matrix is {}x{} for {} samples", d.samples.geodesics.rows(),
@@ -310,10 +330,14 @@ struct Store::Impl {
           .run();
     }
     const bool float32_samples = schema_version >= float32_samples_version;
-    StatementUse insert(statement(insert_samples,
-                                  "INSERT INTO shape_samples (shape_id, vertex_ids, "
-                                  "file_vertex_ids, insertion_radii, positions, normals, "
-                                  "geodesics) VALUES (?, ?, ?, ?, ?, ?, ?)"));
+    StatementUse insert(
+        statement(insert_samples, schema_version >= surface_points_version
+                                      ? "INSERT INTO shape_samples (shape_id, vertex_ids, "
+                                        "file_vertex_ids, insertion_radii, positions, normals, "
+                                        "geodesics, surface_points) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"
+                                      : "INSERT INTO shape_samples (shape_id, vertex_ids, "
+                                        "file_vertex_ids, insertion_radii, positions, normals, "
+                                        "geodesics) VALUES (?, ?, ?, ?, ?, ?, ?)"));
     insert->bind(shape_id)
         .bind_blob(encode_int32(d.samples.vertices))
         .bind_blob(schema_version >= triangle_layout_version &&
@@ -327,6 +351,11 @@ struct Store::Impl {
         .bind_blob(float32_samples ? encode_float32_vectors3(d.sample_normals)
                                    : encode_vectors3(d.sample_normals))
         .bind_blob(encode_geodesics(d.samples.geodesics, u, shape.name));
+    if (schema_version >= surface_points_version) {
+      std::vector<Eigen::Vector3d> both = d.surface.positions;
+      both.insert(both.end(), d.surface.normals.begin(), d.surface.normals.end());
+      insert->bind_blob(encode_float32_vectors3(both));
+    }
     insert->run();
   }
 
@@ -562,15 +591,16 @@ void Store::put_batch(std::span<const StoredShape> shapes,
 }
 
 std::optional<StoredShape> Store::get(std::string_view name) {
-  StatementUse select(
-      impl_->statement(impl_->select_by_name, full_record_query("WHERE s.name = ?")));
+  StatementUse select(impl_->statement(
+      impl_->select_by_name, full_record_query(impl_->schema_version, "WHERE s.name = ?")));
   select->bind(name);
   if (!select->step()) return std::nullopt;
   return read_shape(*select, impl_->schema_version, impl_->connection.path());
 }
 
 void Store::for_each_shape(const std::function<void(const StoredShape&)>& visit) {
-  StatementUse select(impl_->statement(impl_->select_all, full_record_query("ORDER BY s.name")));
+  StatementUse select(impl_->statement(
+      impl_->select_all, full_record_query(impl_->schema_version, "ORDER BY s.name")));
   while (select->step())
     visit(read_shape(*select, impl_->schema_version, impl_->connection.path()));
 }
@@ -840,12 +870,16 @@ StoreStats Store::stats() {
   }
   {
     SqliteStatement bytes(c,
-                          "SELECT total(length(geodesics)), total(length(vertex_ids) + "
-                          "length(file_vertex_ids) + length(insertion_radii) + "
-                          "length(positions) + length(normals)) FROM shape_samples");
+                          fmt::format("SELECT total(length(geodesics)), total(length(vertex_ids) + "
+                                      "length(file_vertex_ids) + length(insertion_radii) + "
+                                      "length(positions) + length(normals)), {} FROM shape_samples",
+                                      impl_->schema_version >= surface_points_version
+                                          ? "total(length(surface_points))"
+                                          : "0"));
     bytes.step();
     stats.geodesic_bytes = bytes.column_integer(0);
     stats.sample_bytes = bytes.column_integer(1);
+    stats.surface_bytes = bytes.column_integer(2);
   }
   {
     SqliteStatement labels(c,

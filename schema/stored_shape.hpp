@@ -121,6 +121,7 @@ struct StoreStats {
   std::int64_t geodesic_bytes = 0;   // U x U matrices
   std::int64_t extremity_bytes = 0;  // E x E blocks
   std::int64_t sample_bytes = 0;     // ids, radii, positions, normals
+  std::int64_t surface_bytes = 0;    // surface points (schema version 6)
   std::int64_t file_bytes = 0;       // database file plus its WAL
   std::int64_t free_bytes = 0;       // pages on the free list (reclaimed by VACUUM)
   std::optional<IndexRunRecord> last_run;

@@ -165,8 +165,11 @@ TEST_CASE("damaged database: a file cut short inside its last shape's samples", 
   }
   const int page_size = page_size_of(db);
   const std::size_t pages = std::filesystem::file_size(db) / page_size;
-  // The layout this relies on: the last shape's matrix ends on the file's last page.
-  REQUIRE(page_of_geodesics(db, shapes[3], 1.0, page_size) == pages - 1);
+  // The layout this relies on: the last shape's matrix, then its surface points (24 bytes a
+  // point), end the file.
+  const std::size_t surface_pages =
+      24 * static_cast<std::size_t>(shapes[3].descriptor.surface.size()) / page_size + 1;
+  REQUIRE(page_of_geodesics(db, shapes[3], 1.0, page_size) + surface_pages >= pages - 1);
   const std::size_t cut = page_of_geodesics(db, shapes[3], 0.5, page_size);
   std::filesystem::resize_file(db, cut * page_size);
   // Other commands refuse it in one line that names the way out (SQLite cannot open it).

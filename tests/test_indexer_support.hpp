@@ -142,7 +142,8 @@ inline isopart::ShapeDescriptor at_store_precision(isopart::ShapeDescriptor d) {
   for (Eigen::Index k = 0; k < d.samples.geodesics.size(); ++k)
     d.samples.geodesics.data()[k] = to_float32(d.samples.geodesics.data()[k]);
   for (double& r : d.samples.insertion_radii) r = to_float32(r);
-  for (auto* vectors : {&d.sample_positions, &d.sample_normals})
+  for (auto* vectors :
+       {&d.sample_positions, &d.sample_normals, &d.surface.positions, &d.surface.normals})
     for (Eigen::Vector3d& v : *vectors)
       for (int k = 0; k < 3; ++k) v[k] = to_float32(v[k]);
   return d;

@@ -5,10 +5,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "hit_confidence.hpp"
 #include "input_changes.hpp"
 #include "match.hpp"
 #include "mesh_io.hpp"
 #include "primitive_meshes.hpp"
+#include "rigid_fit.hpp"
 #include "test_indexer_support.hpp"
 
 using namespace isopart;
@@ -178,9 +180,10 @@ TEST_CASE("isopart query lists its hits by one order score, shown with its parts
               .exit_code == 0);
   write_off(stretched(icosphere(2), {0.6, 0.65, 0.5}), dir / "scan.off");
   // --survivors 6 of --top 8: five re-ranked with their refined maps, one by stage 2 alone,
-  // two by stage 1 alone.
+  // two by stage 1 alone (the rigid fit off: these ellipsoids fit one another within it).
   const std::vector<std::string> query = {
-      "query", dir / "db.sqlite", dir / "scan.off", "--top", "8", "--survivors", "6"};
+      "query", dir / "db.sqlite", dir / "scan.off", "--top", "8", "--survivors",
+      "6",     "--no-rigid-fit"};
   std::vector<std::string> json_query = query;
   json_query.push_back("--json");
   const ProcessResult as_json = run_isopart(json_query);
@@ -193,7 +196,10 @@ TEST_CASE("isopart query lists its hits by one order score, shown with its parts
     const auto& hit = hits[r];
     tiers.push_back(hit["order"]["tier"].get<std::string>());
     const double x = hit["order"]["tier_score"].get<double>();
-    const int tier = tiers.back() == "re-rank" ? 0 : tiers.back() == "stage 2" ? 1 : 2;
+    const int tier = tiers.back() == "rigid fit" ? 0
+                     : tiers.back() == "re-rank" ? 1
+                     : tiers.back() == "stage 2" ? 2
+                                                 : 3;
     CHECK(hit["order_score"].get<double>() == Approx(tier + x / (1 + x)));
     if (r > 0) CHECK(hit["order_score"].get<double>() >= hits[r - 1]["order_score"].get<double>());
     if (tiers.back() == "stage 1") {
@@ -224,6 +230,36 @@ TEST_CASE("isopart query lists its hits by one order score, shown with its parts
     if (r > 0) CHECK(std::stod(rows[r][3]) >= std::stod(rows[r - 1][3]));
     CHECK_THAT(rows[r][4], Catch::StartsWith(tiers[r]));
   }
+
+  // With the rigid fit: the survivors the scan fits within the threshold first, by their
+  // residual over it; the order score still non-decreasing.
+  std::vector<std::string> fitted_query = query;
+  fitted_query.back() = "--json";
+  const ProcessResult fitted = run_isopart(fitted_query);
+  REQUIRE(fitted.exit_code == 0);
+  const auto fitted_hits = nlohmann::json::parse(fitted.out)["hits"];
+  REQUIRE(fitted_hits.size() == 8);
+  bool fits_ended = false;
+  int fits = 0;
+  for (std::size_t r = 0; r < fitted_hits.size(); ++r) {
+    const auto& order = fitted_hits[r]["order"];
+    if (r > 0)
+      CHECK(fitted_hits[r]["order_score"].get<double>() >=
+            fitted_hits[r - 1]["order_score"].get<double>());
+    if (order["tier"] == "rigid fit") {
+      CHECK_FALSE(fits_ended);
+      ++fits;
+      CHECK(order["rigid_residual"].get<double>() < isopart::rigid_fit_threshold);
+      CHECK(order["tier_score"].get<double>() ==
+            Approx(order["rigid_residual"].get<double>() / isopart::rigid_fit_threshold));
+      CHECK(fitted_hits[r]["confidence"].get<double>() == isopart::rigid_fit_confidence);
+    } else {
+      fits_ended = true;
+      if (order.contains("rigid_residual"))
+        CHECK(order["rigid_residual"].get<double>() >= isopart::rigid_fit_threshold);
+    }
+  }
+  CHECK(fits > 0);
 }
 
 TEST_CASE("the CLI says what is wrong at its edges", "[cli][edges]") {

@@ -91,6 +91,8 @@ void require_same_record(const StoredShape& a, const StoredShape& b) {
   CHECK(x.sample_file_vertex_ids == y.sample_file_vertex_ids);
   CHECK(same_bits(x.sample_positions, y.sample_positions));
   CHECK(same_bits(x.sample_normals, y.sample_normals));
+  CHECK(same_bits(x.surface.positions, y.surface.positions));
+  CHECK(same_bits(x.surface.normals, y.surface.normals));
   CHECK(x.params.backend == y.params.backend);
   CHECK(x.params.base_vertices == y.params.base_vertices);
   CHECK(x.params.max_samples == y.params.max_samples);
@@ -114,6 +116,7 @@ TEST_CASE("store: a record round-trips bit-exactly, matrix, radii, positions, no
     Store store = Store::open(path);  // reopened: nothing cached
     const std::optional<StoredShape> first = store.get(original.name);
     REQUIRE(first);
+    CHECK(first->descriptor.surface.size() == original.descriptor.surface.size());
     // Everything bit-exact except the matrix, the radii, positions and normals, which are
     // the float casts of the doubles.
     require_same_record(as_stored(original), *first);

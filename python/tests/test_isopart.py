@@ -338,8 +338,9 @@ def test_query_hits_have_the_same_keys_matched_or_not(tmp_path):
     assert matched.keys() == unmatched.keys()
     assert unmatched["dense"].shape == (0, 2) and unmatched["sparse"].shape == (0, 2)
     assert unmatched["dhat_iso"] is None and unmatched["verification_score"] is None
-    assert matched["order"]["tier"] == "re-rank" and unmatched["order"]["tier"] == "stage 1"
-    assert unmatched["order_score"] >= 2 and matched["order_score"] < 1
+    # The stored file itself fits its record rigidly (rigid_fit.hpp): the first tier.
+    assert matched["order"]["tier"] == "rigid fit" and unmatched["order"]["tier"] == "stage 1"
+    assert unmatched["order_score"] >= 3 and matched["order_score"] < 1
     assert 0 <= matched["confidence"] <= 1 and unmatched["confidence"] is None
     # Every key of a hit and of a match is named in the docstring that returns it.
     for key in matched:
