@@ -57,25 +57,48 @@ void nearest_points(const Points& from, const Points& to, std::vector<int>& near
   }
 }
 
-}  // namespace
-
-std::optional<RigidFit> rigid_fit(const ShapeDescriptor& scan, const ShapeDescriptor& target,
-                                  const std::vector<std::pair<int, int>>& pairs,
-                                  const RigidFitParams& params) {
-  if (scan.surface.empty() || target.surface.empty() || pairs.size() < 4) return std::nullopt;
+// The similarity that maps the pairs' scan samples onto their target samples, refitted to
+// the nearest share of the pairs; `distances` the pairs' distances under it.
+Eigen::Matrix4d pairs_transform(const ShapeDescriptor& scan, const ShapeDescriptor& target,
+                                const std::vector<std::pair<int, int>>& pairs,
+                                const RigidFitParams& params, Eigen::VectorXd& distances) {
   Points from(3, static_cast<Eigen::Index>(pairs.size())), to(3, from.cols());
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     from.col(static_cast<Eigen::Index>(k)) = scan.sample_positions[pairs[k].first];
     to.col(static_cast<Eigen::Index>(k)) = target.sample_positions[pairs[k].second];
   }
-  // The map's pairs: fitted, then refitted to the nearest share of them.
   Eigen::Matrix4d transform = Eigen::umeyama(from, to, true);
-  const int pairs_kept = std::max(4, static_cast<int>(params.pair_kept_share * pairs.size()));
+  const int kept_count = std::max(4, static_cast<int>(params.pair_kept_share * pairs.size()));
   for (int round = 1; round < params.pair_rounds; ++round) {
-    const Eigen::VectorXd distances = (moved(transform, from) - to).colwise().norm();
-    const std::vector<int> kept = nearest_share(distances, pairs_kept);
+    distances = (moved(transform, from) - to).colwise().norm();
+    const std::vector<int> kept = nearest_share(distances, kept_count);
     transform = Eigen::umeyama(columns_of(from, kept), columns_of(to, kept), true);
   }
+  distances = (moved(transform, from) - to).colwise().norm();
+  return transform;
+}
+
+}  // namespace
+
+std::optional<double> pair_fit_residual(const ShapeDescriptor& scan, const ShapeDescriptor& target,
+                                        const std::vector<std::pair<int, int>>& pairs,
+                                        const RigidFitParams& params) {
+  if (pairs.size() < 4) return std::nullopt;
+  Eigen::VectorXd distances;
+  if (!pairs_transform(scan, target, pairs, params, distances).allFinite()) return std::nullopt;
+  std::vector<double> values(distances.data(), distances.data() + distances.size());
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle / std::sqrt(target.area);
+}
+
+std::optional<RigidFit> rigid_fit(const ShapeDescriptor& scan, const ShapeDescriptor& target,
+                                  const std::vector<std::pair<int, int>>& pairs,
+                                  const RigidFitParams& params) {
+  if (scan.surface.empty() || target.surface.empty() || pairs.size() < 4) return std::nullopt;
+  // The map's pairs: fitted, then refitted to the nearest share of them.
+  Eigen::VectorXd pair_distances;
+  Eigen::Matrix4d transform = pairs_transform(scan, target, pairs, params, pair_distances);
   if (!transform.allFinite()) return std::nullopt;
   const auto scale_of = [](const Eigen::Matrix4d& t) {
     return std::cbrt(std::max(0.0, t.topLeftCorner<3, 3>().determinant()));

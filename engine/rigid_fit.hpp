@@ -44,6 +44,14 @@ struct RigidFit {
 // of another class than a query's below it (docs/experiments/2026-12-25-rigid-fit.md).
 inline constexpr double rigid_fit_threshold = 0.01;
 
+// How well `pairs` alone fit a similarity: the median distance of the scan samples, moved by
+// the pairs' trimmed fit (the first stage of rigid_fit), to their target samples, over
+// √(target area); nullopt for fewer than 4 pairs. A cheap screen of many maps for the few
+// worth starting rigid_fit from.
+std::optional<double> pair_fit_residual(const ShapeDescriptor& scan, const ShapeDescriptor& target,
+                                        const std::vector<std::pair<int, int>>& pairs,
+                                        const RigidFitParams& params = {});
+
 // The fit of `scan` onto `target` started from `pairs` (scan sample, target sample);
 // nullopt when either has no surface points, fewer than 4 pairs are given, or the rounds
 // changed the scale by more than largest_scale_change.

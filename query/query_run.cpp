@@ -30,6 +30,26 @@ DescriptorParams indexing_params(Store& store) {
 
 namespace {
 
+// The candidates of a match whose dense maps a rigid fit starts from: the chosen one and the
+// rigid_fit_other_starts others whose pairs alone fit a similarity best, so that a right map
+// the matcher did not choose (it chose a half turn, say) is tried too.
+constexpr int rigid_fit_other_starts = 2;
+std::vector<int> rigid_fit_starts(const ShapeDescriptor& scan, const ShapeDescriptor& target,
+                                  const MatchResult& match) {
+  std::vector<std::pair<double, int>> others;
+  for (int c = 0; c < static_cast<int>(match.candidates.size()); ++c)
+    if (c != match.chosen)
+      if (const std::optional<double> r =
+              pair_fit_residual(scan, target, match.candidates[c].dense.pairs))
+        others.emplace_back(*r, c);
+  const auto kept = std::min<std::size_t>(rigid_fit_other_starts, others.size());
+  std::partial_sort(others.begin(), others.begin() + static_cast<std::ptrdiff_t>(kept),
+                    others.end());
+  std::vector<int> starts = {match.chosen};
+  for (std::size_t k = 0; k < kept; ++k) starts.push_back(others[k].second);
+  return starts;
+}
+
 // isopart's matcher for a survivor's reported map.
 void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& params,
                bool rigid_fit_tier) {
@@ -40,11 +60,12 @@ void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   hit.match = match_shapes(scan, hit.shape.descriptor, match);
   hit.kappa = hit.match.kappa();
   if (match.verify && rigid_fit_tier)
-    if (const std::optional<RigidFit> fit =
-            rigid_fit(scan, hit.shape.descriptor, hit.match.dense().pairs))
-      hit.ordering.rigid_residual = std::isnan(hit.ordering.rigid_residual)
-                                        ? fit->residual
-                                        : std::min(hit.ordering.rigid_residual, fit->residual);
+    for (const int c : rigid_fit_starts(scan, hit.shape.descriptor, hit.match))
+      if (const std::optional<RigidFit> fit =
+              rigid_fit(scan, hit.shape.descriptor, hit.match.candidates[c].dense.pairs))
+        hit.ordering.rigid_residual = std::isnan(hit.ordering.rigid_residual)
+                                          ? fit->residual
+                                          : std::min(hit.ordering.rigid_residual, fit->residual);
   if (!match.verify) {
     hit.stage2_score = hit.match.dense().dhat_iso;
     hit.ordering.tier = OrderTier::stage2;

@@ -115,6 +115,25 @@ TEST_CASE("a moved, turned and scaled crop of a shape fits it rigidly, at its sc
   CHECK(fit->scale == Approx(1 / 0.37).epsilon(1e-9));
 }
 
+TEST_CASE("the pairs' own fit: exact pairs of a moved copy fit to round-off, shuffled ones not") {
+  const Mesh shape = lumpy_shape();
+  const ShapeDescriptor target = fit_descriptor(shape);
+  const ShapeDescriptor scan =
+      fit_descriptor(moved(shape, similarity(2.5, {0, 1, 1}, 0.8, {1, 1, 1})));
+  auto pairs = pairs_by_vertex(scan, target, [](int v) { return v; });
+  REQUIRE(pairs.size() > 20);
+  const auto exact = pair_fit_residual(scan, target, pairs);
+  REQUIRE(exact);
+  CHECK(*exact < 1e-9);
+  // Each scan sample paired with the target sample of the next one: no similarity fits.
+  for (std::size_t k = 0; k < pairs.size(); ++k)
+    pairs[k].second = pairs[(k + 1) % pairs.size()].second;
+  const auto shuffled = pair_fit_residual(scan, target, pairs);
+  REQUIRE(shuffled);
+  CHECK(*shuffled > 0.05);
+  CHECK_FALSE(pair_fit_residual(scan, target, {{0, 0}, {1, 1}, {2, 2}}));
+}
+
 TEST_CASE("a mirror image and a shape with a bent part do not fit rigidly") {
   const Mesh shape = lumpy_shape();
   const ShapeDescriptor target = fit_descriptor(shape);
