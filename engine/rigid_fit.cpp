@@ -42,17 +42,24 @@ Points moved(const Eigen::Matrix4d& transform, const Points& points) {
 }
 
 // For every column of `from`, the nearest column of `to` and its distance (brute force: a
-// few hundred points each side, one matrix product).
+// few hundred points each side, one matrix product, laid out so that each point's
+// candidates are contiguous).
+// The search runs in float about the target points' centroid (half the bytes of double; a
+// float's round-off there is far below the distances that matter); the distances returned
+// are measured again in double.
 void nearest_points(const Points& from, const Points& to, std::vector<int>& nearest,
                     Eigen::VectorXd& distances) {
-  const Eigen::MatrixXd squared =
-      (-2 * from.transpose() * to).colwise() + from.colwise().squaredNorm().transpose();
-  const Eigen::RowVectorXd to_norms = to.colwise().squaredNorm();
+  const Eigen::Vector3d centre = to.rowwise().mean();
+  const Eigen::Matrix3Xf from_f = (from.colwise() - centre).cast<float>();
+  const Eigen::Matrix3Xf to_f = (to.colwise() - centre).cast<float>();
+  const Eigen::MatrixXf squared =
+      (-2 * to_f.transpose() * from_f).colwise() + to_f.colwise().squaredNorm().transpose();
   nearest.resize(static_cast<std::size_t>(from.cols()));
   distances.resize(from.cols());
   for (Eigen::Index i = 0; i < from.cols(); ++i) {
     Eigen::Index j = 0;
-    distances[i] = std::sqrt(std::max(0.0, (squared.row(i) + to_norms).minCoeff(&j)));
+    squared.col(i).minCoeff(&j);
+    distances[i] = (from.col(i) - to.col(j)).norm();
     nearest[static_cast<std::size_t>(i)] = static_cast<int>(j);
   }
 }

@@ -31,23 +31,36 @@ DescriptorParams indexing_params(Store& store) {
 namespace {
 
 // The candidates of a match whose dense maps a rigid fit starts from: the chosen one and the
-// rigid_fit_other_starts others whose pairs alone fit a similarity best, so that a right map
-// the matcher did not choose (it chose a half turn, say) is tried too.
-constexpr int rigid_fit_other_starts = 2;
+// `other_starts` others whose pairs alone fit a similarity best, so that a right map the
+// matcher did not choose (it chose a half turn, say) is tried too. Two for a matched hit's
+// match; none for stage 2's (the paper's five candidates): there they moved no hit on the
+// development queries (docs/experiments/2026-12-25-rigid-fit.md).
+constexpr int matched_rigid_fit_other_starts = 2;
 std::vector<int> rigid_fit_starts(const ShapeDescriptor& scan, const ShapeDescriptor& target,
-                                  const MatchResult& match) {
+                                  const MatchResult& match, int other_starts) {
   std::vector<std::pair<double, int>> others;
-  for (int c = 0; c < static_cast<int>(match.candidates.size()); ++c)
+  for (int c = 0; other_starts > 0 && c < static_cast<int>(match.candidates.size()); ++c)
     if (c != match.chosen)
       if (const std::optional<double> r =
               pair_fit_residual(scan, target, match.candidates[c].dense.pairs))
         others.emplace_back(*r, c);
-  const auto kept = std::min<std::size_t>(rigid_fit_other_starts, others.size());
+  const auto kept = std::min<std::size_t>(static_cast<std::size_t>(other_starts), others.size());
   std::partial_sort(others.begin(), others.begin() + static_cast<std::ptrdiff_t>(kept),
                     others.end());
   std::vector<int> starts = {match.chosen};
   for (std::size_t k = 0; k < kept; ++k) starts.push_back(others[k].second);
   return starts;
+}
+
+// The least residual of the rigid fits from a match's starts; NaN when none could be made.
+double least_rigid_residual(const ShapeDescriptor& scan, const ShapeDescriptor& target,
+                            const MatchResult& match, int other_starts) {
+  double least = std::numeric_limits<double>::quiet_NaN();
+  for (const int c : rigid_fit_starts(scan, target, match, other_starts))
+    if (const std::optional<RigidFit> fit =
+            rigid_fit(scan, target, match.candidates[c].dense.pairs))
+      least = std::fmin(least, fit->residual);
+  return least;
 }
 
 // isopart's matcher for a survivor's reported map.
@@ -60,12 +73,9 @@ void match_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   hit.match = match_shapes(scan, hit.shape.descriptor, match);
   hit.kappa = hit.match.kappa();
   if (match.verify && rigid_fit_tier)
-    for (const int c : rigid_fit_starts(scan, hit.shape.descriptor, hit.match))
-      if (const std::optional<RigidFit> fit =
-              rigid_fit(scan, hit.shape.descriptor, hit.match.candidates[c].dense.pairs))
-        hit.ordering.rigid_residual = std::isnan(hit.ordering.rigid_residual)
-                                          ? fit->residual
-                                          : std::min(hit.ordering.rigid_residual, fit->residual);
+    hit.ordering.rigid_residual = std::fmin(
+        hit.ordering.rigid_residual, least_rigid_residual(scan, hit.shape.descriptor, hit.match,
+                                                          matched_rigid_fit_other_starts));
   if (!match.verify) {
     hit.stage2_score = hit.match.dense().dhat_iso;
     hit.ordering.tier = OrderTier::stage2;
@@ -96,9 +106,7 @@ void score_hit(QueryHit& hit, const ShapeDescriptor& scan, const MatchParams& pa
   hit.ordering.tier_score = hit.ordering.stage2_score = hit.stage2_score;
   hit.ordering.stage2 = {map.dense().dhat_iso, imbalance.value_or(0), map.best().chord_imbalance};
   if (scoring.rigid_fit_tier)
-    if (const std::optional<RigidFit> fit =
-            rigid_fit(scan, hit.shape.descriptor, map.dense().pairs))
-      hit.ordering.rigid_residual = fit->residual;
+    hit.ordering.rigid_residual = least_rigid_residual(scan, hit.shape.descriptor, map, 0);
   hit.match_seconds += seconds_since(start);
 }
 
