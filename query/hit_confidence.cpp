@@ -50,7 +50,7 @@ std::string confidence_legend() {
   return "confidence = the probability that the hit is of the scan's class (not that it is the "
          "scan's own model, which a query cannot know), fitted on development queries from its "
          "stage-2 margin over survivors of other labels, the labels of the re-ranked hits, its "
-         "label's share of the store, its map's D^_iso and its rank; 0.986 for a hit the "
+         "label's share of the store, its map's D^_iso and its rank; 0.988 for a hit the "
          "scan fits rigidly (the share of such development hits of the query's class); - for "
          "hits of stage 1 only and under the paper's rule.";
 }

@@ -52,11 +52,11 @@ inline constexpr double confidence_log_dhat_iso_weight = -2.3203;
 inline constexpr double confidence_rank_weight = -0.0131;
 
 // The confidence of a hit the scan fits rigidly (rigid_fit.hpp, the tier "rigid fit"):
-// (k + 1) / (n + 2) over the development queries' hits so placed, all n = 69 of which
+// (k + 1) / (n + 2) over the development queries' hits so placed, all n = 83 of which
 // (query seed 1 on SHREC'07 and TOSCA/SCAPE, seed 4 on TOSCA/SCAPE) were of the query's
 // class (docs/experiments/2026-12-25-rigid-fit.md); the logistic model gave them 0.43 on
 // average on TOSCA/SCAPE.
-inline constexpr double rigid_fit_confidence = 70.0 / 71.0;
+inline constexpr double rigid_fit_confidence = 84.0 / 85.0;
 
 // The model's logit and its probability 1 / (1 + e^-logit), in [0, 1] (0 for a NaN term).
 double confidence_logit(const ConfidenceEvidence& evidence);
