@@ -69,7 +69,7 @@ ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params,
     shape.sample_positions.push_back(mesh.positions[v]);
     shape.sample_normals.push_back(normals[v]);
   }
-  shape.surface = surface_points(mesh);
+  shape.surface = surface_points(mesh, normals);
   return shape;
 }
 

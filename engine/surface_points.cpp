@@ -5,7 +5,8 @@
 
 namespace isopart {
 
-SurfacePoints surface_points(const Mesh& mesh, int count) {
+SurfacePoints surface_points(const Mesh& mesh, const std::vector<Eigen::Vector3d>& normals,
+                             int count) {
   SurfacePoints points;
   const int n = mesh.vertex_count();
   if (n == 0 || count <= 0) return points;
@@ -17,7 +18,6 @@ SurfacePoints surface_points(const Mesh& mesh, int count) {
     if ((mesh.positions[v] - centroid).squaredNorm() >
         (mesh.positions[next] - centroid).squaredNorm())
       next = v;
-  const std::vector<Eigen::Vector3d> normals = vertex_normals(mesh);
   std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
   for (int k = 0; k < std::min(count, n); ++k) {
     points.positions.push_back(mesh.positions[next]);

@@ -25,7 +25,9 @@ struct SurfacePoints {
 inline constexpr int surface_point_count = 512;
 
 // `count` vertices (all of them when there are fewer) by farthest-point sampling in space,
-// from the vertex farthest from the centroid; their positions and vertex normals.
-SurfacePoints surface_points(const Mesh& mesh, int count = surface_point_count);
+// from the vertex farthest from the centroid; their positions and `normals` (the mesh's
+// vertex_normals, which describe_shape has at hand).
+SurfacePoints surface_points(const Mesh& mesh, const std::vector<Eigen::Vector3d>& normals,
+                             int count = surface_point_count);
 
 }  // namespace isopart

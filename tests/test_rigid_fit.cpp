@@ -68,7 +68,7 @@ ShapeDescriptor fit_descriptor(const Mesh& mesh) {
     shape.sample_positions.push_back(mesh.positions[v]);
     shape.sample_file_vertex_ids.push_back(mesh.file_vertex_id(v));
   }
-  shape.surface = surface_points(mesh, mesh.vertex_count());
+  shape.surface = surface_points(mesh, vertex_normals(mesh), mesh.vertex_count());
   shape.area = surface_area(mesh);
   return shape;
 }
@@ -179,7 +179,7 @@ TEST_CASE("a mirror image and a shape with a bent part do not fit rigidly") {
 
 TEST_CASE("surface points are distinct vertices that cover the surface within their spacing") {
   const Mesh shape = lumpy_shape();
-  const SurfacePoints points = surface_points(shape, 200);
+  const SurfacePoints points = surface_points(shape, vertex_normals(shape), 200);
   REQUIRE(points.size() == 200);
   REQUIRE(points.normals.size() == 200);
   double spacing = std::numeric_limits<double>::infinity();
@@ -197,5 +197,5 @@ TEST_CASE("surface points are distinct vertices that cover the surface within th
   }
   CHECK(cover <= spacing + 1e-12);
   for (const Eigen::Vector3d& n : points.normals) CHECK(n.norm() == Approx(1));
-  CHECK(surface_points(shape, 100000).size() == shape.vertex_count());
+  CHECK(surface_points(shape, vertex_normals(shape), 100000).size() == shape.vertex_count());
 }
