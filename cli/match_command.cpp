@@ -33,6 +33,7 @@ struct MatchOptions {
   isopart_cli::MatchOptions match;
   std::string backend = "heat";
   std::optional<double> radius_factor;  // unset: pair_match_radius_factor, or the paper's
+  bool open_notches = false;            // describe without closing boundary notches
   int top = 10;                         // candidate rows in the table (JSON lists every one)
   bool json = false;
 };
@@ -64,6 +65,7 @@ isopart::PairMatchOptions pair_options(const MatchOptions& options) {
   pair.match = isopart_cli::match_choices(options.match);
   pair.backend = isopart::parse_geodesic_backend(options.backend);
   pair.radius_factor = options.radius_factor;
+  pair.close_notches = !options.open_notches;
   return pair;
 }
 
@@ -145,7 +147,8 @@ nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
                        {"verify", r.params.verify},
                        {"orientation_step", r.params.use_orientation},
                        {"geodesics", options.backend},
-                       {"radius_factor", pair_options(options).dense_radius_factor()}};
+                       {"radius_factor", pair_options(options).dense_radius_factor()},
+                       {"close_notches", pair_options(options).closes_notches()}};
   nlohmann::json candidates = nlohmann::json::array();
   for (std::size_t i = 0; i < r.candidates.size(); ++i) {
     const MatchCandidate& c = r.result.candidates[i];
@@ -302,6 +305,9 @@ void add_match_command(CLI::App& app) {
                               isopart::pair_match_radius_factor,
                               isopart::DescriptorParams{}.dense_radius_factor))
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("--open-notches", options->open_notches,
+                "measure an open mesh's paths as a store does, without closing its boundary "
+                "notches first (closed by default, not with --paper)");
   cmd->add_option(
       "--gt", options->ground_truth_path,
       "ground truth: line i = target vertex of source vertex i (D_grd and the per-vertex "

@@ -18,6 +18,7 @@ add_library(isopart_engine STATIC
   dense_matching.cpp
   verification.cpp
   scan_boundary.cpp
+  boundary_notches.cpp
   noise_lengthening.cpp
   map_refinement.cpp
   match.cpp

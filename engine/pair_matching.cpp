@@ -32,6 +32,7 @@ PairMatch match_meshes(const Mesh& source, const std::string& source_name, const
   DescriptorParams descriptor;
   descriptor.backend = options.backend;
   descriptor.dense_radius_factor = options.dense_radius_factor();
+  descriptor.close_notches = options.closes_notches();
   PairMatch pair;
   const auto start = std::chrono::steady_clock::now();
   pair.source_shape = describe_named_shape(source, source_name, descriptor);

@@ -37,9 +37,15 @@ struct PairMatchOptions {
   MatchChoices match;
   GeodesicBackend backend = GeodesicBackend::heat;
   std::optional<double> radius_factor;  // unset: pair_radius_factor(match.paper)
+  // DescriptorParams::close_notches for both meshes: a range scan's ragged silhouette
+  // lengthens its paths, and kappa with them, unless its notches are closed
+  // (docs/experiments/2026-12-25-boundary-notches.md).
+  bool close_notches = true;
 
   // The dense radius factor both meshes are described with.
   double dense_radius_factor() const;
+  // Whether both are described with their notches closed (close_notches, not the paper's).
+  bool closes_notches() const { return close_notches && !match.paper; }
 };
 
 struct PairMatch {

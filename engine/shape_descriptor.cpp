@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "boundary_notches.hpp"
 #include "decimation.hpp"
 #include "noise_lengthening.hpp"
 #include "scan_boundary.hpp"
@@ -43,9 +44,14 @@ ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params,
   // the budget come from a decimated copy; the samples are then vertices of both.
   const std::optional<DecimatedMesh> coarse =
       mesh.vertex_count() > vertex_budget ? decimated(mesh, vertex_budget) : std::nullopt;
-  const Mesh& surface = coarse ? coarse->mesh : mesh;
-  shape.area = surface_area(surface);
-  shape.measured_vertex_count = surface.vertex_count();
+  const Mesh& measured = coarse ? coarse->mesh : mesh;
+  shape.area = surface_area(measured);
+  shape.measured_vertex_count = measured.vertex_count();
+  // The paths (and the boundary) with the notches closed, when asked for; the area is the
+  // mesh's own.
+  const std::optional<Mesh> closed =
+      params.close_notches ? std::optional(close_boundary_notches(measured).mesh) : std::nullopt;
+  const Mesh& surface = closed ? *closed : measured;
 
   const auto solver = make_geodesic_solver(surface, params.backend);
   SamplingParams sampling;

@@ -37,6 +37,10 @@ struct DescriptorParams {
   // any larger shape it is part of, are prefixes of it.
   double dense_radius_factor = 0.17;
   double sampling_margin = 0.8;
+  // Measure an open mesh's paths with its boundary notches closed (boundary_notches.hpp).
+  // Pair matches do (match_meshes); stores do not, and keep no column for it: a store's
+  // shapes and the scans queried against them are described without it.
+  bool close_notches = false;
 
   // Exact, field by field (doubles too): incremental indexing reindexes a shape whose
   // stored parameters differ in any bit from the ones asked for.

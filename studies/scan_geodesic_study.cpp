@@ -18,9 +18,11 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
+#include "boundary_notches.hpp"
 #include "evaluation.hpp"
 #include "geodesics.hpp"
 #include "mesh_io.hpp"
@@ -100,6 +102,17 @@ int main(int argc, char** argv) {
   app.add_option("SCALE", scale)->required();
   app.add_option("-K", k, "scan samples compared");
   app.add_option("--exact", exact, "also exact geodesics among the first E of them (slow)");
+  bool closed = false;
+  app.add_flag("--close-notches", closed,
+               "scan paths on the scan with its boundary notches closed (boundary_notches.hpp)");
+  NotchParams notches;
+  double ear_degrees = notches.largest_ear_angle * 180 / std::numbers::pi;
+  double normal_degrees = notches.largest_normal_angle * 180 / std::numbers::pi;
+  app.add_option("--ear-angle", ear_degrees, "with --close-notches: largest ear angle (degrees)");
+  app.add_option("--ear-edge", notches.longest_new_edge,
+                 "with --close-notches: longest new edge (mean edge lengths)");
+  app.add_option("--ear-normal", normal_degrees,
+                 "with --close-notches: largest ear normal angle (degrees)");
   CLI11_PARSE(app, argc, argv);
 
   const Mesh scan = load_mesh(scan_path).mesh;
@@ -126,9 +139,12 @@ int main(int argc, char** argv) {
   auto fields = [](const Mesh& m, GeodesicBackend backend, const std::vector<int>& sources) {
     return make_geodesic_solver(m, backend)->distances_from_each(sources);
   };
-  const auto scan_heat = fields(scan, GeodesicBackend::heat, scan_vertices);
+  notches.largest_ear_angle = ear_degrees * std::numbers::pi / 180;
+  notches.largest_normal_angle = normal_degrees * std::numbers::pi / 180;
+  const Mesh scan_measured = closed ? close_boundary_notches(scan, notches).mesh : scan;
+  const auto scan_heat = fields(scan_measured, GeodesicBackend::heat, scan_vertices);
   const auto mesh_heat = fields(mesh, GeodesicBackend::heat, mesh_vertices);
-  const auto scan_dijkstra = fields(scan, GeodesicBackend::dijkstra, scan_vertices);
+  const auto scan_dijkstra = fields(scan_measured, GeodesicBackend::dijkstra, scan_vertices);
   const auto mesh_dijkstra = fields(mesh, GeodesicBackend::dijkstra, mesh_vertices);
 
   const double radius = descriptor.dense_radius();
@@ -184,7 +200,7 @@ int main(int argc, char** argv) {
     const int e = std::min(exact, n);
     const std::vector<int> scan_first(scan_vertices.begin(), scan_vertices.begin() + e);
     const std::vector<int> mesh_first(mesh_vertices.begin(), mesh_vertices.begin() + e);
-    const auto scan_exact = exact_geodesics(scan, scan_first);
+    const auto scan_exact = exact_geodesics(scan_measured, scan_first);
     const auto mesh_exact = exact_geodesics(mesh, mesh_first);
     std::vector<double> exact_ratio, heat_ratio, heat_scan_error, heat_mesh_error;
     for (int i = 0; i < e; ++i)
