@@ -19,6 +19,7 @@ nlohmann::json input_json(const isopart::InputChanges& changes) {
           {"triangulated_polygons", r.triangulated_polygons},
           {"decimated_to", changes.decimated() ? nlohmann::json(changes.measured_vertices)
                                                : nlohmann::json(nullptr)},
+          {"notch_faces", changes.notch_faces},
           {"changes", isopart::input_changes_text(changes)}};
 }
 

@@ -135,7 +135,8 @@ nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
         {"vertices", mesh.mesh.vertex_count()},
         {"components", mesh.report.components},
         {"samples", shape.samples.size()},
-        {"input", isopart_cli::input_json(input_changes(mesh, shape.measured_vertex_count))}};
+        {"input", isopart_cli::input_json(input_changes(mesh, shape.measured_vertex_count,
+                                                        shape.measured_notch_faces))}};
   };
   nlohmann::json out;
   out["source"] = mesh_json(options.source_path, r.source, r.source_shape);
@@ -205,7 +206,8 @@ nlohmann::json report_json(const MatchReport& r, const MatchOptions& options) {
 
 void print_report(const MatchReport& r, const MatchOptions& options) {
   const auto changes = [](const isopart::LoadedMesh& mesh, const isopart::ShapeDescriptor& shape) {
-    return input_changes_text(input_changes(mesh, shape.measured_vertex_count));
+    return input_changes_text(
+        input_changes(mesh, shape.measured_vertex_count, shape.measured_notch_faces));
   };
   fmt::print("source {}: {} vertices, {} samples\n  input: {}\n",
              isopart_cli::printable(options.source_path), r.source.mesh.vertex_count(),

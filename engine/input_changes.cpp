@@ -16,11 +16,12 @@ std::string counted(int count, const char* singular, const char* plural) {
 bool InputChanges::changed() const {
   return load.components > 1 || load.dropped_vertices > 0 || load.dropped_faces > 0 ||
          load.split_vertices > 0 || load.merged_vertices > 0 || load.triangulated_polygons > 0 ||
-         decimated();
+         decimated() || notch_faces > 0;
 }
 
-InputChanges input_changes(const LoadedMesh& loaded, int measured_vertices) {
-  return {loaded.report, loaded.mesh.vertex_count(), loaded.mesh.face_count(), measured_vertices};
+InputChanges input_changes(const LoadedMesh& loaded, int measured_vertices, int notch_faces) {
+  return {loaded.report, loaded.mesh.vertex_count(), loaded.mesh.face_count(), measured_vertices,
+          notch_faces};
 }
 
 std::string input_changes_text(const InputChanges& c) {
@@ -56,6 +57,9 @@ std::string input_changes_text(const InputChanges& c) {
   if (c.decimated())
     parts.push_back("geodesics on a copy decimated to " +
                     counted(c.measured_vertices, "vertex", "vertices"));
+  if (c.notch_faces > 0)
+    parts.push_back("paths measured with " + counted(c.notch_faces, "face", "faces") +
+                    " closing boundary notches");
   std::string text;
   for (const std::string& part : parts) text += (text.empty() ? "" : "; ") + part;
   return text;

@@ -49,9 +49,10 @@ ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params,
   shape.measured_vertex_count = measured.vertex_count();
   // The paths (and the boundary) with the notches closed, when asked for; the area is the
   // mesh's own.
-  const std::optional<Mesh> closed =
-      params.close_notches ? std::optional(close_boundary_notches(measured).mesh) : std::nullopt;
-  const Mesh& surface = closed ? *closed : measured;
+  const std::optional<ClosedNotches> closed =
+      params.close_notches ? std::optional(close_boundary_notches(measured)) : std::nullopt;
+  const Mesh& surface = closed ? closed->mesh : measured;
+  shape.measured_notch_faces = closed ? closed->ears_added : 0;
 
   const auto solver = make_geodesic_solver(surface, params.backend);
   SamplingParams sampling;

@@ -86,6 +86,9 @@ struct ShapeDescriptor {
   // Vertices of the mesh the intrinsic quantities were measured on: the decimated copy's
   // above the budget, else vertex_count; computed, not stored (0 in a record read back).
   int measured_vertex_count = 0;
+  // Faces added to close boundary notches before measuring (params.close_notches); computed,
+  // not stored.
+  int measured_notch_faces = 0;
   DescriptorParams params;
   int algorithm_version = descriptor_algorithm_version;
 

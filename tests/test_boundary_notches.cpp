@@ -133,8 +133,14 @@ TEST_CASE("a pair match's descriptor measures paths with the notches closed; a s
   const Mesh cut = flat_grid(slit);
   DescriptorParams closing;
   closing.close_notches = true;
-  CHECK(largest_detour(cut, describe_shape(cut, closing)) < 1.1);
-  CHECK(largest_detour(cut, describe_shape(cut, DescriptorParams{})) > 1.3);
+  const ShapeDescriptor closed = describe_shape(cut, closing);
+  const ShapeDescriptor open = describe_shape(cut, DescriptorParams{});
+  CHECK(largest_detour(cut, closed) < 1.1);
+  CHECK(largest_detour(cut, open) > 1.3);
+  // The faces added are counted for the user (InputChanges::notch_faces).
+  CHECK(closed.measured_notch_faces == close_boundary_notches(cut).ears_added);
+  CHECK(closed.measured_notch_faces > 0);
+  CHECK(open.measured_notch_faces == 0);
   PairMatchOptions pair;
   CHECK(pair.closes_notches());
   pair.match.paper = true;

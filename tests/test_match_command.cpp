@@ -19,6 +19,7 @@ struct MatchRun {
   double kappa = 0;
   double d_grd_dense = 1;
   bool close_notches = false;
+  int notch_faces = 0;  // of the source
 };
 
 MatchRun run_match(const std::vector<std::string>& arguments) {
@@ -26,9 +27,12 @@ MatchRun run_match(const std::vector<std::string>& arguments) {
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
   const nlohmann::json out = nlohmann::json::parse(run.out);
-  return {out["parameters"]["radius_factor"].get<double>(), out["source"]["samples"].get<int>(),
-          out["kappa"].get<double>(), out["d_grd_dense"].get<double>(),
-          out["parameters"]["close_notches"].get<bool>()};
+  return {out["parameters"]["radius_factor"].get<double>(),
+          out["source"]["samples"].get<int>(),
+          out["kappa"].get<double>(),
+          out["d_grd_dense"].get<double>(),
+          out["parameters"]["close_notches"].get<bool>(),
+          out["source"]["input"]["notch_faces"].get<int>()};
 }
 
 }  // namespace
@@ -55,6 +59,9 @@ TEST_CASE("isopart match describes the pair at its own radius, the paper's with 
   CHECK(isopart_run.close_notches);
   CHECK_FALSE(paper_run.close_notches);
   CHECK_FALSE(open.close_notches);
+  CHECK(open.notch_faces == 0);  // the bunny's holes are round: no ear either way
+  CHECK(isopart_run.notch_faces == 0);
+  CHECK(paper_run.notch_faces == 0);
   CHECK(open.radius_factor == pair_match_radius_factor);
   // Samples run down to a fixed fraction of the radius, so their count goes as 1 / f^2:
   // (0.17 / 0.08)^2 = 4.5 times the paper's (fewer where the sample cap binds),

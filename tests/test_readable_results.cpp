@@ -119,6 +119,9 @@ TEST_CASE("loading reports the pieces dropped and the vertices merged", "[mesh_i
   write_off(icosphere(2), dir / "ball.off");
   const LoadedMesh ball = load_mesh(dir / "ball.off");
   CHECK_FALSE(input_changes(ball, 162).changed());
+  CHECK(input_changes(ball, 162, 3).changed());
+  CHECK_THAT(input_changes_text(input_changes(ball, 162, 3)),
+             Catch::Contains("paths measured with 3 faces closing boundary notches"));
   CHECK(input_changes_text(input_changes(ball, 162)) == "kept as given (162 vertices, 320 faces)");
   // A descriptor measured on fewer vertices than the mesh has: a decimated copy.
   CHECK_THAT(input_changes_text(input_changes(ball, 100)),
