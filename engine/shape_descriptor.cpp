@@ -47,10 +47,12 @@ ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params,
   const Mesh& measured = coarse ? coarse->mesh : mesh;
   shape.area = surface_area(measured);
   shape.measured_vertex_count = measured.vertex_count();
-  // The paths (and the boundary) with the notches closed, when asked for; the area is the
-  // mesh's own.
-  const std::optional<ClosedNotches> closed =
-      params.close_notches ? std::optional(close_boundary_notches(measured)) : std::nullopt;
+  // The paths (and the boundary) with the notches closed, when asked for and the mesh is
+  // open; the area is the mesh's own.
+  const std::vector<int> measured_boundary = boundary_vertices(measured);
+  const std::optional<ClosedNotches> closed = params.close_notches && !measured_boundary.empty()
+                                                  ? std::optional(close_boundary_notches(measured))
+                                                  : std::nullopt;
   const Mesh& surface = closed ? closed->mesh : measured;
   shape.measured_notch_faces = closed ? closed->ears_added : 0;
 
@@ -61,7 +63,7 @@ ShapeDescriptor describe_shape(const Mesh& mesh, const DescriptorParams& params,
   sampling.stop_radius = params.sampling_margin * shape.dense_radius();
   shape.samples = farthest_point_sequence(surface, *solver, sampling);
 
-  const std::vector<int> boundary = boundary_vertices(surface);
+  const std::vector<int> boundary = closed ? boundary_vertices(surface) : measured_boundary;
   shape.sample_boundary_distances = boundary_distances(surface, boundary, shape.samples.vertices);
   if (!boundary.empty()) {
     shape.noise_lengthening = noise_lengthening(surface, boundary);
